@@ -65,7 +65,10 @@ shatter::Particles<Dim> make_block(long n_target) {
     ps.h[i] = h_ratio * spacing;
     ps.c[i] = 11800.0;
     ps.p[i] = 1e8 * std::cos(5.0 * phase);
-    ps.S[i].c = {2e7 * phase, -1e7 * phase, -1e7 * phase, 3e6, 0.0, 0.0};
+    shatter::Mat3<double> S = shatter::Mat3<double>::Zero();
+    S.diagonal() << 2e7 * phase, -1e7 * phase, -1e7 * phase;
+    S(0, 1) = S(1, 0) = 3e6;
+    ps.S[i] = shatter::Particles<Dim>::Stress::from(S);
     ps.id[i] = static_cast<std::uint32_t>(k);
   }
   return ps;
@@ -94,17 +97,20 @@ PassTimes time_passes(shatter::Particles<Dim>& ps, const shatter::neighbour::Pai
                       int repeats) {
   const Corr corr{};
   const shatter::sph::MonaghanViscosity visc{};
-  std::vector<shatter::Mat<Dim>> C, A;
+  std::vector<shatter::SymMat<Dim>> C;
+  std::vector<shatter::Mat<Dim>> L, A;
+  std::vector<double> de(ps.size());
+  const shatter::sph::StoreHeating<double> heat{de.data()};
   // Untimed warm-up: allocates C and touches every page once.
-  shatter::sph::velocity_gradient_pass<Kernel>(ps, pairs, corr, C);
-  shatter::sph::force_pass<Kernel>(ps, pairs, corr, C, visc, A);
+  shatter::sph::velocity_gradient_pass<Kernel>(ps, pairs, corr, C, L);
+  shatter::sph::force_pass<Kernel>(ps, pairs, corr, C, visc, A, heat);
   PassTimes best;
   for (int k = 0; k < repeats; ++k) {
     const bench::Stopwatch t0;
-    shatter::sph::velocity_gradient_pass<Kernel>(ps, pairs, corr, C);
+    shatter::sph::velocity_gradient_pass<Kernel>(ps, pairs, corr, C, L);
     best.grad_s = std::min(best.grad_s, t0.seconds());
     const bench::Stopwatch t1;
-    shatter::sph::force_pass<Kernel>(ps, pairs, corr, C, visc, A);
+    shatter::sph::force_pass<Kernel>(ps, pairs, corr, C, visc, A, heat);
     best.force_s = std::min(best.force_s, t1.seconds());
   }
   return best;

@@ -90,12 +90,12 @@ struct Options {
 
 /// Persistent heap bytes of a simulation, from capacity x element size of its arrays.
 struct Memory {
-  std::size_t particles = 0;   ///< the Particles SoA arrays (14 fields)
+  std::size_t particles = 0;   ///< the Particles SoA arrays (12 fields)
   std::size_t pairs = 0;       ///< interaction list (CSR offset + index)
   std::size_t contact = 0;     ///< contact candidate list
   std::size_t correction = 0;  ///< correction matrices C_i
   /// per-particle model state, cumulative plastic work, and the driver's internal arrays
-  /// (spring state, damage copy, force-pass scratch, contact positions)
+  /// (spring state, damage copy, stress-factor scratch of pass 2)
   std::size_t model = 0;
   std::size_t search = 0;  ///< estimate of the driver's private cell list (see below)
   std::size_t counted() const { return particles + pairs + contact + correction + model; }
@@ -108,17 +108,15 @@ std::size_t heap_bytes(const std::vector<T>& v) {
 
 /// Sums what the Simulation's public accessors expose. Not counted: the driver's persistent
 /// cell list (private; estimated separately by `search`), bodies and per-body spacings (a few
-/// bytes per body), and the transients of a step (one byte per particle of correction-fallback
-/// flags in pass 1; the permutation and one field copy at a re-sort).
+/// bytes per body), and the transients of a re-sort (the permutation and one field copy).
 template <class S>
 Memory memory_use(const shatter::Simulation<S>& sim) {
   constexpr int dim = S::dim;
   const auto& ps = sim.particles();
   Memory m;
   m.particles = heap_bytes(ps.x) + heap_bytes(ps.v) + heap_bytes(ps.a) + heap_bytes(ps.m) +
-                heap_bytes(ps.rho) + heap_bytes(ps.h) + heap_bytes(ps.e) + heap_bytes(ps.de) +
-                heap_bytes(ps.p) + heap_bytes(ps.c) + heap_bytes(ps.S) + heap_bytes(ps.grad_v) +
-                heap_bytes(ps.body) + heap_bytes(ps.id);
+                heap_bytes(ps.rho) + heap_bytes(ps.h) + heap_bytes(ps.e) + heap_bytes(ps.p) +
+                heap_bytes(ps.c) + heap_bytes(ps.S) + heap_bytes(ps.body) + heap_bytes(ps.id);
   m.pairs = heap_bytes(sim.pairs().offset) + heap_bytes(sim.pairs().index);
   m.contact = heap_bytes(sim.contact_pairs().offset) + heap_bytes(sim.contact_pairs().index);
   m.correction = heap_bytes(sim.correction_matrices());

@@ -47,6 +47,20 @@ TEST_CASE("Bond rules: mean damage and binary, symmetric, irreversible, threshol
   CHECK_THROWS_AS(bond::Binary(1.5), ParameterError);
 }
 
+TEST_CASE("16-bit spring factors: exact round trip, no rounding to broken, monotone", "[bond]") {
+  using F = sph::PairFactor;
+  std::size_t bad = 0;
+  for (unsigned q = 0; q <= F::one; ++q) bad += F::pack(F::value(F::Stored(q))) != q;
+  CHECK(bad == 0);  // re-packing an unchanged factor never moves it
+  CHECK(F::value(F::one) == 1.0f);
+  CHECK(F::pack(0.0f) == 0);
+  CHECK(F::pack(-0.1f) == 0);
+  CHECK(F::pack(1e-9f) == 1);  // tiny but intact: only a rule breaks a spring
+  CHECK(F::pack(2.0f) == F::one);
+  CHECK(std::abs(F::value(F::pack(0.3f)) - 0.3f) <= 0.5f / 65535.0f);
+  for (float f = 0.0f; f < 1.0f; f += 0.001f) CHECK(F::pack(f) <= F::pack(f + 0.001f));
+}
+
 TEST_CASE("With every f_ij = 1, corrected sums reproduce linear fields exactly", "[bond]") {
   // Immediate-neighbour connectivity of a 2D lattice moved by up to 20% of a spacing.
   Particles<2> ps;
@@ -66,16 +80,17 @@ TEST_CASE("With every f_ij = 1, corrected sums reproduce linear fields exactly",
   Mat<2> A;
   A << 0.3, -1.2, 0.8, 0.5;
   for (std::size_t i = 0; i < ps.size(); ++i) ps.v[i] = A * ps.x[i] + Vec<2>(1, 2);
-  const std::vector<float> ones(pl.entries(), 1.0f);
-  std::vector<Mat<2>> C;
-  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C,
+  const std::vector<sph::PairFactor::Stored> ones(pl.entries(), sph::PairFactor::one);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L,
                                                   sph::EntryWeights{ones.data()});
-  for (const auto& g : ps.grad_v) CHECK((g - A).cwiseAbs().maxCoeff() < 1e-11);
+  for (const auto& g : L) CHECK((g - A).cwiseAbs().maxCoeff() < 1e-11);
   // f = 1 everywhere is the same computation as no springs at all, bit for bit.
-  auto plain = ps;
-  std::vector<Mat<2>> C0;
-  sph::velocity_gradient_pass<kernel::WendlandC2>(plain, pl, sph::RandlesLibersky{}, C0);
-  for (std::size_t i = 0; i < ps.size(); ++i) CHECK(plain.grad_v[i] == ps.grad_v[i]);
+  std::vector<SymMat<2>> C0;
+  std::vector<Mat<2>> L0;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C0, L0);
+  for (std::size_t i = 0; i < ps.size(); ++i) CHECK(L0[i] == L[i]);
 }
 
 TEST_CASE("A plate cut by breaking every spring across a plane separates freely", "[bond]") {

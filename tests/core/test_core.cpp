@@ -22,6 +22,28 @@ TEST_CASE("SymTensor3 round-trips a symmetric matrix and gives its blocks", "[co
   CHECK(s.block<3>() == m);
 }
 
+TEST_CASE("PlaneSymTensor keeps the in-plane and zz parts; SymMat round-trips", "[core]") {
+  Mat3<double> m;
+  m << 1, 4, 0, 4, 2, 0, 0, 0, 3;
+  const auto s = PlaneSymTensor<double>::from(m);
+  CHECK(s.matrix() == m);
+  CHECK(s.trace() == 6.0);
+  CHECK(s.block<1>()(0, 0) == 1.0);
+  CHECK(s.block<2>() == m.topLeftCorner<2, 2>());
+  Mat3<double> shear = m;
+  shear(0, 2) = shear(2, 0) = 7;  // out-of-plane shear: not representable, dropped
+  CHECK(PlaneSymTensor<double>::from(shear).matrix() == m);
+  static_assert(sizeof(StressTensor<2>) == 32 && sizeof(StressTensor<3>) == 48);
+
+  Mat<3, double> a;
+  a << 1, 4, 5, 4, 2, 6, 5, 6, 3;
+  CHECK(SymMat<3>::from(a).matrix() == a);
+  CHECK(SymMat<3>::from(a)(2, 1) == 6.0);
+  CHECK(SymMat<2>::identity().matrix() == Mat<2, double>::Identity());
+  CHECK(SymMat<1>::from(Mat<1, double>::Constant(2.5)).matrix()(0, 0) == 2.5);
+  static_assert(sizeof(SymMat<2>) == 24 && sizeof(SymMat<3>) == 48);
+}
+
 TEST_CASE("embed3 pads with zeros; deviator is traceless; von Mises of uniaxial deviator",
           "[core]") {
   Mat<2, double> a;

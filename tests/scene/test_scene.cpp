@@ -109,6 +109,48 @@ TEST_CASE("Two blocks collide through contact, separate, and conserve momentum",
   CHECK(pmax < 1e-12 * scale);  // total momentum stays zero to round-off
 }
 
+TEST_CASE("Verlet contact candidates give the same run as a contact search every step", "[scene]") {
+  // The candidate list holds pairs within (1 + skin) spacings and is searched again only once
+  // the bound sum(dt max|v|) on any displacement reaches skin/2 (or after a re-sort). skin = 0
+  // searches every step. The penalty acts below one spacing and rows are sorted, so the
+  // forces are summed in the same order: the runs must agree bit for bit. Ordinary SPH also
+  // re-sorts the particles every 3 steps, which must invalidate the list.
+  auto collide = [](auto sim, double skin) {
+    const double dp = 2e-4, L = 2e-3;
+    sim.contact.skin = skin;
+    sim.add_body(scene::box_body<2>("left", Vec<2>(-L, 0), Vec<2>(0, 2 * L), dp, Vec<2>(60, 5)),
+                 sic);
+    sim.add_body(scene::box_body<2>("right", Vec<2>(0, 0), Vec<2>(L, 2 * L), dp, Vec<2>(-60, 0)),
+                 sic);
+    sim.run(2 * L / scene::longitudinal_speed(sic));
+    return sim;
+  };
+  struct Ordinary2 : SchemeDefaults<2> {
+    struct Interaction : sph::AllNeighbours {
+      Interaction() { resort_interval = 3; }
+    };
+  };
+  auto compare = [&](auto proto, std::size_t resort_interval) {
+    const auto every = collide(proto, 0.0);
+    const auto verlet = collide(proto, 0.5);
+    REQUIRE(every.step_count() == verlet.step_count());
+    CHECK(every.contact_searches() == every.step_count() + 1);
+    // At most one search per re-sort, far fewer without (a particle moves ~0.4% of a spacing
+    // per step here, the bound reaches skin/2 after tens of steps).
+    CHECK(verlet.contact_searches() <= verlet.step_count() / resort_interval + 1);
+    if (resort_interval > 1)
+      CHECK(verlet.contact_searches() >= verlet.step_count() / resort_interval);
+    if (resort_interval == 1) CHECK(verlet.contact_searches() * 10 < verlet.step_count());
+    const auto &a = every.particles(), &b = verlet.particles();
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) differ += a.x[i] != b.x[i] || a.v[i] != b.v[i];
+    CHECK(differ == 0);
+    CHECK(every.contact_energy() == verlet.contact_energy());
+  };
+  compare(Simulation<Elastic2>{}, 1);
+  compare(Simulation<Ordinary2>{}, 3);
+}
+
 TEST_CASE("Health check stops with step, particle id, position and cause", "[scene]") {
   auto make = [] {
     Simulation<Elastic1> sim;

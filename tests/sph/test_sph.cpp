@@ -62,11 +62,12 @@ double max_gradient_error(Particles<Dim>& ps, const neighbour::PairList& pl, boo
   const Mat<Dim> A = test_matrix<Dim>();
   Vec<Dim> b = Vec<Dim>::Constant(2.5);
   for (std::size_t i = 0; i < ps.size(); ++i) ps.v[i] = A * ps.x[i] + b;
-  std::vector<Mat<Dim>> C;
+  std::vector<SymMat<Dim>> C;
+  std::vector<Mat<Dim>> L;
   if (corrected)
-    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C);
+    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
   else
-    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C);
+    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C, L);
   Vec<Dim> lo = ps.x[0], hi = ps.x[0];
   for (const auto& x : ps.x) {
     lo = lo.cwiseMin(x);
@@ -79,7 +80,7 @@ double max_gradient_error(Particles<Dim>& ps, const neighbour::PairList& pl, boo
       interior =
           interior && ps.x[i][d] > lo[d] + interior_margin && ps.x[i][d] < hi[d] - interior_margin;
     if (boundary_only_excluded && !interior) continue;
-    err = std::max(err, (ps.grad_v[i] - A).cwiseAbs().maxCoeff() / A.cwiseAbs().maxCoeff());
+    err = std::max(err, (L[i] - A).cwiseAbs().maxCoeff() / A.cwiseAbs().maxCoeff());
   }
   return err;
 }
@@ -120,12 +121,13 @@ TEST_CASE("Rigid translation gives zero velocity gradient; rigid rotation zero s
   const double omega = 300.0;  // rad/s
   for (std::size_t i = 0; i < ps.size(); ++i)
     ps.v[i] = Vec<2>(4.0 - omega * ps.x[i][1], -1.0 + omega * ps.x[i][0]);
-  std::vector<Mat<2>> C;
-  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    const Mat<2> D = 0.5 * (ps.grad_v[i] + ps.grad_v[i].transpose());
+    const Mat<2> D = 0.5 * (L[i] + L[i].transpose());
     CHECK(D.cwiseAbs().maxCoeff() < 1e-9 * omega);
-    CHECK(ps.grad_v[i](1, 0) == Approx(omega).epsilon(1e-10));
+    CHECK(L[i](1, 0) == Approx(omega).epsilon(1e-10));
   }
 }
 
@@ -142,22 +144,23 @@ std::pair<double, double> conservation_residuals(const Corr& corr) {
     Mat3<double> s;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b <= a; ++b) s(a, b) = s(b, a) = 1e8 * u(rng);
-    ps.S[i] = SymTensor3<double>::from(deviator(s));
+    ps.S[i] = Particles<Dim>::Stress::from(deviator(s));
     ps.p[i] = 5e7 * u(rng);
     for (int d = 0; d < Dim; ++d) ps.v[i][d] = 10.0 * u(rng);
   }
-  std::vector<Mat<Dim>> C;
-  sph::velocity_gradient_pass<kernel::CubicSpline>(ps, pl, corr, C);
-  std::vector<Mat<Dim>> A;
-  sph::force_pass<kernel::CubicSpline>(ps, pl, corr, C, sph::MonaghanViscosity(1.0, 2.0), A);
+  std::vector<SymMat<Dim>> C;
+  std::vector<Mat<Dim>> L, A;
+  sph::velocity_gradient_pass<kernel::CubicSpline>(ps, pl, corr, C, L);
+  std::vector<double> de(ps.size());
+  sph::force_pass<kernel::CubicSpline>(ps, pl, corr, C, sph::MonaghanViscosity(1.0, 2.0), A,
+                                       sph::StoreHeating<double>{de.data()});
   Vec<Dim> mom = Vec<Dim>::Zero(), mom_scale = Vec<Dim>::Zero();
   double power = 0, power_scale = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     mom += ps.m[i] * ps.a[i];
     mom_scale += (ps.m[i] * ps.a[i]).cwiseAbs();
     const double kinetic = ps.m[i] * ps.v[i].dot(ps.a[i]);
-    const double internal =
-        ps.m[i] * (ps.stress(i).cwiseProduct(ps.grad_v[i]).sum() / ps.rho[i] + ps.de[i]);
+    const double internal = ps.m[i] * (ps.stress(i).cwiseProduct(L[i]).sum() / ps.rho[i] + de[i]);
     power += kinetic + internal;
     power_scale += std::abs(kinetic) + std::abs(internal);
   }
@@ -200,9 +203,10 @@ TEST_CASE("Correction falls back to the identity for a particle with collinear n
     ps.h[i] = 1.2e-3;
   }
   const auto pl = pairs_within(ps, 1.5e-3);
-  std::vector<Mat<2>> C;
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
   const auto fallbacks =
-      sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C);
+      sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
   CHECK(fallbacks == 3);
-  for (const auto& c : C) CHECK(c == Mat<2>::Identity());
+  for (const auto& c : C) CHECK(c.matrix() == Mat<2>::Identity());
 }

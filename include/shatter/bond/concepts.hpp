@@ -20,7 +20,8 @@ struct NoBonds {
 ///
 /// `factor(f_old, D_i, D_j)` returns the new f_ij in [0, 1] from the previous one and the
 /// particles' damage D in [0, 1]. It must be symmetric in (D_i, D_j) — both rows of the pair
-/// list compute it and must agree — and never exceed f_old (damage is irreversible).
+/// list compute it and must agree — never exceed f_old (damage is irreversible), and leave a
+/// spring between two undamaged particles (D_i = D_j = 0) as it is (the update skips those).
 /// A spring with f = 0 is broken: the pair no longer interacts and meets only through contact.
 template <class R>
 concept BondRule = requires(const R& r, float f, double Di, double Dj) {

@@ -6,6 +6,7 @@
 // no stiffness: they only say how much of the SPH interaction a pair keeps ("these springs do
 // not provide any extra stiffness in the system but only define the level of interaction
 // between the connecting pairs", Islam & Shaw 2020).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/neighbour/pair_list.hpp"
+#include "shatter/sph/pair_factor.hpp"
 
 namespace shatter::bond {
 
@@ -38,7 +40,9 @@ struct Interface {
 /// \brief Per-entry spring state, stored only in schemes with bonds.
 template <class Real>
 struct SpringState {
-  std::vector<float> f;  ///< interaction factor per pair-list entry
+  using Factor = sph::PairFactor;
+  /// Interaction factor per pair-list entry, 16-bit (Factor::value gives f in [0, 1]).
+  std::vector<Factor::Stored> f;
   // Interface springs (a subset of the entries): entry index, initial length, strength.
   std::vector<std::uint32_t> iface_entry;
   std::vector<float> iface_r0;
@@ -49,27 +53,32 @@ struct SpringState {
   /// Number of broken springs (each spring is stored from both ends, counted once).
   std::size_t broken() const {
     std::size_t n = 0;
-    for (float v : f) n += v <= 0.0f;
+    for (auto v : f) n += v == 0;
     std::size_t iface_off = 0;  // inactive (compressed) interface springs are not broken
     for (std::size_t k = 0; k < iface_entry.size(); ++k)
-      iface_off += f[iface_entry[k]] <= 0.0f && !iface_broken[k];
+      iface_off += f[iface_entry[k]] == 0 && !iface_broken[k];
     return (n - iface_off) / 2;
   }
 };
 
 /// \brief Updates every factor from the particles' damage: f_k = rule(f_k, D_i, D_j). Gather
-/// form over rows; both rows of a pair compute the same symmetric value. Returns how many
-/// entries broke (reached f = 0) in this call.
+/// form over rows; both rows of a pair compute the same symmetric value. Springs between two
+/// undamaged particles are left as they are (BondRule). Returns how many entries broke
+/// (reached f = 0) in this call.
 template <class Rule, class Real>
 std::size_t update_springs(const Rule& rule, const neighbour::PairList& pairs,
                            const std::vector<float>& damage, SpringState<Real>& s) {
+  using F = sph::PairFactor;
   return parallel_count<std::size_t>(0, pairs.particles(), [&](std::size_t i) {
     std::size_t broke = 0;
-    for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k)
-      if (s.f[k] > 0.0f) {
-        s.f[k] = rule.factor(s.f[k], damage[i], damage[pairs.index[k]]);
-        broke += s.f[k] <= 0.0f;
-      }
+    const float Di = damage[i];
+    for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
+      const float Dj = damage[pairs.index[k]];
+      if (s.f[k] == 0 || (Di == 0.0f && Dj == 0.0f)) continue;
+      // min: a factor never rises, also not by rounding to 16 bits.
+      s.f[k] = std::min(s.f[k], F::pack(rule.factor(F::value(s.f[k]), Di, Dj)));
+      broke += s.f[k] == 0;
+    }
     return broke;
   });
 }
@@ -82,7 +91,7 @@ void update_interfaces(const Particles<Dim, Real>& ps, const neighbour::PairList
   parallel_for(0, s.iface_entry.size(), [&](std::size_t q) {
     const std::uint32_t k = s.iface_entry[q];
     if (s.iface_broken[q]) {
-      s.f[k] = 0.0f;
+      s.f[k] = 0;
       return;
     }
     const std::size_t i = row_of_entry[k], j = pairs.index[k];
@@ -92,12 +101,12 @@ void update_interfaces(const Particles<Dim, Real>& ps, const neighbour::PairList
     const Real sn = n.dot(Real(0.5) * (ps.stress(i) + ps.stress(j)) * n);
     if (sn >= Real(s.iface_strength[q]) || damage[i] >= 1.0f || damage[j] >= 1.0f) {
       s.iface_broken[q] = 1;
-      s.f[k] = 0.0f;
+      s.f[k] = 0;
       return;
     }
     // r0 is stored as float: a relative 1e-6 allowance keeps a pair at rest at its initial
     // length on the "active" side despite that rounding.
-    s.f[k] = r >= Real(s.iface_r0[q]) * Real(1 - 1e-6) ? 1.0f : 0.0f;
+    s.f[k] = r >= Real(s.iface_r0[q]) * Real(1 - 1e-6) ? sph::PairFactor::one : 0;
   });
 }
 

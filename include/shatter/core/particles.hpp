@@ -14,27 +14,28 @@ namespace shatter {
 /// volume are per unit cross-section area or depth (m = rho * spacing^Dim).
 ///
 /// Model-specific fields (plastic strain, damage, ...) are not here: they live with their
-/// material group, so a scene without a model stores none of them.
+/// material group, so a scene without a model stores none of them. Nor are the per-step rates
+/// (velocity gradient, viscous heating): the driver uses each right where it is computed
+/// (sph::velocity_gradient_pass and StoreHeating give them to a solver that wants them).
 template <int Dim, class Real = double>
 struct Particles {
   static constexpr int dim = Dim;
   using Scalar = Real;
   using VecD = Vec<Dim, Real>;
+  using Stress = StressTensor<Dim, Real>;
 
-  std::vector<VecD> x;                 ///< position [m]
-  std::vector<VecD> v;                 ///< velocity [m/s]
-  std::vector<VecD> a;                 ///< acceleration [m/s^2]
-  std::vector<Real> m;                 ///< mass [kg]
-  std::vector<Real> rho;               ///< density [kg/m^3]
-  std::vector<Real> h;                 ///< smoothing length [m]
-  std::vector<Real> e;                 ///< specific internal energy [J/kg]
-  std::vector<Real> de;                ///< heating rate from artificial viscosity [W/kg]
-  std::vector<Real> p;                 ///< pressure [Pa], compression positive
-  std::vector<Real> c;                 ///< longitudinal sound speed [m/s]
-  std::vector<SymTensor3<Real>> S;     ///< deviatoric stress [Pa]
-  std::vector<Mat<Dim, Real>> grad_v;  ///< velocity gradient dv_a/dx_b [1/s]
-  std::vector<std::uint16_t> body;     ///< body index
-  std::vector<std::uint32_t> id;       ///< id at creation (stable under re-sorting)
+  std::vector<VecD> x;              ///< position [m]
+  std::vector<VecD> v;              ///< velocity [m/s]
+  std::vector<VecD> a;              ///< acceleration [m/s^2]
+  std::vector<Real> m;              ///< mass [kg]
+  std::vector<Real> rho;            ///< density [kg/m^3]
+  std::vector<Real> h;              ///< smoothing length [m]
+  std::vector<Real> e;              ///< specific internal energy [J/kg]
+  std::vector<Real> p;              ///< pressure [Pa], compression positive
+  std::vector<Real> c;              ///< longitudinal sound speed [m/s]
+  std::vector<Stress> S;            ///< deviatoric stress [Pa] (3x3; see StressTensor)
+  std::vector<std::uint16_t> body;  ///< body index
+  std::vector<std::uint32_t> id;    ///< id at creation (stable under re-sorting)
 
   std::size_t size() const { return x.size(); }
 
@@ -46,11 +47,9 @@ struct Particles {
     rho.resize(n, 0);
     h.resize(n, 0);
     e.resize(n, 0);
-    de.resize(n, 0);
     p.resize(n, 0);
     c.resize(n, 0);
     S.resize(n);
-    grad_v.resize(n, Mat<Dim, Real>::Zero());
     body.resize(n, 0);
     id.resize(n, 0);
   }
@@ -62,7 +61,7 @@ struct Particles {
 
   /// \brief Reorders every field: new index k takes old index order[k].
   void permute(std::span<const std::uint32_t> order) {
-    apply(order, x, v, a, m, rho, h, e, de, p, c, S, grad_v, body, id);
+    apply(order, x, v, a, m, rho, h, e, p, c, S, body, id);
   }
 
   /// Reorders any per-particle array the same way (used for model state and scheme fields).

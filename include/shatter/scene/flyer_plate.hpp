@@ -189,7 +189,7 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
       if (ps.body[i] != tb) continue;
       for (std::uint32_t k = pl.begin(i); k < pl.end(i); ++k) {
         const std::uint32_t j = pl.index[k];
-        if (j < i || f[k] > 0.0f || ps.body[j] != tb) continue;
+        if (j < i || f[k] > 0 || ps.body[j] != tb) continue;
         const Vec<dim, double> mid = 0.5 * (ps.x[i] + ps.x[j]).template cast<double>();
         bool central = true;
         for (int d = 1; d < dim; ++d) central = central && std::abs(mid[d]) <= 0.25 * cfg.width;

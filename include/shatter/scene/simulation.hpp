@@ -6,10 +6,14 @@
 //   1. kick v += dt/2 a, drift x += dt v
 //   2. neighbours: ordinary SPH rebuilds its list (re-sorting by cell every few steps);
 //      fixed connectivity keeps the list of t = 0; contact candidates are searched if enabled
-//   3. pair pass 1: correction matrices and velocity gradients
-//   4. material, per body on its concrete model: continuity, Jaumann deviatoric update,
-//      strength model, EOS pressure, sound speed, energy
-//   5. pair pass 2: accelerations from the new stress, artificial viscosity; contact forces
+//   3. per body, on its concrete model, one fused loop over its particles: pair pass 1
+//      (correction matrix, velocity gradient), then at once the material update (continuity,
+//      Jaumann deviatoric update, strength model, EOS pressure, sound speed, energy) and the
+//      particle's stress factor sigma C / rho^2 for pass 2; the velocity gradient never goes
+//      to memory
+//   4. pseudo-springs from the new damage
+//   5. pair pass 2: accelerations from the new stress, artificial viscosity (its heating goes
+//      straight into the energy); contact forces
 //   6. kick v += dt/2 a; new CFL step; health check; observers
 #include <algorithm>
 #include <cmath>
@@ -122,9 +126,9 @@ class Simulation {
     check_support();
     resort();
     if constexpr (S::Interaction::fixed) build_fixed_connectivity();
-    rebuild_lists();
+    rebuild_lists(Real(0));
     material_update(Real(0));
-    forces();
+    forces(Real(0));
     dt_ = next_dt();
     dt_initial_ = dt_;
     initialised_ = true;
@@ -142,12 +146,11 @@ class Simulation {
         since_resort_ = 0;
       }
     }
-    rebuild_lists();
+    rebuild_lists(dt);
     material_update(dt);
     if constexpr (S::Bonds::enabled) update_bonds();
-    forces();
+    forces(dt);
     integrator.kick(ps_, Real(0.5) * dt);
-    parallel_for(0, ps_.size(), [&](std::size_t i) { ps_.e[i] += dt * ps_.de[i]; });
     t_ += dt;
     ++steps_;
     dt_ = next_dt();
@@ -173,14 +176,17 @@ class Simulation {
     (scene::notify_end(obs, *this), ...);
   }
 
-  // Read access for observers, probes and tests.
+  // Read access for observers, probes and tests. Velocities and stresses may be set between
+  // steps; positions only before initialise() (the contact candidates track displacement from
+  // the velocities the steps drift with).
   const ParticleSet& particles() const { return ps_; }
   ParticleSet& particles() { return ps_; }
   const std::vector<BodyInfo<Real>>& bodies() const { return bodies_; }
   std::span<const Real> body_spacing() const { return spacing_; }
   const neighbour::PairList& pairs() const { return pairs_; }
   const neighbour::PairList& contact_pairs() const { return contact_pairs_; }
-  const std::vector<Mat<dim, Real>>& correction_matrices() const { return C_; }
+  /// Correction matrices C_i (symmetric; empty without correction).
+  const std::vector<SymMat<dim, Real>>& correction_matrices() const { return C_; }
   std::size_t correction_fallbacks() const { return fallbacks_; }
   /// How many times the contact candidates were searched (0 without contact).
   std::size_t contact_searches() const { return contact_builds_; }
@@ -204,22 +210,22 @@ class Simulation {
     std::size_t n = 0;
     for (std::size_t i = 0; i < ps_.size(); ++i)
       for (std::uint32_t k = pairs_.begin(i); k < pairs_.end(i); ++k)
-        if (springs_.f[k] > 0.0f && pred(ps_.x[i], ps_.x[pairs_.index[k]])) {
-          springs_.f[k] = 0.0f;
+        if (springs_.f[k] > 0 && pred(ps_.x[i], ps_.x[pairs_.index[k]])) {
+          springs_.f[k] = 0;
           ++n;
         }
     for (std::size_t q = 0; q < springs_.iface_entry.size(); ++q)
-      if (springs_.f[springs_.iface_entry[q]] <= 0.0f) springs_.iface_broken[q] = 1;
+      if (springs_.f[springs_.iface_entry[q]] == 0) springs_.iface_broken[q] = 1;
     if (n > 0) springs_broke_ = true;
-    forces();  // the accelerations of the next half kick see the cut
+    forces(Real(0));  // the accelerations of the next half kick see the cut
     return n / 2;
   }
 
   /// Heap bytes of the driver's per-particle and per-pair arrays beyond the particle set and
-  /// the lists it exposes: spring state, damage copy, scratch, cell list, contact positions.
+  /// the lists it exposes: spring state, damage copy, stress-factor scratch (not the cell list).
   std::size_t internal_bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    std::size_t n = b(damage_) + b(row_of_entry_) + b(contact_x0_);
+    std::size_t n = b(damage_) + b(row_of_entry_) + b(A_);
     if constexpr (S::Bonds::enabled)
       n += b(springs_.f) + b(springs_.initial_count) + b(springs_.iface_entry) +
            b(springs_.iface_r0) + b(springs_.iface_strength) + b(springs_.iface_broken);
@@ -245,7 +251,8 @@ class Simulation {
     if constexpr (S::Bonds::enabled) {
       for (std::size_t i = 0; i < ps_.size(); ++i) {
         Real sum = 0;
-        for (std::uint32_t k = pairs_.begin(i); k < pairs_.end(i); ++k) sum += springs_.f[k];
+        for (std::uint32_t k = pairs_.begin(i); k < pairs_.end(i); ++k)
+          sum += Real(sph::PairFactor::value(springs_.f[k]));
         const auto n0 = springs_.initial_count[i];
         out[i] = n0 ? sum / Real(n0) : Real(0);
       }
@@ -304,6 +311,7 @@ class Simulation {
     for (auto& v : per_body) perm.insert(perm.end(), v.begin(), v.end());
     ps_.permute(perm);
     ++layout_version_;
+    contact_stale_ = true;  // the candidate list holds old indices
     if (!wp_.empty()) ParticleSet::apply(perm, wp_);
     scene::for_each_group(groups_, [&](auto& g) {
       std::vector<std::uint32_t> local(g.end - g.begin);
@@ -345,7 +353,7 @@ class Simulation {
       return bonded(bi, bj) && d2 < std::min(rb2[bi], rb2[bj]);
     });
     if constexpr (S::Bonds::enabled) {
-      springs_.f.assign(pairs_.entries(), 1.0f);
+      springs_.f.assign(pairs_.entries(), sph::PairFactor::one);
       springs_.initial_count.resize(ps_.size());
       if (!interfaces_.empty()) row_of_entry_.resize(pairs_.entries());
       for (std::size_t i = 0; i < ps_.size(); ++i) {
@@ -378,7 +386,7 @@ class Simulation {
     const auto* it = std::lower_bound(b, e, j);
     if (it == e || *it != j) return false;
     if constexpr (S::Bonds::enabled)
-      return springs_.f[std::size_t(it - pairs_.index.data())] > 0.0f;
+      return springs_.f[std::size_t(it - pairs_.index.data())] > 0;
     else
       return true;
   }
@@ -396,7 +404,7 @@ class Simulation {
       return sph::UnitWeights{};
   }
 
-  void rebuild_lists() {
+  void rebuild_lists(Real dt) {
     constexpr bool rebuild_pairs = !S::Interaction::fixed;
     const std::span<const VecD> x(ps_.x);
     bool built = false;
@@ -409,16 +417,18 @@ class Simulation {
         return ps_.body[i] == ps_.body[j] && d2 < rr * rr;
       });
     }
-    if constexpr (S::Contact::enabled) rebuild_contact_candidates(built);
+    if constexpr (S::Contact::enabled) rebuild_contact_candidates(built, dt);
   }
 
   /// Contact candidates: a Verlet list of pairs within (1 + skin) spacings, rebuilt only when
-  /// some particle has moved more than skin/2 spacings since the last build (then no pair can
-  /// have come within one spacing unseen), or when springs broke (new fragment pairs). The
-  /// penalty force acts only below one spacing, so the result is the same as a search every
-  /// step; in a solid a particle moves ~1% of a spacing per step, so the search runs every few
-  /// tens of steps instead of every step.
-  void rebuild_contact_candidates(bool cells_built) {
+  /// some particle may have moved skin/2 spacings since the last build (then no pair can have
+  /// come within one spacing unseen), when springs broke (new fragment pairs) or particles were
+  /// re-sorted. The penalty force acts only below one spacing, so the result is the same as a
+  /// search every step; in a solid a particle moves ~1% of a spacing per step, so the search
+  /// runs every few tens of steps instead of every step. The displacement since the last build
+  /// is bounded by the sum over steps of dt max_i |v_i| (the drift moves x by dt v), which needs
+  /// no copy of the positions.
+  void rebuild_contact_candidates(bool cells_built, Real dt) {
     if (bodies_.size() < 2 && !S::Bonds::enabled) {
       // One body whose pairs all interact: nothing can come into contact, so no search.
       if (contact_pairs_.offset.size() != ps_.size() + 1)
@@ -429,12 +439,12 @@ class Simulation {
     Real smax = 0;
     for (const auto& b : bodies_) smax = std::max(smax, b.spacing);
     const Real skin = Real(contact.skin) * smax, rc = smax + skin;
-    bool need = contact_x0_.size() != ps_.size() || springs_broke_;
+    bool need = contact_stale_ || springs_broke_;
     if (!need) {
-      const Real d2 = parallel_min<Real>(0, ps_.size(), Real(0), [&](std::size_t i) {
-        return -(ps_.x[i] - contact_x0_[i].template cast<Real>()).squaredNorm();
-      });
-      need = Real(2) * std::sqrt(-d2) >= skin;
+      const Real v2 = parallel_min<Real>(0, ps_.size(), Real(0),
+                                         [&](std::size_t i) { return -ps_.v[i].squaredNorm(); });
+      travel_ += dt * std::sqrt(-v2);
+      need = Real(2) * travel_ >= skin;
     }
     if (!need) return;
     if (!cells_built || rc > max_search_radius())
@@ -447,40 +457,59 @@ class Simulation {
       else
         return false;
     });
-    contact_x0_.resize(ps_.size());
-    for (std::size_t i = 0; i < ps_.size(); ++i) contact_x0_[i] = ps_.x[i].template cast<float>();
+    travel_ = 0;
+    contact_stale_ = false;
     springs_broke_ = false;
     ++contact_builds_;
   }
 
+  /// Step 3: per body on its concrete model, pass 1 at each particle, its material update and
+  /// its stress factor for pass 2, in one loop (see the top of this file). Pass 1 at i reads
+  /// only x, v, m, h of the neighbours and rho_i, none of which another particle's update
+  /// writes, so the fused loop gives what the separate passes give.
   void material_update(Real dt) {
-    fallbacks_ = sph::velocity_gradient_pass<Kernel>(ps_, pairs_, correction, C_, weights());
-    if (wp_.size() != ps_.size()) wp_.assign(ps_.size(), Real(0));
+    const std::size_t n = ps_.size();
+    if constexpr (S::Correction::enabled) C_.resize(n);
+    A_.resize(n);
+    if (wp_.size() != n) wp_.assign(n, Real(0));
+    const auto w = weights();
+    std::size_t fallbacks = 0;
     scene::for_each_group(groups_, [&](auto& g) {
-      parallel_for(g.begin, g.end, [&](std::size_t i) { update_point(g, i, dt); });
+      fallbacks += parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
+        Mat<dim, Real> L;
+        SymMat<dim, Real> Ci;
+        const bool ok = sph::velocity_gradient_at<Kernel>(ps_, pairs_, correction, w, i, L, Ci);
+        update_point(g, i, dt, L);
+        if constexpr (S::Correction::enabled) C_[i] = Ci;
+        A_[i] = sph::stress_factor<typename S::Correction>(ps_, i, Ci);
+        return ok ? 0 : 1;
+      });
     });
+    fallbacks_ = fallbacks;
   }
 
   template <class G>
-  void update_point(G& g, std::size_t i, Real dt) {
+  void update_point(G& g, std::size_t i, Real dt, const Mat<dim, Real>& L) {
     material::Point<Real> pt;
     pt.rho = ps_.rho[i];
     pt.e = ps_.e[i];
     pt.S = ps_.S[i].matrix();
     pt.p = ps_.p[i];
-    material::step_point(g.model, embed3<dim>(ps_.grad_v[i]), dt, pt, g.state[i - g.begin]);
+    material::step_point(g.model, embed3<dim>(L), dt, pt, g.state[i - g.begin]);
     ps_.rho[i] = pt.rho;
     ps_.e[i] = pt.e;
-    ps_.S[i] = SymTensor3<Real>::from(pt.S);
+    ps_.S[i] = ParticleSet::Stress::from(pt.S);
     ps_.p[i] = pt.p;
     ps_.c[i] = pt.c;
     wp_[i] += pt.plastic_work / pt.rho;
     if constexpr (S::Bonds::enabled) damage_[i] = float(g.model.damage(g.state[i - g.begin]));
   }
 
-  void forces() {
-    // The velocity gradients are consumed by the material update: their array is the scratch.
-    sph::force_pass<Kernel>(ps_, pairs_, correction, C_, viscosity, ps_.grad_v, weights());
+  /// Step 5, from the stress factors of the last material update; the viscous heating of the
+  /// step, dt_heat de, goes into the energy (dt_heat = 0 when only the forces are wanted).
+  void forces(Real dt_heat) {
+    sph::force_pair_pass<Kernel, typename S::Correction>(
+        ps_, pairs_, C_, viscosity, A_, sph::AddHeating<Real>{ps_.e.data(), dt_heat}, weights());
     if constexpr (S::Contact::enabled) {
       contact_time_ =
           contact_pairs_.entries() == 0
@@ -503,7 +532,8 @@ class Simulation {
   std::vector<Real> spacing_;
   neighbour::PairList pairs_, contact_pairs_;
   typename S::NeighbourSearch search_;
-  std::vector<Mat<dim, Real>> C_;
+  std::vector<SymMat<dim, Real>> C_;
+  std::vector<Mat<dim, Real>> A_;  // stress factors sigma C / rho^2 (pass 2)
   std::vector<Real> wp_;
   struct NoSprings {};
   // Spring arrays exist only in schemes with bonds: an empty member otherwise.
@@ -512,10 +542,9 @@ class Simulation {
   std::vector<float> damage_;  // per particle, filled only with bonds (float: it feeds f_ij)
   std::vector<std::uint32_t> row_of_entry_;  // pair-list entry -> row, only with bonds
   std::vector<bond::Interface> interfaces_;
-  // Positions at the last contact-candidate search; float is ample for a displacement test
-  // against half a skin (>= 1e-6 m) and halves the array.
-  std::vector<Vec<dim, float>> contact_x0_;
+  Real travel_ = 0;  // bound on any particle's displacement since the last contact search [m]
   std::size_t contact_builds_ = 0;
+  bool contact_stale_ = true;   // no search yet, or particles re-sorted since
   bool springs_broke_ = false;  // since the last contact-candidate search
 
  public:

@@ -19,7 +19,6 @@
 // fields exact because the per-i factor 1/rho_i cancels between M_i and the gradient sum.
 // sigma is tension positive (Cauchy stress); without correction C = I and this is the
 // classical form of Libersky et al. (1993) and Gray, Monaghan & Swift (2001).
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -30,6 +29,7 @@
 #include "shatter/kernel/concepts.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 #include "shatter/sph/concepts.hpp"
+#include "shatter/sph/pair_factor.hpp"
 
 namespace shatter::sph {
 
@@ -40,87 +40,139 @@ struct UnitWeights {
 };
 
 /// \brief Per-entry pair factors f_ij in [0, 1] (pseudo-spring interaction factors), one per
-/// PairList entry, equal for (i, j) and (j, i). Entries with f = 0 are skipped.
+/// PairList entry in 16 bits (see PairFactor), equal for (i, j) and (j, i). Entries with f = 0
+/// are skipped.
 struct EntryWeights {
   static constexpr bool enabled = true;
-  const float* f = nullptr;
-  float operator()(std::size_t entry) const { return f[entry]; }
+  const PairFactor::Stored* f = nullptr;
+  float operator()(std::size_t entry) const { return PairFactor::value(f[entry]); }
 };
 
-namespace detail {
-template <class K, int Dim, class Real>
-inline Vec<Dim, Real> grad_w(const Vec<Dim, Real>& xij, Real r, Real h) {
-  return (K::template dW<Dim>(r, h) / r) * xij;
-}
-}  // namespace detail
+/// \brief Where the force pass puts each particle's viscous heating rate de_i [W/kg]: stored,
+/// one value per particle (for tests and custom solvers).
+template <class Real>
+struct StoreHeating {
+  Real* de = nullptr;
+  void operator()(std::size_t i, Real rate) const { de[i] = rate; }
+};
 
-/// \brief Pass 1: correction matrices C_i (when enabled) and velocity gradients.
-/// Returns the number of particles whose correction fell back to the identity.
+/// \brief ... or added to the specific internal energy over a step dt [s] at once, e_i += dt de_i
+/// (what the driver does: no per-particle array for a rate that is used once).
+template <class Real>
+struct AddHeating {
+  Real* e = nullptr;
+  Real dt = 0;
+  void operator()(std::size_t i, Real rate) const { e[i] += dt * rate; }
+};
+
+/// \brief Pass 1 at one particle i: the velocity gradient L_i [1/s] and, with correction, the
+/// correction matrix C_i (identity without). Reads x, v, m, h of the neighbours and rho_i only,
+/// so a caller may update particle i's material right after (the driver fuses the two).
+/// Returns false if the correction fell back to the identity.
+///
+/// M_i = sum_j w_ij (x_j - x_i) (x) grad_i W_ij is symmetric because grad_i W_ij = (W'/r) x_ij
+/// is parallel to x_ij; it is accumulated as such (upper triangle), so C_i = M_i^-1 is stored
+/// symmetric and L_i = G_i C_i uses exactly the stored C_i that pass 2 uses.
 template <class K, class Corr, int Dim, class Real, class Weights = UnitWeights>
-std::size_t velocity_gradient_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
-                                   const Corr& corr, std::vector<Mat<Dim, Real>>& C,
-                                   Weights weights = {}) {
+inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
+                                 const Corr& corr, Weights weights, std::size_t i,
+                                 Mat<Dim, Real>& L, SymMat<Dim, Real>& C) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
+  const V xi = ps.x[i], vi = ps.v[i];
+  const Real hi = ps.h[i], inv_rho = Real(1) / ps.rho[i];
+  SymMat<Dim, Real> Mi;
+  M G = M::Zero();
+  for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
+    const float f = weights(k);
+    if constexpr (Weights::enabled) {
+      if (f <= 0.0f) continue;
+    }
+    const std::uint32_t j = pairs.index[k];
+    const V xij = xi - ps.x[j];
+    const Real r = xij.norm();
+    const Real s = K::template dW<Dim>(r, Real(0.5) * (hi + ps.h[j])) / r;
+    const V g = s * xij;
+    const Real w = Real(f) * ps.m[j] * inv_rho;
+    if constexpr (Corr::enabled) {
+      const V wx = (w * s) * xij;  // M_i -= w x_ij (x) g = (w W'/r) x_ij (x) x_ij
+      if constexpr (Dim == 1) {
+        Mi.c[0] -= wx[0] * xij[0];
+      } else if constexpr (Dim == 2) {
+        Mi.c[0] -= wx[0] * xij[0];
+        Mi.c[1] -= wx[0] * xij[1];
+        Mi.c[2] -= wx[1] * xij[1];
+      } else {
+        Mi.c[0] -= wx[0] * xij[0];
+        Mi.c[1] -= wx[0] * xij[1];
+        Mi.c[2] -= wx[1] * xij[1];
+        Mi.c[3] -= wx[0] * xij[2];
+        Mi.c[4] -= wx[1] * xij[2];
+        Mi.c[5] -= wx[2] * xij[2];
+      }
+    }
+    G.noalias() += w * (ps.v[j] - vi) * g.transpose();
+  }
+  if constexpr (Corr::enabled) {
+    M Ci;
+    const bool ok = corr.invert(Mi.matrix(), Ci);
+    C = SymMat<Dim, Real>::from(Ci);
+    L = G * C.matrix();  // C^T = C
+    return ok;
+  } else {
+    C = SymMat<Dim, Real>::identity();
+    L = G;
+    return true;
+  }
+}
+
+/// \brief Pass 1: correction matrices C_i (when enabled; C is left alone otherwise) and
+/// velocity gradients L_i [1/s]. Returns the number of particles whose correction fell back
+/// to the identity.
+template <class K, class Corr, int Dim, class Real, class Weights = UnitWeights>
+std::size_t velocity_gradient_pass(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
+                                   const Corr& corr, std::vector<SymMat<Dim, Real>>& C,
+                                   std::vector<Mat<Dim, Real>>& L, Weights weights = {}) {
   const std::size_t n = ps.size();
   if constexpr (Corr::enabled) C.resize(n);
-  std::vector<std::uint8_t> fell_back;
-  if constexpr (Corr::enabled) fell_back.assign(n, 0);
-  parallel_for(0, n, [&](std::size_t i) {
-    const V xi = ps.x[i], vi = ps.v[i];
-    const Real hi = ps.h[i], inv_rho = Real(1) / ps.rho[i];
-    M Mi = M::Zero(), G = M::Zero();
-    for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
-      const float f = weights(k);
-      if constexpr (Weights::enabled) {
-        if (f <= 0.0f) continue;
-      }
-      const std::uint32_t j = pairs.index[k];
-      const V xij = xi - ps.x[j];
-      const Real r = xij.norm();
-      const V g = detail::grad_w<K, Dim, Real>(xij, r, Real(0.5) * (hi + ps.h[j]));
-      const Real w = Real(f) * ps.m[j] * inv_rho;
-      if constexpr (Corr::enabled) Mi.noalias() -= w * xij * g.transpose();
-      G.noalias() += w * (ps.v[j] - vi) * g.transpose();
-    }
-    if constexpr (Corr::enabled) {
-      M Ci;
-      if (!corr.invert(Mi, Ci)) fell_back[i] = 1;
-      C[i] = Ci;
-      ps.grad_v[i] = G * Ci.transpose();
-    } else {
-      ps.grad_v[i] = G;
-    }
+  L.resize(n);
+  return parallel_count<std::size_t>(0, n, [&](std::size_t i) {
+    SymMat<Dim, Real> Ci;
+    const bool ok = velocity_gradient_at<K>(ps, pairs, corr, weights, i, L[i], Ci);
+    if constexpr (Corr::enabled) C[i] = Ci;
+    return ok ? 0 : 1;
   });
-  std::size_t count = 0;
-  if constexpr (Corr::enabled)
-    for (auto b : fell_back) count += b;
-  return count;
 }
 
-/// \brief Pass 2: accelerations (stress divergence and artificial viscosity) and the
-/// viscous heating rate de. Reads the stress after this step's material update. `A` is scratch
-/// space (one Dim x Dim matrix per particle) kept by the caller across steps.
-template <class K, class Corr, class Visc, int Dim, class Real, class Weights = UnitWeights>
-void force_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs, const Corr& /*corr*/,
-                const std::vector<Mat<Dim, Real>>& C, const Visc& visc,
-                std::vector<Mat<Dim, Real>>& A, Weights weights = {}) {
+/// \brief A_i = sigma_i C_i / rho_i^2 [Pa m^6 kg^-2 = m^5 kg^-1 s^-2], the per-particle factor
+/// of the momentum equation (C_i = I without correction). Pass 2 reads it for i and every j,
+/// so it is formed once per particle, not once per pair.
+template <class Corr, int Dim, class Real>
+inline Mat<Dim, Real> stress_factor(const Particles<Dim, Real>& ps, std::size_t i,
+                                    const SymMat<Dim, Real>& C) {
+  Mat<Dim, Real> Ai = ps.stress(i) / (ps.rho[i] * ps.rho[i]);
+  if constexpr (Corr::enabled) Ai = Ai * C.matrix();
+  return Ai;
+}
+
+/// \brief Pass 2 from precomputed stress factors A (see stress_factor): accelerations (stress
+/// divergence and artificial viscosity) into ps.a, and each particle's viscous heating rate
+/// handed to `heat(i, de_i)` (StoreHeating or AddHeating).
+template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
+          class Weights = UnitWeights>
+void force_pair_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
+                     const std::vector<SymMat<Dim, Real>>& C, const Visc& visc,
+                     const std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {}) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
-  const std::size_t n = ps.size();
-  // A_i = sigma_i C_i / rho_i^2 once per particle, not once per pair (the same numbers).
-  A.resize(n);
-  parallel_for(0, n, [&](std::size_t i) {
-    M Ai = ps.stress(i) / (ps.rho[i] * ps.rho[i]);
-    if constexpr (Corr::enabled) Ai = Ai * C[i];
-    A[i] = Ai;
-  });
-  parallel_for(0, n, [&](std::size_t i) {
+  parallel_for(0, ps.size(), [&](std::size_t i) {
     const V xi = ps.x[i], vi = ps.v[i];
     const Real hi = ps.h[i], rhoi = ps.rho[i];
     const M& Ai = A[i];
+    M Ci = M::Identity();
+    if constexpr (Corr::enabled && Visc::enabled) Ci = C[i].matrix();
     V acc = V::Zero();
-    Real heat = 0;
+    Real q = 0;
     for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
       const float f = weights(k);
       if constexpr (Weights::enabled) {
@@ -130,26 +182,41 @@ void force_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs, cons
       const V xij = xi - ps.x[j];
       const Real r = xij.norm();
       const Real hij = Real(0.5) * (hi + ps.h[j]);
-      const V g = detail::grad_w<K, Dim, Real>(xij, r, hij);
-      const Real rhoj = ps.rho[j];
+      const V g = (K::template dW<Dim>(r, hij) / r) * xij;
       const Real fm = Real(f) * ps.m[j];
       acc.noalias() += fm * ((Ai + A[j]) * g);
       if constexpr (Visc::enabled) {
         const V vij = vi - ps.v[j];
         const Real vx = vij.dot(xij);
         if (vx < Real(0)) {
-          const Real pij =
-              visc.pi(vx, r * r, hij, Real(0.5) * (ps.c[i] + ps.c[j]), Real(0.5) * (rhoi + rhoj));
+          const Real pij = visc.pi(vx, r * r, hij, Real(0.5) * (ps.c[i] + ps.c[j]),
+                                   Real(0.5) * (rhoi + ps.rho[j]));
           V gbar = g;
-          if constexpr (Corr::enabled) gbar = Real(0.5) * (C[i] + C[j]) * g;
+          if constexpr (Corr::enabled) gbar = Real(0.5) * (Ci + C[j].matrix()) * g;
           acc.noalias() -= fm * pij * gbar;
-          heat += Real(0.5) * fm * pij * vij.dot(gbar);
+          q += Real(0.5) * fm * pij * vij.dot(gbar);
         }
       }
     }
     ps.a[i] = acc;
-    ps.de[i] = heat;
+    heat(i, q);
   });
+}
+
+/// \brief Pass 2: stress factors A (scratch, one Dim x Dim matrix per particle, kept by the
+/// caller across steps), then force_pair_pass. Reads the stress after this step's material
+/// update.
+template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
+          class Weights = UnitWeights>
+void force_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs, const Corr& /*corr*/,
+                const std::vector<SymMat<Dim, Real>>& C, const Visc& visc,
+                std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {}) {
+  const std::size_t n = ps.size();
+  A.resize(n);
+  const SymMat<Dim, Real> I = SymMat<Dim, Real>::identity();
+  parallel_for(0, n,
+               [&](std::size_t i) { A[i] = stress_factor<Corr>(ps, i, Corr::enabled ? C[i] : I); });
+  force_pair_pass<K, Corr>(ps, pairs, C, visc, A, heat, weights);
 }
 
 }  // namespace shatter::sph
