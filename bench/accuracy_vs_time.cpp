@@ -79,11 +79,48 @@ void by_kernel(const std::string& k, const sc::FlyerPlateConfig& cfg, bool all,
   if (k == sk::WendlandC4::name) by_policies<Dim, sk::WendlandC4>(cfg, all, rows);
 }
 
-struct Spall1 : shatter::SchemeDefaults<1> {
+template <int Dim>
+struct Spall : shatter::SchemeDefaults<Dim> {
   using Materials =
       shatter::material::Set<shatter::material::JH1<shatter::material::Polynomial<double>>>;
   using Bonds = shatter::bond::PseudoSpring<shatter::bond::MeanDamage>;
 };
+
+/// JH-1 spall at 8 ... N particles through the flyer with the flyer_plate example's defaults
+/// (h/s 1.5, alpha = beta = 1); pullback and spall-plane position against the finest level.
+/// Appends dim, spacing, wall time, pullback, |error|, plane position, |error| to cols.
+template <int Dim>
+void spall_convergence(const std::vector<int>& levels, std::vector<std::vector<double>>& cols) {
+  sc::FlyerPlateConfig cfg;
+  cfg.h_ratio = 1.5;
+  cfg.alpha = cfg.beta = 1.0;
+  // 1D to 2 us; 2D (50 mm wide) to 1.6 us, before the edge release reaches the centre line.
+  cfg.end_time = Dim == 1 ? 2.0e-6 : 1.6e-6;
+  std::vector<sc::FlyerPlateResult<Dim>> runs;
+  for (int n : levels) {
+    cfg.spacing = cfg.flyer_thickness / n;
+    runs.push_back(sc::run_flyer_plate<Spall<Dim>>(cfg, shatter::material::presets::sic_jh1()));
+  }
+  const auto& fine = runs.back();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& r = runs[k];
+    const double e_dv = std::abs(r.pullback.pullback() - fine.pullback.pullback());
+    const double e_x = std::abs(r.spall_plane_position_m - fine.spall_plane_position_m);
+    fmt::print(
+        "spall {}D {:3d} particles/flyer ({:7d} particles): {:7.3f} s  pullback {:.2f} m/s "
+        "(|d| {:.2f})  spall plane {:.3f} mm (|d| {:.3f})  broken springs {}\n",
+        Dim, levels[k], r.particles, r.wall_time_s, r.pullback.pullback(), e_dv,
+        r.spall_plane_position_m * 1e3, e_x * 1e3, r.broken_springs);
+    for (auto [i, v] : {std::pair{0, double(Dim)},
+                        {1, cfg.flyer_thickness / levels[k]},
+                        {2, r.wall_time_s},
+                        {3, r.pullback.pullback()},
+                        {4, e_dv},
+                        {5, r.spall_plane_position_m},
+                        {6, e_x}})
+      cols[i].push_back(v);
+  }
+}
 
 /// The fastest row whose error is at most `target`, or null.
 const Row* fastest_within(const std::vector<Row>& rows, int dim, double target) {
@@ -189,36 +226,16 @@ int main(int argc, char** argv) {
     }
 
   // JH-1 spall: pullback and spall-plane position against the finest run (self-convergence).
-  sc::FlyerPlateConfig cfg;
-  cfg.end_time = 2.0e-6;
-  std::vector<int> levels = smoke ? std::vector<int>{8, 16} : std::vector<int>{8, 16, 32, 64, 128};
-  std::vector<sc::FlyerPlateResult<1>> spall;
-  for (int n : levels) {
-    cfg.spacing = cfg.flyer_thickness / n;
-    spall.push_back(sc::run_flyer_plate<Spall1>(cfg, shatter::material::presets::sic_jh1()));
-  }
-  std::vector<std::vector<double>> sc_cols(6);
-  const auto& fine = spall.back();
-  for (std::size_t k = 0; k < spall.size(); ++k) {
-    const auto& r = spall[k];
-    const double e_dv = std::abs(r.pullback.pullback() - fine.pullback.pullback());
-    const double e_x = std::abs(r.spall_plane_position_m - fine.spall_plane_position_m);
-    fmt::print(
-        "spall 1D {:3d} particles/flyer: {:.3f} s  pullback {:.2f} m/s (|d| {:.2f})  "
-        "spall plane {:.3f} mm (|d| {:.3f})\n",
-        levels[k], r.wall_time_s, r.pullback.pullback(), e_dv, r.spall_plane_position_m * 1e3,
-        e_x * 1e3);
-    for (auto [i, v] : {std::pair{0, cfg.flyer_thickness / levels[k]},
-                        {1, r.wall_time_s},
-                        {2, r.pullback.pullback()},
-                        {3, e_dv},
-                        {4, r.spall_plane_position_m},
-                        {5, e_x}})
-      sc_cols[i].push_back(v);
+  std::vector<std::vector<double>> sc_cols(7);
+  if (smoke) {
+    spall_convergence<1>({8, 16}, sc_cols);
+  } else {
+    spall_convergence<1>({8, 16, 32, 64, 128}, sc_cols);
+    spall_convergence<2>({8, 11, 16, 23, 32, 45, 64}, sc_cols);
   }
   shatter::io::write_csv(out + "/spall_convergence.csv",
-                         {"spacing_m", "wall_s", "pullback_m_per_s", "pullback_error_m_per_s",
-                          "spall_plane_position_m", "position_error_m"},
+                         {"dim", "spacing_m", "wall_s", "pullback_m_per_s",
+                          "pullback_error_m_per_s", "spall_plane_position_m", "position_error_m"},
                          sc_cols);
   fmt::print("wrote {}/accuracy_vs_time.csv, {}/spall_convergence.csv\n", out, out);
   return 0;

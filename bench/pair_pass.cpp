@@ -5,21 +5,25 @@
 // kernel support, gradient correction on and off.
 //
 //   pair_pass [--dim 2|3 ...] [--particles N ...] [--threads T ...] [--interaction fixed|all ...]
-//             [--repeats R] [--smoke]
+//             [--order cell|random ...] [--repeats R] [--smoke]
 //
 // The lattice has spacing s = 0.1 mm and h = 1.2 s (Wendland C2, support 2h = 2.4 s). "fixed"
 // keeps the pairs within (sqrt(Dim) + 0.05) s -- the driver's FixedConnectivity default, 8 or 26
-// neighbours -- and "all" those within 2h (20 or 56 on the exact lattice). Particles are sorted
-// by cell first, as the driver does. The pair list is built with neighbour::CellList outside the
-// timed region. "pairs" are CSR entries (each pair stored from both sides, as the gather loops
-// visit them): pairs/s = entries / pass time, ns/pair its inverse. Best of R repeats; the two
-// passes alternate so both see the same machine load.
+// neighbours -- and "all" those within 2h (20 or 56 on the exact lattice). Particles are in
+// lattice order, which is cell order (as the driver sorts them), or with --order random in a
+// random permutation: the memory locality that the driver's re-sorting by cell restores. The pair
+// list is built with neighbour::CellList outside the timed region. "pairs" are CSR entries (each
+// pair stored from both sides, as the gather loops visit them): pairs/s = entries / pass time,
+// ns/pair its inverse. Best of R repeats; the two passes alternate so both see the same machine
+// load.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -116,31 +120,42 @@ PassTimes time_passes(shatter::Particles<Dim>& ps, const shatter::neighbour::Pai
   return best;
 }
 
-void print_row(int dim, std::size_t n, const std::string& inter, const char* corr, int threads,
-               std::size_t entries, const char* pass, double s) {
-  fmt::print("{:>3} {:>9} {:>6} {:>5} {:>7} {:>11} {:>7.1f} {:>6} {:>10.2f} {:>10.3g} {:>8.2f}\n",
-             dim, n, inter, corr, threads, entries, double(entries) / double(n), pass, s * 1e3,
-             double(entries) / s, s * 1e9 / double(entries));
+void print_row(int dim, std::size_t n, const std::string& inter, const std::string& order,
+               const char* corr, int threads, std::size_t entries, const char* pass, double s) {
+  fmt::print(
+      "{:>3} {:>9} {:>6} {:>6} {:>5} {:>7} {:>11} {:>7.1f} {:>6} {:>10.2f} {:>10.3g} {:>8.2f}\n",
+      dim, n, inter, order, corr, threads, entries, double(entries) / double(n), pass, s * 1e3,
+      double(entries) / s, s * 1e9 / double(entries));
 }
 
 template <int Dim>
 void bench_dim(const std::vector<long>& particles, const std::vector<int>& threads,
-               const std::vector<std::string>& interactions, int repeats) {
+               const std::vector<std::string>& interactions, const std::vector<std::string>& orders,
+               int repeats) {
   for (const long n : particles) {
     for (const auto& inter : interactions) {
-      auto ps = make_block<Dim>(n);
-      // Fixed connectivity: the driver's FixedConnectivity radius; all: the kernel support 2h.
-      const double r = inter == "fixed" ? std::sqrt(double(Dim)) + 0.05 : Kernel::support * h_ratio;
-      const auto pairs = pairs_within<Dim>(ps, r);
-      for (const int t : threads) {
-        shatter::set_thread_count(t);
-        const int tc = shatter::thread_count();
-        const auto on = time_passes<shatter::sph::RandlesLibersky>(ps, pairs, repeats);
-        const auto off = time_passes<shatter::sph::NoCorrection>(ps, pairs, repeats);
-        print_row(Dim, ps.size(), inter, "on", tc, pairs.entries(), "grad", on.grad_s);
-        print_row(Dim, ps.size(), inter, "on", tc, pairs.entries(), "force", on.force_s);
-        print_row(Dim, ps.size(), inter, "off", tc, pairs.entries(), "grad", off.grad_s);
-        print_row(Dim, ps.size(), inter, "off", tc, pairs.entries(), "force", off.force_s);
+      for (const auto& order : orders) {
+        auto ps = make_block<Dim>(n);
+        if (order == "random") {
+          std::vector<std::uint32_t> perm(ps.size());
+          std::iota(perm.begin(), perm.end(), 0u);
+          std::shuffle(perm.begin(), perm.end(), std::mt19937(12345));
+          ps.permute(perm);
+        }
+        // Fixed connectivity: the driver's FixedConnectivity radius; all: the kernel support 2h.
+        const double r =
+            inter == "fixed" ? std::sqrt(double(Dim)) + 0.05 : Kernel::support * h_ratio;
+        const auto pairs = pairs_within<Dim>(ps, r);
+        for (const int t : threads) {
+          shatter::set_thread_count(t);
+          const int tc = shatter::thread_count();
+          const auto on = time_passes<shatter::sph::RandlesLibersky>(ps, pairs, repeats);
+          const auto off = time_passes<shatter::sph::NoCorrection>(ps, pairs, repeats);
+          print_row(Dim, ps.size(), inter, order, "on", tc, pairs.entries(), "grad", on.grad_s);
+          print_row(Dim, ps.size(), inter, order, "on", tc, pairs.entries(), "force", on.force_s);
+          print_row(Dim, ps.size(), inter, order, "off", tc, pairs.entries(), "grad", off.grad_s);
+          print_row(Dim, ps.size(), inter, order, "off", tc, pairs.entries(), "force", off.force_s);
+        }
       }
     }
   }
@@ -154,6 +169,7 @@ int main(int argc, char** argv) {
   std::vector<long> particles{10'000, 100'000, 1'000'000};
   std::vector<int> threads{1, 2};
   std::vector<std::string> interactions{"fixed", "all"};
+  std::vector<std::string> orders{"cell"};
   int repeats = 3;
   bool smoke = false;
   app.add_option("--dim", dims, "dimensions to run")->check(CLI::IsMember({2, 3}));
@@ -163,12 +179,16 @@ int main(int argc, char** argv) {
   app.add_option("--interaction", interactions,
                  "fixed: neighbours within (sqrt(dim) + 0.05) spacings; all: within 2h")
       ->check(CLI::IsMember({"fixed", "all"}));
+  app.add_option("--order", orders,
+                 "cell: lattice order, as the driver sorts by cell; random: a random permutation")
+      ->check(CLI::IsMember({"cell", "random"}));
   app.add_option("--repeats", repeats, "timed repeats; the best is reported")
       ->check(CLI::Range(1, 1000));
   app.add_flag("--smoke", smoke, "tiny run for CI (no timing meaning)");
   CLI11_PARSE(app, argc, argv);
   if (smoke) {
     particles = {1'000};
+    orders = {"cell", "random"};
     repeats = 1;
   }
 
@@ -177,12 +197,12 @@ int main(int argc, char** argv) {
       "pair passes, lattice block, Wendland C2, h = {} spacings, Monaghan viscosity, "
       "best of {}\n",
       h_ratio, repeats);
-  fmt::print("{:>3} {:>9} {:>6} {:>5} {:>7} {:>11} {:>7} {:>6} {:>10} {:>10} {:>8}\n", "dim",
-             "particles", "inter", "corr", "threads", "pairs", "pairs/i", "pass", "time [ms]",
-             "pairs/s", "ns/pair");
+  fmt::print("{:>3} {:>9} {:>6} {:>6} {:>5} {:>7} {:>11} {:>7} {:>6} {:>10} {:>10} {:>8}\n", "dim",
+             "particles", "inter", "order", "corr", "threads", "pairs", "pairs/i", "pass",
+             "time [ms]", "pairs/s", "ns/pair");
   for (const int d : dims) {
-    if (d == 2) bench_dim<2>(particles, threads, interactions, repeats);
-    if (d == 3) bench_dim<3>(particles, threads, interactions, repeats);
+    if (d == 2) bench_dim<2>(particles, threads, interactions, orders, repeats);
+    if (d == 3) bench_dim<3>(particles, threads, interactions, orders, repeats);
   }
   shatter::set_thread_count(before);
   return 0;

@@ -86,6 +86,7 @@ struct Options {
   int steps = 20;
   int repeats = 3;
   int threads = 1;
+  int resort_interval = 0;  ///< ordinary SPH: steps between re-sorts by cell (0: the default)
 };
 
 /// Persistent heap bytes of a simulation, from capacity x element size of its arrays.
@@ -144,7 +145,9 @@ struct Block {
   using Sim = shatter::Simulation<S>;
   Sim sim;
 
-  explicit Block(long n_target) {
+  explicit Block(long n_target, int resort_interval = 0) {
+    if constexpr (!S::Interaction::fixed)
+      if (resort_interval > 0) sim.interaction.resort_interval = resort_interval;
     constexpr int dim = S::dim;
     const long side = std::max(2L, std::lround(std::pow(double(n_target), 1.0 / dim)));
     const double L = double(side) * spacing;
@@ -252,7 +255,7 @@ struct Result {
 
 template <class S>
 Result run_block(const Options& o) {
-  Block<S> b(o.particles);
+  Block<S> b(o.particles, o.resort_interval);
   double best = 1e300;
   for (int r = 0; r < o.repeats; ++r) best = std::min(best, b.time(o.steps));
   return {b.sim.particles().size(), b.sim.pairs().entries(), best, memory_use(b.sim)};
@@ -422,6 +425,9 @@ int main(int argc, char** argv) {
   app.add_option("--scheme", scheme, "scheme")->check(CLI::IsMember(names));
   app.add_option("--threads", o.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   app.add_option("--json", json, "write the figures to this JSON file");
+  app.add_option("--resort-interval", o.resort_interval,
+                 "elastic-sph: steps between re-sorts by cell [default: the library's, 25]")
+      ->check(CLI::Range(1, 1 << 30));
   app.add_flag("--compare-off", compare,
                "time elastic-fixed against itself with every optional policy off");
   app.add_flag("--compare-materials", materials,

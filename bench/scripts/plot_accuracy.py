@@ -3,7 +3,9 @@
 """Error against wall time with the Pareto front, from bench/accuracy_vs_time output.
 
 Usage: /usr/bin/python3 plot_accuracy.py DIR   (reads DIR/accuracy_vs_time.csv and
-DIR/accuracy_vs_time_labels.txt; writes DIR/accuracy_vs_time.png and prints the front)
+DIR/accuracy_vs_time_labels.txt; writes DIR/accuracy_vs_time.png and prints the front; with
+DIR/spall_convergence.csv also DIR/spall_convergence.png, the JH-1 spall test's pullback and
+spall-plane errors against the finest run, over wall time)
 """
 import csv
 import os
@@ -67,6 +69,37 @@ def main():
         ax.legend(fontsize=7)
     fig.tight_layout()
     png = os.path.join(d, "accuracy_vs_time.png")
+    fig.savefig(png, dpi=110)
+    print("wrote", png)
+    spall = os.path.join(d, "spall_convergence.csv")
+    if os.path.exists(spall):
+        plot_spall(spall, os.path.join(d, "spall_convergence.png"))
+
+
+def plot_spall(path, png):
+    """Self-convergence of the spall test: errors against the finest level (left out: it is
+    the reference), over wall time, one line per dimension."""
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
+    for dim in sorted({int(float(r["dim"])) for r in rows}):
+        sub = [r for r in rows if int(float(r["dim"])) == dim][:-1]
+        w = [float(r["wall_s"]) for r in sub]
+        for ax, key, scale, unit in ((axes[0], "pullback_error_m_per_s", 1.0, "m/s"),
+                                     (axes[1], "position_error_m", 1e3, "mm")):
+            e = [max(float(r[key]) * scale, 1e-4) for r in sub]
+            ax.loglog(w, e, "o-", label=f"{dim}D")
+            for wi, ei, r in zip(w, e, sub):
+                ax.annotate(f"{float(r['spacing_m']) * 1e3:.3g} mm", (wi, ei), fontsize=7,
+                            xytext=(3, 3), textcoords="offset points")
+            ax.set_ylabel(f"|error| against the finest run [{unit}]")
+    axes[0].set_title("JH-1 spall: pullback velocity")
+    axes[1].set_title("JH-1 spall: spall-plane position")
+    for ax in axes:
+        ax.set_xlabel("wall time [s] (1 thread)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend()
+    fig.tight_layout()
     fig.savefig(png, dpi=110)
     print("wrote", png)
 
