@@ -94,6 +94,31 @@ TEST_CASE("SiC elastic constants give C_L = 12.20 km/s (physics-notes §4)", "[m
   CHECK(std::abs(pt.c - 12195.0) < 15.0);
 }
 
+TEST_CASE("An expanded (cracked) point is no stiffer than the solid: c(rho < rho0) <= c(rho0)",
+          "[material][eos]") {
+  // detail::longitudinal_speed takes the shear term at max(rho, rho0): with G / rho instead, a
+  // spalled particle at 2% of rho0 (seen in 2D spall runs) would report ~7x the solid's sound
+  // speed and collapse the time step. At rho0 every model gives sqrt((K + 4G/3) / rho0).
+  for (auto name : presets::preset_names()) {
+    presets::visit_preset(name, [&](const auto& m) {
+      using Mdl = std::decay_t<decltype(m)>;
+      const double rho0 = m.reference_density();
+      auto speed = [&](double rho) {
+        typename Mdl::State s{};
+        Point<double> pt;
+        pt.rho = rho;
+        m.update(pt, s);  // dt = 0: state only
+        return pt.c;
+      };
+      const double c0 = speed(rho0);
+      const double K = m.eos().bulk_modulus(), G = m.shear_modulus();
+      INFO(name);
+      CHECK(c0 == Approx(std::sqrt((K + 4.0 * G / 3.0) / rho0)).epsilon(2e-2));
+      for (double f : {0.999, 0.9, 0.5, 0.05, 0.02}) CHECK(speed(f * rho0) <= c0 * (1 + 1e-12));
+    });
+  }
+}
+
 TEST_CASE("Mie-Grueneisen pressure on the Hugoniot equals rho0 Us up (linear Us-up)",
           "[material][eos]") {
   // With a = 0 the Steinberg form is exact on the reference Hugoniot: p(mu_H, e_H) = rho0 Us up,

@@ -125,7 +125,8 @@ class JH2 {
   void update(Point<Real>& pt, State& s) const {
     const Real mu = pt.rho / eos_.reference_density() - Real(1);
     Real p = limit(eos_.pressure(mu, pt.e) + s.dP, s.D);
-    pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho);
+    pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho,
+                                      eos_.reference_density());
     pt.plastic_work = 0;
     pt.p = p;
     if (!(pt.dt > 0)) return;

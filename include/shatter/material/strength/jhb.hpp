@@ -140,7 +140,8 @@ class JHB {
     const Real mu = pt.rho / rho0 - Real(1);
     const Real lambda = std::max(s.lambda, phase_fraction_at(mu));
     Real p = hydrostat(mu, pt.e, lambda) + s.dP;
-    pt.c = detail::longitudinal_speed(mixed_slope(mu, pt.e, lambda), prm_.G, pt.rho);
+    pt.c = detail::longitudinal_speed(mixed_slope(mu, pt.e, lambda), prm_.G, pt.rho,
+                                      eos_.reference_density());
     pt.plastic_work = 0;
     bool failed = prm_.failure && s.D >= 1;
     if (!(pt.dt > 0)) {

@@ -103,7 +103,8 @@ class JohnsonCook {
   void update(Point<Real>& pt, State& s) const {
     const Real mu = pt.rho / eos_.reference_density() - Real(1);
     Real p = eos_.pressure(mu, pt.e);
-    pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho);
+    pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho,
+                                      eos_.reference_density());
     pt.plastic_work = 0;
     const bool failed = prm_.failure && s.D >= 1;
     if (failed) p = std::max(p, Real(0));

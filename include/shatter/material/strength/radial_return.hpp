@@ -45,10 +45,20 @@ void cap_deviator(Mat3<Real>& S, Real sigma_y) {
   if (s_eq > sigma_y) S *= (s_eq > 0 ? sigma_y / s_eq : Real(0));
 }
 
-/// \brief Longitudinal sound speed sqrt(dp/drho + 4G/(3 rho)) [m/s].
+/// \brief Longitudinal sound speed sqrt(dp/drho + 4G/(3 max(rho, rho0))) [m/s] of a model
+/// that can fail or yield.
+///
+/// Below the reference density rho0 the shear term is taken at rho0: an expanded (cracked,
+/// failed) volume is at most as stiff per unit mass as the solid, i.e. its effective shear
+/// modulus falls at least like rho / rho0. With the solid's G over the current density instead,
+/// a failed particle that opens into a crack (density falling to a few % of rho0 in a spall
+/// zone) would report a sound speed many times the solid's and collapse the time step (2D spall
+/// at 64 particles through the flyer: dt fell 5x once the spall opened). Codes bound the same
+/// thing with cut-offs (AUTODYN's SPH minimum density and maximum sound-speed factors). In the
+/// solid in tension (|mu| < 1e-2) the difference is below 0.5%.
 template <class Real>
-Real longitudinal_speed(Real dp_drho, Real G, Real rho) {
-  return std::sqrt(std::max(dp_drho, Real(0)) + Real(4) * G / (Real(3) * rho));
+Real longitudinal_speed(Real dp_drho, Real G, Real rho, Real rho0) {
+  return std::sqrt(std::max(dp_drho, Real(0)) + Real(4) * G / (Real(3) * std::max(rho, rho0)));
 }
 
 }  // namespace shatter::material::detail

@@ -52,7 +52,8 @@ class VonMises {
   void update(Point<Real>& pt, State& s) const {
     const Real mu = pt.rho / eos_.reference_density() - Real(1);
     pt.p = eos_.pressure(mu, pt.e);
-    pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho);
+    pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho,
+                                      eos_.reference_density());
     pt.plastic_work = 0;
     if (!(pt.dt > 0)) return;
     Mat3<Real> S = trial_deviator(pt.S, pt.D, pt.W, prm_.G, pt.dt);
