@@ -108,9 +108,10 @@ void spall_convergence(const std::vector<int>& levels, std::vector<std::vector<d
     const double e_x = std::abs(r.spall_plane_position_m - fine.spall_plane_position_m);
     fmt::print(
         "spall {}D {:3d} particles/flyer ({:7d} particles): {:7.3f} s  pullback {:.2f} m/s "
-        "(|d| {:.2f})  spall plane {:.3f} mm (|d| {:.3f})  broken springs {}\n",
+        "(|d| {:.2f})  spall plane {:.3f} mm (|d| {:.3f})  broken springs {}  steps {}  "
+        "contact searches {}\n",
         Dim, levels[k], r.particles, r.wall_time_s, r.pullback.pullback(), e_dv,
-        r.spall_plane_position_m * 1e3, e_x * 1e3, r.broken_springs);
+        r.spall_plane_position_m * 1e3, e_x * 1e3, r.broken_springs, r.steps, r.contact_searches);
     for (auto [i, v] : {std::pair{0, double(Dim)},
                         {1, cfg.flyer_thickness / levels[k]},
                         {2, r.wall_time_s},
@@ -135,7 +136,7 @@ const Row* fastest_within(const std::vector<Row>& rows, int dim, double target) 
 int main(int argc, char** argv) {
   CLI::App app{"Run time against error for the flyer-plate impact (shatter bench)."};
   std::string out = "out/bench";
-  bool smoke = false, quick = false;
+  bool smoke = false, quick = false, spall_only = false;
   int threads = 1;
   std::vector<int> dims{1, 2};
   app.add_option("--out", out, "Output directory")->capture_default_str();
@@ -143,7 +144,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
   app.add_flag("--quick", quick, "Two spacings and the default kernel only (2D)");
   app.add_flag("--smoke", smoke, "One tiny run of each dimension (CI smoke test)");
+  app.add_flag("--spall-only", spall_only,
+               "Only the JH-1 spall self-convergence (spall_convergence.csv)");
   CLI11_PARSE(app, argc, argv);
+  if (spall_only) dims.clear();
   shatter::set_thread_count(threads);
   std::filesystem::create_directories(out);
 
@@ -203,11 +207,13 @@ int main(int argc, char** argv) {
     labels.push_back(fmt::format("{}|{}|{}", r.kernel, r.correction, r.interaction));
   }
   // The text column (kernel|correction|interaction) goes to a side file; CSV stays numeric.
-  shatter::io::write_csv(out + "/accuracy_vs_time.csv",
-                         {"dim", "h_ratio", "alpha_beta", "spacing_m", "particles", "steps",
-                          "wall_s", "particle_steps_per_s", "l1_error"},
-                         cols);
-  if (FILE* f = std::fopen((out + "/accuracy_vs_time_labels.txt").c_str(), "w")) {
+  if (!spall_only)
+    shatter::io::write_csv(out + "/accuracy_vs_time.csv",
+                           {"dim", "h_ratio", "alpha_beta", "spacing_m", "particles", "steps",
+                            "wall_s", "particle_steps_per_s", "l1_error"},
+                           cols);
+  if (FILE* f =
+          spall_only ? nullptr : std::fopen((out + "/accuracy_vs_time_labels.txt").c_str(), "w")) {
     fmt::print(f, "kernel|correction|interaction, one line per row of accuracy_vs_time.csv\n");
     for (const auto& l : labels) fmt::print(f, "{}\n", l);
     std::fclose(f);
@@ -237,6 +243,7 @@ int main(int argc, char** argv) {
                          {"dim", "spacing_m", "wall_s", "pullback_m_per_s",
                           "pullback_error_m_per_s", "spall_plane_position_m", "position_error_m"},
                          sc_cols);
-  fmt::print("wrote {}/accuracy_vs_time.csv, {}/spall_convergence.csv\n", out, out);
+  if (!spall_only) fmt::print("wrote {}/accuracy_vs_time.csv\n", out);
+  fmt::print("wrote {}/spall_convergence.csv\n", out);
   return 0;
 }

@@ -78,14 +78,18 @@ shatter::Particles<Dim> make_block(long n_target) {
   return ps;
 }
 
-/// Sorts the block by cell (the driver's layout) and returns its pair list within r spacings.
+/// Sorts the block by cell (the driver's layout) unless `keep_order`, and returns its pair list
+/// within r spacings.
 template <int Dim>
-shatter::neighbour::PairList pairs_within(shatter::Particles<Dim>& ps, double r_spacings) {
+shatter::neighbour::PairList pairs_within(shatter::Particles<Dim>& ps, double r_spacings,
+                                          bool keep_order) {
   const double r = r_spacings * spacing, r2 = r * r;
   shatter::neighbour::CellList<Dim> cells;
   cells.build(std::span<const shatter::Vec<Dim>>(ps.x), r);
-  ps.permute(cells.cell_order());
-  cells.build(std::span<const shatter::Vec<Dim>>(ps.x), r);
+  if (!keep_order) {
+    ps.permute(cells.cell_order());
+    cells.build(std::span<const shatter::Vec<Dim>>(ps.x), r);
+  }
   shatter::neighbour::PairList pairs;
   cells.find(std::span<const shatter::Vec<Dim>>(ps.x), r, pairs,
              [&](std::uint32_t, std::uint32_t, double d2) { return d2 < r2; });
@@ -145,7 +149,7 @@ void bench_dim(const std::vector<long>& particles, const std::vector<int>& threa
         // Fixed connectivity: the driver's FixedConnectivity radius; all: the kernel support 2h.
         const double r =
             inter == "fixed" ? std::sqrt(double(Dim)) + 0.05 : Kernel::support * h_ratio;
-        const auto pairs = pairs_within<Dim>(ps, r);
+        const auto pairs = pairs_within<Dim>(ps, r, order == "random");
         for (const int t : threads) {
           shatter::set_thread_count(t);
           const int tc = shatter::thread_count();

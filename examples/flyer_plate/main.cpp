@@ -130,6 +130,7 @@ int run(const Options& o, const Model& model) {
       .set("spall_stress_pa", r.spall_stress_pa)
       .set("spall_plane_position_m", r.spall_plane_position_m)
       .set("broken_springs", r.broken_springs)
+      .set("contact_searches", r.contact_searches)
       .set("max_damage", r.max_damage)
       .set("correction_fallbacks", r.correction_fallbacks)
       .set("parameters", params);

@@ -65,6 +65,7 @@ struct FlyerPlateResult {
   std::vector<Vec<Dim, double>> momentum;
   ElasticPlateImpact exact;  ///< exact elastic solution for the same geometry
   std::size_t particles = 0, steps = 0, probe_particles = 0, correction_fallbacks = 0;
+  std::size_t contact_searches = 0;  ///< contact-candidate searches over the run
   double wall_time_s = 0;
   double l1_window_s = 0;     ///< the L1 error is taken over [0, l1_window_s]
   double l1_error = 0;        ///< normalised L1 error against the exact elastic solution
@@ -145,6 +146,7 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   r.steps = sim.step_count();
   r.probe_particles = probe.particles();
   r.correction_fallbacks = sim.correction_fallbacks();
+  r.contact_searches = sim.contact_searches();
   // Exact solution with the lattice's actual thicknesses (rows x spacing).
   const double w = std::lround(cfg.flyer_thickness / cfg.spacing) * cfg.spacing;
   const double wt = std::lround(cfg.target_thickness / cfg.spacing) * cfg.spacing;
