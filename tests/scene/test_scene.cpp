@@ -109,6 +109,56 @@ TEST_CASE("Two blocks collide through contact, separate, and conserve momentum",
   CHECK(pmax < 1e-12 * scale);  // total momentum stays zero to round-off
 }
 
+TEST_CASE("The fused step (pass 1 + material in one loop) equals the separate passes, bit for bit",
+          "[scene]") {
+  // Simulation::material_update computes each particle's velocity gradient and updates its
+  // material in the same loop. That is only right if pass 1 at i reads nothing another
+  // particle's update writes (it reads x, v, m, h of the neighbours and rho_i). Redo one step
+  // by hand with the separate library passes on a copy and compare every field exactly.
+  Simulation<Elastic2> sim;
+  sim.add_body(scene::box_body<2>("block", Vec<2>(0, 0), Vec<2>(3e-3, 2e-3), 2e-4, Vec<2>(0, 0)),
+               sic);
+  sim.initialise();
+  auto& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i)  // shear, stretch and rotation, tens of m/s
+    ps.v[i] = Vec<2>(3e4 * ps.x[i][1] + 1e4 * ps.x[i][0], -2e4 * ps.x[i][0] + 5e3 * ps.x[i][1]);
+  sim.step();                  // forces and rates of the new velocity field
+  auto ref = sim.particles();  // state at the start of the compared step
+  const double dt = sim.dt();
+  sim.step();
+
+  sim.integrator.kick(ref, 0.5 * dt);
+  sim.integrator.drift(ref, dt);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L, A;
+  sph::velocity_gradient_pass<Elastic2::Kernel>(ref, sim.pairs(), sim.correction, C, L);
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    material::Point<double> pt;
+    pt.rho = ref.rho[i], pt.e = ref.e[i], pt.S = ref.S[i].matrix(), pt.p = ref.p[i];
+    std::decay_t<decltype(sic)>::State st{};
+    material::step_point(sic, embed3<2>(L[i]), dt, pt, st);
+    ref.rho[i] = pt.rho, ref.e[i] = pt.e, ref.p[i] = pt.p, ref.c[i] = pt.c;
+    ref.S[i] = Particles<2>::Stress::from(pt.S);
+  }
+  std::vector<double> de(ref.size());
+  sph::force_pass<Elastic2::Kernel>(ref, sim.pairs(), sim.correction, C, sim.viscosity, A,
+                                    sph::StoreHeating<double>{de.data()});
+  sim.integrator.kick(ref, 0.5 * dt);
+  for (std::size_t i = 0; i < ref.size(); ++i) ref.e[i] += dt * de[i];
+
+  const auto& got = sim.particles();
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    differ += got.x[i] != ref.x[i] || got.v[i] != ref.v[i] || got.a[i] != ref.a[i] ||
+              got.rho[i] != ref.rho[i] || got.e[i] != ref.e[i] || got.p[i] != ref.p[i] ||
+              got.S[i].c != ref.S[i].c;
+  CHECK(differ == 0);
+  double max_rate = 0;  // the step did something: density changed at 1e-5 relative and more
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    max_rate = std::max(max_rate, std::abs(got.rho[i] / 3215.0 - 1));
+  CHECK(max_rate > 1e-6);
+}
+
 TEST_CASE("Verlet contact candidates give the same run as a contact search every step", "[scene]") {
   // The candidate list holds pairs within (1 + skin) spacings and is searched again only once
   // the bound sum(dt max|v|) on any displacement reaches skin/2 (or after a re-sort). skin = 0
