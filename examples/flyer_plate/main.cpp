@@ -137,13 +137,21 @@ int run(const Options& o, const Model& model) {
   s.write(o.out + "/summary.json");
   fmt::print(
       "particles {}  steps {}  wall {:.2f} s  arrival {:.4e} s (exact {:.4e})  "
-      "peak {:.2f} m/s  L1 vs elastic {:.4f} over [0, {:.3e}] s\n"
-      "plateau {:.1f} m/s  first minimum {:.1f} m/s  pullback {:.1f} m/s  spall stress "
-      "{:.3f} GPa  spall plane {:.3f} mm from the free surface  broken springs {}\n"
-      "wrote {}/\n",
+      "peak {:.2f} m/s  L1 vs elastic {:.4f} over [0, {:.3e}] s\n",
       r.particles, r.steps, r.wall_time_s, r.arrival_time_s, r.exact.arrival(), r.peak_velocity,
-      r.l1_error, r.l1_window_s, r.pullback.plateau, r.pullback.minimum, r.pullback.pullback(),
-      r.spall_stress_pa * 1e-9, r.spall_plane_position_m * 1e3, r.broken_springs, o.out);
+      r.l1_error, r.l1_window_s);
+  if (r.pullback.recovered)
+    fmt::print(
+        "plateau {:.1f} m/s  first minimum {:.1f} m/s  pullback {:.1f} m/s  spall stress "
+        "{:.3f} GPa  spall plane {:.3f} mm from the free surface  broken springs {}\n",
+        r.pullback.plateau, r.pullback.minimum, r.pullback.pullback(), r.spall_stress_pa * 1e-9,
+        r.spall_plane_position_m * 1e3, r.broken_springs);
+  else
+    fmt::print(
+        "plateau {:.1f} m/s  no spall signal: the free surface falls to {:.1f} m/s and does not "
+        "rise again  broken springs {}\n",
+        r.pullback.plateau, r.pullback.minimum, r.broken_springs);
+  fmt::print("wrote {}/\n", o.out);
   return 0;
 }
 
