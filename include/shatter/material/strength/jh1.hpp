@@ -9,6 +9,7 @@
 #include "shatter/material/point.hpp"
 #include "shatter/material/strength/bulking.hpp"
 #include "shatter/material/strength/radial_return.hpp"
+#include "shatter/material/strength/sudden_failure.hpp"
 
 namespace shatter::material {
 
@@ -103,51 +104,16 @@ class JH1 {
 
   void update(Point<Real>& pt, State& s) const {
     const Real mu = pt.rho / eos_.reference_density() - Real(1);
-    Real p = eos_.pressure(mu, pt.e) + s.dP;
     pt.c = detail::longitudinal_speed(eos_.dp_drho(mu, pt.e), prm_.G, pt.rho,
                                       eos_.reference_density());
-    pt.plastic_work = 0;
-    bool failed = prm_.failure && s.D >= 1;
-    if (!(pt.dt > 0)) {
-      pt.p = limit(p, failed);
-      return;
-    }
-    if (prm_.failure && !failed && p <= -prm_.T) {  // hydrostatic tensile failure: spall
-      s.D = 1;
-      failed = true;
-    }
-    p = limit(p, failed);
-    Mat3<Real> S = trial_deviator(pt.S, pt.D, pt.W, prm_.G, pt.dt);
-    const Real rate =
-        detail::rate_factor(prm_.C, detail::equivalent_strain_rate(pt.D), prm_.eps_dot0);
-    const Real sy = (failed ? failed_strength(p) : intact_strength(p)) * rate;
-    const Real dep = detail::radial_return(S, sy, prm_.G);
-    s.eps_p += dep;
-    pt.plastic_work = sy * dep;
-    if (prm_.failure && !failed && dep > 0) {
-      const Real ef = fracture_strain(p);
-      s.D = ef > 0 ? std::min(Real(1), s.D + dep / ef) : Real(1);
-      if (s.D >= 1) {  // sudden failure: strength drop and one bulking jump (eq. 7.8)
-        const Real si = intact_strength(p) * rate, sf = failed_strength(p) * rate;
-        const Real dU = detail::elastic_energy(si, prm_.G) - detail::elastic_energy(sf, prm_.G);
-        s.dP = detail::bulking_pressure(eos_.bulk_modulus(), mu, s.dP, prm_.beta, dU);
-        p = limit(eos_.pressure(mu, pt.e) + s.dP, true);
-        detail::cap_deviator(S, failed_strength(p) * rate);
-      }
-    }
-    pt.S = S;
-    pt.p = p;
+    detail::sudden_failure_step(*this, prm_, pt, s, eos_.pressure(mu, pt.e), eos_.bulk_modulus(),
+                                mu);
   }
   Real damage(const State& s) const { return prm_.failure ? s.D : Real(0); }
   Real plastic_strain(const State& s) const { return s.eps_p; }
   Real bulking_pressure(const State& s) const { return s.dP; }
 
  private:
-  // Tension cut-off: -T while intact, 0 once failed, none with failure off.
-  Real limit(Real p, bool failed) const {
-    if (!prm_.failure) return p;
-    return std::max(p, failed ? Real(0) : -prm_.T);
-  }
   Eos eos_;
   Params prm_;
 };

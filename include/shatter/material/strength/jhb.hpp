@@ -9,6 +9,7 @@
 #include "shatter/material/point.hpp"
 #include "shatter/material/strength/bulking.hpp"
 #include "shatter/material/strength/radial_return.hpp"
+#include "shatter/material/strength/sudden_failure.hpp"
 
 namespace shatter::material {
 
@@ -136,46 +137,15 @@ class JHB {
   }
 
   void update(Point<Real>& pt, State& s) const {
-    const Real rho0 = eos_.reference_density();
-    const Real mu = pt.rho / rho0 - Real(1);
+    const Real mu = pt.rho / eos_.reference_density() - Real(1);
     const Real lambda = std::max(s.lambda, phase_fraction_at(mu));
-    Real p = hydrostat(mu, pt.e, lambda) + s.dP;
     pt.c = detail::longitudinal_speed(mixed_slope(mu, pt.e, lambda), prm_.G, pt.rho,
                                       eos_.reference_density());
-    pt.plastic_work = 0;
-    bool failed = prm_.failure && s.D >= 1;
-    if (!(pt.dt > 0)) {
-      pt.p = limit(p, failed);
-      return;
-    }
-    s.lambda = lambda;
-    if (prm_.failure && !failed && p <= -prm_.T) {  // hydrostatic tensile failure
-      s.D = 1;
-      failed = true;
-    }
-    p = limit(p, failed);
-    Mat3<Real> S = trial_deviator(pt.S, pt.D, pt.W, prm_.G, pt.dt);
-    const Real rate =
-        detail::rate_factor(prm_.C, detail::equivalent_strain_rate(pt.D), prm_.eps_dot0);
-    const Real sy = (failed ? failed_strength(p) : intact_strength(p)) * rate;
-    const Real dep = detail::radial_return(S, sy, prm_.G);
-    s.eps_p += dep;
-    pt.plastic_work = sy * dep;
-    if (prm_.failure && !failed && dep > 0) {
-      const Real ef = fracture_strain(p);
-      s.D = ef > 0 ? std::min(Real(1), s.D + dep / ef) : Real(1);
-      if (s.D >= 1) {  // sudden failure with bulking, eq. 7.18 (eq. 7.8 when lambda = 0)
-        const Real si = intact_strength(p) * rate, sf = failed_strength(p) * rate;
-        const Real dU = detail::elastic_energy(si, prm_.G) - detail::elastic_energy(sf, prm_.G);
-        const Real K_eff = (Real(1) - lambda) * eos_.bulk_modulus() + lambda * prm_.K1b;
-        const Real mu_eff = mu - lambda * prm_.mu0;
-        s.dP = detail::bulking_pressure(K_eff, mu_eff, s.dP, prm_.beta, dU);
-        p = limit(hydrostat(mu, pt.e, lambda) + s.dP, true);
-        detail::cap_deviator(S, failed_strength(p) * rate);
-      }
-    }
-    pt.S = S;
-    pt.p = p;
+    if (pt.dt > 0) s.lambda = lambda;
+    // Bulking on the mixed hydrostat: eq. 7.18 (eq. 7.8 when lambda = 0).
+    const Real K_eff = (Real(1) - lambda) * eos_.bulk_modulus() + lambda * prm_.K1b;
+    detail::sudden_failure_step(*this, prm_, pt, s, hydrostat(mu, pt.e, lambda), K_eff,
+                                mu - lambda * prm_.mu0);
   }
   Real damage(const State& s) const { return prm_.failure ? s.D : Real(0); }
   Real plastic_strain(const State& s) const { return s.eps_p; }
@@ -183,10 +153,6 @@ class JHB {
   Real phase_fraction(const State& s) const { return s.lambda; }
 
  private:
-  Real limit(Real p, bool failed) const {
-    if (!prm_.failure) return p;
-    return std::max(p, failed ? Real(0) : -prm_.T);
-  }
   // dp/drho of the mixed curve at frozen lambda (the unloading slope) [m^2/s^2].
   Real mixed_slope(Real mu, Real e, Real lambda) const {
     const Real s1 = eos_.dp_drho(mu, e);
