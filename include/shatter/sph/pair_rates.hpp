@@ -65,6 +65,30 @@ struct AddHeating {
   void operator()(std::size_t i, Real rate) const { e[i] += dt * rate; }
 };
 
+namespace detail {
+/// \brief Visits the interacting pairs of row i of the list: entries whose factor is 0 (broken
+/// springs) are skipped; visit(j, f_ij, x_ij = x_i - x_j [m], r = |x_ij| [m], h_ij [m],
+/// s = W'(r, h_ij) / r [m^-(Dim+2)]) is called for the others, so grad_i W_ij = s x_ij, with
+/// h_ij = (h_i + h_j) / 2.
+template <class K, int Dim, class Real, class Weights, class Visit>
+inline void for_each_pair(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
+                          Weights weights, std::size_t i, Visit&& visit) {
+  const Vec<Dim, Real> xi = ps.x[i];
+  const Real hi = ps.h[i];
+  for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
+    const float f = weights(k);
+    if constexpr (Weights::enabled) {
+      if (f <= 0.0f) continue;
+    }
+    const std::uint32_t j = pairs.index[k];
+    const Vec<Dim, Real> xij = xi - ps.x[j];
+    const Real r = xij.norm();
+    const Real hij = Real(0.5) * (hi + ps.h[j]);
+    visit(j, Real(f), xij, r, hij, K::template dW<Dim>(r, hij) / r);
+  }
+}
+}  // namespace detail
+
 /// \brief Pass 1 at one particle i: the velocity gradient L_i [1/s] and, with correction, the
 /// correction matrix C_i (identity without). Reads x, v, m, h of the neighbours and rho_i only,
 /// so a caller may update particle i's material right after (the driver fuses the two).
@@ -79,40 +103,33 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
                                  Mat<Dim, Real>& L, SymMat<Dim, Real>& C) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
-  const V xi = ps.x[i], vi = ps.v[i];
-  const Real hi = ps.h[i], inv_rho = Real(1) / ps.rho[i];
+  const V vi = ps.v[i];
+  const Real inv_rho = Real(1) / ps.rho[i];
   SymMat<Dim, Real> Mi;
   M G = M::Zero();
-  for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
-    const float f = weights(k);
-    if constexpr (Weights::enabled) {
-      if (f <= 0.0f) continue;
-    }
-    const std::uint32_t j = pairs.index[k];
-    const V xij = xi - ps.x[j];
-    const Real r = xij.norm();
-    const Real s = K::template dW<Dim>(r, Real(0.5) * (hi + ps.h[j])) / r;
-    const V g = s * xij;
-    const Real w = Real(f) * ps.m[j] * inv_rho;
-    if constexpr (Corr::enabled) {
-      const V wx = (w * s) * xij;  // M_i -= w x_ij (x) g = (w W'/r) x_ij (x) x_ij
-      if constexpr (Dim == 1) {
-        Mi.c[0] -= wx[0] * xij[0];
-      } else if constexpr (Dim == 2) {
-        Mi.c[0] -= wx[0] * xij[0];
-        Mi.c[1] -= wx[0] * xij[1];
-        Mi.c[2] -= wx[1] * xij[1];
-      } else {
-        Mi.c[0] -= wx[0] * xij[0];
-        Mi.c[1] -= wx[0] * xij[1];
-        Mi.c[2] -= wx[1] * xij[1];
-        Mi.c[3] -= wx[0] * xij[2];
-        Mi.c[4] -= wx[1] * xij[2];
-        Mi.c[5] -= wx[2] * xij[2];
-      }
-    }
-    G.noalias() += w * (ps.v[j] - vi) * g.transpose();
-  }
+  detail::for_each_pair<K>(
+      ps, pairs, weights, i, [&](std::uint32_t j, Real f, const V& xij, Real, Real, Real s) {
+        const V g = s * xij;
+        const Real w = f * ps.m[j] * inv_rho;
+        if constexpr (Corr::enabled) {
+          const V wx = (w * s) * xij;  // M_i -= w x_ij (x) g = (w W'/r) x_ij (x) x_ij
+          if constexpr (Dim == 1) {
+            Mi.c[0] -= wx[0] * xij[0];
+          } else if constexpr (Dim == 2) {
+            Mi.c[0] -= wx[0] * xij[0];
+            Mi.c[1] -= wx[0] * xij[1];
+            Mi.c[2] -= wx[1] * xij[1];
+          } else {
+            Mi.c[0] -= wx[0] * xij[0];
+            Mi.c[1] -= wx[0] * xij[1];
+            Mi.c[2] -= wx[1] * xij[1];
+            Mi.c[3] -= wx[0] * xij[2];
+            Mi.c[4] -= wx[1] * xij[2];
+            Mi.c[5] -= wx[2] * xij[2];
+          }
+        }
+        G.noalias() += w * (ps.v[j] - vi) * g.transpose();
+      });
   if constexpr (Corr::enabled) {
     M Ci;
     const bool ok = corr.invert(Mi.matrix(), Ci);
@@ -166,38 +183,33 @@ void force_pair_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
   parallel_for(0, ps.size(), [&](std::size_t i) {
-    const V xi = ps.x[i], vi = ps.v[i];
-    const Real hi = ps.h[i], rhoi = ps.rho[i];
+    const V vi = ps.v[i];
+    const Real rhoi = ps.rho[i];
     const M& Ai = A[i];
     M Ci = M::Identity();
     if constexpr (Corr::enabled && Visc::enabled) Ci = C[i].matrix();
     V acc = V::Zero();
     Real q = 0;
-    for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
-      const float f = weights(k);
-      if constexpr (Weights::enabled) {
-        if (f <= 0.0f) continue;
-      }
-      const std::uint32_t j = pairs.index[k];
-      const V xij = xi - ps.x[j];
-      const Real r = xij.norm();
-      const Real hij = Real(0.5) * (hi + ps.h[j]);
-      const V g = (K::template dW<Dim>(r, hij) / r) * xij;
-      const Real fm = Real(f) * ps.m[j];
-      acc.noalias() += fm * ((Ai + A[j]) * g);
-      if constexpr (Visc::enabled) {
-        const V vij = vi - ps.v[j];
-        const Real vx = vij.dot(xij);
-        if (vx < Real(0)) {
-          const Real pij = visc.pi(vx, r * r, hij, Real(0.5) * (ps.c[i] + ps.c[j]),
-                                   Real(0.5) * (rhoi + ps.rho[j]));
-          V gbar = g;
-          if constexpr (Corr::enabled) gbar = Real(0.5) * (Ci + C[j].matrix()) * g;
-          acc.noalias() -= fm * pij * gbar;
-          q += Real(0.5) * fm * pij * vij.dot(gbar);
-        }
-      }
-    }
+    detail::for_each_pair<K>(ps, pairs, weights, i,
+                             [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
+                               const V g = s * xij;
+                               const Real fm = f * ps.m[j];
+                               acc.noalias() += fm * ((Ai + A[j]) * g);
+                               if constexpr (Visc::enabled) {
+                                 const V vij = vi - ps.v[j];
+                                 const Real vx = vij.dot(xij);
+                                 if (vx < Real(0)) {
+                                   const Real pij =
+                                       visc.pi(vx, r * r, hij, Real(0.5) * (ps.c[i] + ps.c[j]),
+                                               Real(0.5) * (rhoi + ps.rho[j]));
+                                   V gbar = g;
+                                   if constexpr (Corr::enabled)
+                                     gbar = Real(0.5) * (Ci + C[j].matrix()) * g;
+                                   acc.noalias() -= fm * pij * gbar;
+                                   q += Real(0.5) * fm * pij * vij.dot(gbar);
+                                 }
+                               }
+                             });
     ps.a[i] = acc;
     heat(i, q);
   });
