@@ -5,9 +5,7 @@
 
 #include "shatter/core/error.hpp"
 #include "shatter/material/eos/concepts.hpp"
-#include "shatter/material/objective_rate.hpp"
 #include "shatter/material/point.hpp"
-#include "shatter/material/strength/bulking.hpp"
 #include "shatter/material/strength/radial_return.hpp"
 #include "shatter/material/strength/sudden_failure.hpp"
 
