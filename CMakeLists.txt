@@ -53,6 +53,12 @@ if(PROJECT_IS_TOP_LEVEL)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(shatter_dev INTERFACE OpenMP::OpenMP_CXX)
   endif()
+  # The test cases (examples/<case>/case.hpp: scene builder + case analysis) for the examples,
+  # tests and benchmarks. Not installed: nothing about a particular case is library.
+  add_library(shatter_cases INTERFACE)
+  add_library(shatter::cases ALIAS shatter_cases)
+  target_include_directories(shatter_cases INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/examples)
+  target_link_libraries(shatter_cases INTERFACE shatter_dev)
   if(SHATTER_BUILD_EXAMPLES OR SHATTER_BUILD_BENCH)
     find_package(CLI11 REQUIRED)
   endif()

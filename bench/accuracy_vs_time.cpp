@@ -20,11 +20,11 @@
 #include <shatter/kernel/wendland_c2.hpp>
 #include <shatter/kernel/wendland_c4.hpp>
 #include <shatter/material/presets.hpp>
-#include <shatter/scene/flyer_plate.hpp>
 #include <string>
 #include <vector>
+#include "flyer_plate/case.hpp"
 
-namespace sc = shatter::scene;
+namespace sc = cases;
 namespace sk = shatter::kernel;
 namespace sp = shatter::sph;
 

@@ -15,7 +15,7 @@
 // them; each entry is visited twice per step, once per pair pass).
 //
 // --compare-off times `elastic-fixed` (penalty contact on, the default) against the same scheme
-// with every optional policy off (sph::NoContact; bond::NoBonds is already the default; the
+// with every optional policy off (contact::NoContact; bond::NoBonds is already the default; the
 // same Randles-Libersky correction), and against a second copy of itself as the noise floor, in
 // one run, alternating the order of the three in each repetition.
 #include <fmt/format.h>
@@ -38,8 +38,8 @@
 #include "shatter/material/strength/elastic.hpp"
 #include "shatter/neighbour/cell_list.hpp"
 #include "shatter/scene/body.hpp"
-#include "shatter/scene/scheme.hpp"
-#include "shatter/scene/simulation.hpp"
+#include "shatter/solver/scheme.hpp"
+#include "shatter/solver/simulation.hpp"
 
 namespace {
 
@@ -67,7 +67,7 @@ struct ElasticSph : shatter::SchemeDefaults<Dim> {
 /// ElasticFixed with every optional policy off (bonds are already off by default).
 template <int Dim>
 struct ElasticFixedOff : shatter::SchemeDefaults<Dim> {
-  using Contact = sph::NoContact;
+  using Contact = shatter::contact::NoContact;
   static auto model() { return elastic_sic(); }
 };
 
@@ -98,7 +98,7 @@ struct Memory {
   /// per-particle model state, cumulative plastic work, and the driver's internal arrays
   /// (spring state, damage copy, stress-factor scratch of pass 2)
   std::size_t model = 0;
-  std::size_t search = 0;  ///< estimate of the driver's private cell list (see below)
+  std::size_t search = 0;  ///< the cell list the driver keeps between steps
   std::size_t counted() const { return particles + pairs + contact + correction + model; }
 };
 
@@ -107,35 +107,28 @@ std::size_t heap_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
-/// Sums what the Simulation's public accessors expose. Not counted: the driver's persistent
-/// cell list (private; estimated separately by `search`), bodies and per-body spacings (a few
-/// bytes per body), and the transients of a re-sort (the permutation and one field copy).
+/// Walks the state registry (solver::for_each_array) and sorts every array into the categories
+/// above by its field tag; the search grid is the one the driver keeps. Not counted: bodies and
+/// per-body spacings (a few bytes per body) and the transients of a re-sort.
 template <class S>
-Memory memory_use(const shatter::Simulation<S>& sim) {
-  constexpr int dim = S::dim;
-  const auto& ps = sim.particles();
+Memory memory_use(shatter::Simulation<S>& sim) {
+  namespace f = shatter::field;
   Memory m;
-  m.particles = heap_bytes(ps.x) + heap_bytes(ps.v) + heap_bytes(ps.a) + heap_bytes(ps.m) +
-                heap_bytes(ps.rho) + heap_bytes(ps.h) + heap_bytes(ps.e) + heap_bytes(ps.p) +
-                heap_bytes(ps.c) + heap_bytes(ps.S) + heap_bytes(ps.body) + heap_bytes(ps.id);
-  m.pairs = heap_bytes(sim.pairs().offset) + heap_bytes(sim.pairs().index);
-  m.contact = heap_bytes(sim.contact_pairs().offset) + heap_bytes(sim.contact_pairs().index);
-  m.correction = heap_bytes(sim.correction_matrices());
-  m.model = heap_bytes(sim.plastic_work()) + sim.internal_bytes();
-  shatter::scene::for_each_group(sim.groups(), [&](const auto& g) {
-    if constexpr (requires { g.state.data; }) m.model += heap_bytes(g.state.data);
+  shatter::solver::for_each_array(sim.state(), [&](auto tag, auto& a) {
+    using T = decltype(tag);
+    const std::size_t b = heap_bytes(a);
+    if constexpr (std::is_same_v<T, f::InteractionList>)
+      m.pairs += b;
+    else if constexpr (std::is_same_v<T, f::ContactList>)
+      m.contact += b;
+    else if constexpr (std::is_same_v<T, f::Correction>)
+      m.correction += b;
+    else if constexpr (T::extent == f::Extent::particle && f::contains<f::ParticleSet, T>)
+      m.particles += b;
+    else
+      m.model += b;
   });
-  // The driver keeps a cell list when it searches every step (ordinary SPH or contact). It is
-  // private, so rebuild one of the same radius here: cell id (size_t) and sorted index per
-  // particle, and one start offset per cell.
-  if constexpr (!S::Interaction::fixed || S::Contact::enabled) {
-    double r = S::Kernel::support * h_ratio * spacing;
-    if constexpr (S::Interaction::fixed) r = sim.interaction.radius(dim, spacing);
-    shatter::neighbour::CellList<dim> cells;
-    cells.build(std::span<const shatter::Vec<dim>>(ps.x), r);
-    m.search = ps.size() * (sizeof(std::size_t) + sizeof(std::uint32_t)) +
-               (cells.cell_count() + 1) * sizeof(std::uint32_t);
-  }
+  m.search = sim.search_bytes();
   return m;
 }
 

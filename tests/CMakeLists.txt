@@ -5,7 +5,7 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 add_library(shatter_test_main STATIC support/main.cpp)
-target_link_libraries(shatter_test_main PUBLIC Catch2::Catch2 shatter_dev)
+target_link_libraries(shatter_test_main PUBLIC Catch2::Catch2 shatter::cases)
 target_include_directories(shatter_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 file(GLOB shatter_module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)

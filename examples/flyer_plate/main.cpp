@@ -14,10 +14,13 @@
 #include <shatter/kernel/wendland_c2.hpp>
 #include <shatter/kernel/wendland_c4.hpp>
 #include <shatter/material/presets.hpp>
-#include <shatter/scene/flyer_plate.hpp>
-#include <shatter/scene/output.hpp>
+#include <shatter/observe/output.hpp>
+#include <shatter/version.hpp>
 
-namespace sc = shatter::scene;
+#include "flyer_plate/case.hpp"
+
+namespace sc = cases;
+namespace ob = shatter::observe;
 
 namespace {
 
@@ -44,8 +47,8 @@ struct Scheme : shatter::SchemeDefaults<Dim> {
 
 template <int Dim, class K, class Model>
 int run(const Options& o, const Model& model) {
-  sc::Progress progress(o.cfg.end_time);
-  sc::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval);
+  ob::Progress progress(o.cfg.end_time);
+  ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval);
   const auto r = sc::run_flyer_plate<Scheme<Dim, K>>(o.cfg, model, progress, snapshots);
 
   shatter::io::write_csv(o.out + "/free_surface_velocity.csv", {"time_s", "velocity_m_per_s"},
@@ -110,8 +113,13 @@ int run(const Options& o, const Model& model) {
       .set("density_kg_per_m3", double(model.reference_density()))
       .set("threads", shatter::thread_count());
   if (o.material == "elastic") params.set("youngs_modulus_pa", o.E).set("poisson_ratio", o.nu);
+  shatter::io::JsonObject scheme;
+  for (const auto& [slot, name] : shatter::policy_names<Scheme<Dim, K>>())
+    scheme.set(std::string(slot), std::string(name));
   shatter::io::JsonObject s;
-  s.set("particles", r.particles)
+  s.set("shatter_version", std::string(shatter::version_string))
+      .set("scheme", scheme)
+      .set("particles", r.particles)
       .set("steps", r.steps)
       .set("wall_time_s", r.wall_time_s)
       .set("particle_steps_per_s", r.particles * double(r.steps) / r.wall_time_s)

@@ -3,15 +3,17 @@
 #include <catch2/catch.hpp>
 #include <type_traits>
 
+#include "flyer_plate/case.hpp"
+#include "shatter/analysis/plate_impact.hpp"
+#include "shatter/analysis/signal.hpp"
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/kernel/wendland_c2.hpp"
 #include "shatter/neighbour/brute_force.hpp"
 #include "shatter/neighbour/concepts.hpp"
-#include "shatter/scene/flyer_plate.hpp"
-#include "shatter/scene/plate_impact.hpp"
-#include "shatter/scene/probes.hpp"
-#include "shatter/scene/simulation.hpp"
+#include "shatter/observe/energies.hpp"
+#include "shatter/observe/probes.hpp"
+#include "shatter/solver/simulation.hpp"
 #include "shatter/sph/pair_rates.hpp"
 
 using namespace shatter;
@@ -112,7 +114,7 @@ TEST_CASE("A plate cut by breaking every spring across a plane separates freely"
   // 10 rows: one normal and two diagonal springs per row cross, minus the two edge diagonals.
   CHECK(broken == 10 + 2 * 9);
   CHECK(cut.broken_springs() == broken);
-  scene::EnergyTally<2> tally(1);
+  observe::EnergyTally<2> tally(1);
   cut.run(t_end, tally);
   const auto& ps = cut.particles();
   double left = 0, right = 0, amax = 0, left_face = -1, right_face = 1;
@@ -181,7 +183,7 @@ TEST_CASE(
   // balance of the two half-spaces, Meyers 1994 ch. 3), until the release from the free ends
   // arrives (after L / C_l of the SiC, 0.41 us here).
   const double dp = 1e-4, L = 5e-3, rate = 2000.0;  // [1/s]
-  const double c1 = scene::longitudinal_speed(sic), c2 = scene::longitudinal_speed(alu);
+  const double c1 = material::longitudinal_speed(sic), c2 = material::longitudinal_speed(alu);
   const double z1 = 3215 * c1, z2 = 2700 * c2, M1 = z1 * c1, M2 = z2 * c2;
   const double M_eff = (z2 * M1 + z1 * M2) / (z1 + z2);
   // Weaker material's tensile strength: aluminium 120 MPa against SiC's 750 MPa (JH-1 T).

@@ -2,8 +2,8 @@
 // The driver: lattices, contact, health check, re-sorting, thread independence, probes.
 #include <catch2/catch.hpp>
 
-#include "shatter/scene/flyer_plate.hpp"
-#include "shatter/scene/simulation.hpp"
+#include "flyer_plate/case.hpp"
+#include "shatter/solver/simulation.hpp"
 
 using namespace shatter;
 
@@ -60,7 +60,7 @@ TEST_CASE("Penalty contact pushes when closer than a spacing and never pulls", "
   pl.offset = {0, 1, 2};
   pl.index = {1, 0};
   const std::vector<double> spacing{dp, dp};
-  sph::PenaltyContact contact(1.0);
+  contact::PenaltyContact contact(1.0);
   // Overlapping by 1% of a spacing: equal and opposite repulsion k * 0.01 dp / m.
   ps.x[0] = Vec<1>(0.0);
   ps.x[1] = Vec<1>(0.99 * dp);
@@ -87,9 +87,9 @@ TEST_CASE("Two blocks collide through contact, separate, and conserve momentum",
   sim.add_body(scene::box_body<2>("left", Vec<2>(-L, 0), Vec<2>(0, 4 * L), dp, Vec<2>(20, 0)), sic);
   sim.add_body(scene::box_body<2>("right", Vec<2>(0, 0), Vec<2>(L, 4 * L), dp, Vec<2>(-20, 0)),
                sic);
-  scene::BodyMeanVelocity left(0), right(1);
-  scene::EnergyTally<2> tally(1);
-  const double cl = scene::longitudinal_speed(sic);
+  observe::BodyMeanVelocity left(0), right(1);
+  observe::EnergyTally<2> tally(1);
+  const double cl = material::longitudinal_speed(sic);
   sim.run(6 * L / cl, left, right, tally);
   CHECK(left.velocity().back() < -10.0);
   CHECK(right.velocity().back() > 10.0);
@@ -172,7 +172,7 @@ TEST_CASE("Verlet contact candidates give the same run as a contact search every
                  sic);
     sim.add_body(scene::box_body<2>("right", Vec<2>(0, 0), Vec<2>(L, 2 * L), dp, Vec<2>(-60, 0)),
                  sic);
-    sim.run(2 * L / scene::longitudinal_speed(sic));
+    sim.run(2 * L / material::longitudinal_speed(sic));
     return sim;
   };
   struct Ordinary2 : SchemeDefaults<2> {
@@ -232,23 +232,23 @@ TEST_CASE("Health check stops with step, particle id, position and cause", "[sce
 }
 
 TEST_CASE("Results do not depend on the thread count", "[scene]") {
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.spacing = 0.391e-3;
   cfg.width = 8e-3;
   cfg.end_time = 0.4e-6;
   set_thread_count(1);
-  const auto a = scene::run_flyer_plate<Elastic2>(cfg, sic);
+  const auto a = cases::run_flyer_plate<Elastic2>(cfg, sic);
   set_thread_count(2);
-  const auto b = scene::run_flyer_plate<Elastic2>(cfg, sic);
+  const auto b = cases::run_flyer_plate<Elastic2>(cfg, sic);
   REQUIRE(a.velocity.size() == b.velocity.size());
   for (std::size_t k = 0; k < a.velocity.size(); ++k) CHECK(a.velocity[k] == b.velocity[k]);
   CHECK(a.energies.back().total() == b.energies.back().total());
 }
 
 TEST_CASE("Ordinary SPH re-sorts particles by cell without changing the result", "[scene]") {
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.end_time = 1.2e-6;
-  const auto a = scene::run_flyer_plate<Ordinary1>(cfg, sic);  // re-sorts every 25 steps
+  const auto a = cases::run_flyer_plate<Ordinary1>(cfg, sic);  // re-sorts every 25 steps
   // Same run in a scheme that never re-sorts after the start: sums run in another order, so
   // results agree to round-off only.
   struct NoResort : SchemeDefaults<1> {
@@ -256,7 +256,7 @@ TEST_CASE("Ordinary SPH re-sorts particles by cell without changing the result",
       Interaction() { resort_interval = 1 << 30; }
     };
   };
-  const auto b = scene::run_flyer_plate<NoResort>(cfg, sic);
+  const auto b = cases::run_flyer_plate<NoResort>(cfg, sic);
   REQUIRE(a.velocity.size() == b.velocity.size());
   for (std::size_t k = 0; k < a.velocity.size(); ++k)
     CHECK(a.velocity[k] == Approx(b.velocity[k]).margin(1e-9 * cfg.velocity));
@@ -265,11 +265,11 @@ TEST_CASE("Ordinary SPH re-sorts particles by cell without changing the result",
 
 TEST_CASE("The free-surface probe takes the rear row within one spacing of the centre line",
           "[scene]") {
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.spacing = 0.391e-3;
   cfg.width = 8 * 0.391e-3;
   cfg.end_time = 1e-8;
-  const auto r = scene::run_flyer_plate<Elastic2>(cfg, sic);
+  const auto r = cases::run_flyer_plate<Elastic2>(cfg, sic);
   CHECK(r.probe_particles == 2);  // rows at y = +-s/2 (the next ones at +-3s/2 are too far)
 }
 
@@ -277,12 +277,12 @@ TEST_CASE("A thickness that is no multiple of the spacing leaves no gap at the i
           "[scene]") {
   // 2 mm / 0.1414 mm = 14.14 rows: the flyer is laid from the impact plane outwards (14 rows),
   // so the facing rows still start one spacing apart and the pulse arrives on time.
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.flyer_thickness = 2e-3;
   cfg.target_thickness = 4e-3;
   cfg.spacing = 0.1414e-3;
   cfg.end_time = 0.5e-6;
-  const auto r = scene::run_flyer_plate<Elastic1>(cfg, sic);
+  const auto r = cases::run_flyer_plate<Elastic1>(cfg, sic);
   CHECK(r.exact.w == Approx(14 * cfg.spacing));
   CHECK(std::abs(r.arrival_time_s - r.exact.arrival()) < cfg.h_ratio * cfg.spacing / r.exact.cl);
 }

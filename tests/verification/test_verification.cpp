@@ -6,9 +6,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "flyer_plate/case.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/material/presets.hpp"
-#include "shatter/scene/flyer_plate.hpp"
 
 using namespace shatter;
 
@@ -19,7 +19,7 @@ struct Elastic2 : SchemeDefaults<2> {};
 const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
 
 template <int Dim>
-void check_single_run(const scene::FlyerPlateResult<Dim>& r, const scene::FlyerPlateConfig& cfg) {
+void check_single_run(const cases::FlyerPlateResult<Dim>& r, const cases::FlyerPlateConfig& cfg) {
   const double w = r.exact.w, cl = r.exact.cl, v = cfg.velocity;
   // Arrival (half height of the front) within one smoothing length's travel time h/C_l.
   const double h = cfg.h_ratio * cfg.spacing;
@@ -39,7 +39,7 @@ void check_single_run(const scene::FlyerPlateResult<Dim>& r, const scene::FlyerP
   }
 }
 
-double max_energy_error(const std::vector<scene::EnergyRecord>& rows) {
+double max_energy_error(const std::vector<observe::EnergyRecord>& rows) {
   double worst = 0;
   for (const auto& e : rows)
     worst = std::max(worst, std::abs(e.total() - rows.front().total()) / rows.front().total());
@@ -48,12 +48,12 @@ double max_energy_error(const std::vector<scene::EnergyRecord>& rows) {
 }  // namespace
 
 TEST_CASE("1D flyer plate converges to the exact elastic pulse", "[verification]") {
-  scene::FlyerPlateConfig cfg;  // w = 3.128 mm, target 6.256 mm, 148 m/s
+  cases::FlyerPlateConfig cfg;  // w = 3.128 mm, target 6.256 mm, 148 m/s
   cfg.end_time = 1.6e-6;        // past 6w/C_l = 1.539 us
   std::vector<double> l1;
   for (int n : {8, 16, 32}) {  // particles through the flyer
     cfg.spacing = cfg.flyer_thickness / n;
-    const auto r = scene::run_flyer_plate<Elastic1>(cfg, sic);
+    const auto r = cases::run_flyer_plate<Elastic1>(cfg, sic);
     INFO("spacing " << cfg.spacing << " m: L1 " << r.l1_error);
     check_single_run(r, cfg);
     CHECK(r.l1_window_s == Approx(6 * r.exact.w / r.exact.cl));
@@ -76,7 +76,7 @@ TEST_CASE("1D flyer plate converges to the exact elastic pulse", "[verification]
 TEST_CASE("2D plane-strain flyer plate converges on the centre line", "[verification]") {
   // Thinner plates keep the run small; the width keeps the edge release out of the window:
   // t_edge = sqrt(wt^2 + (W/2 - s)^2)/C_l > 6w/C_l for W = 12 w.
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.flyer_thickness = 1e-3;
   cfg.target_thickness = 2e-3;
   cfg.width = 12e-3;
@@ -84,7 +84,7 @@ TEST_CASE("2D plane-strain flyer plate converges on the centre line", "[verifica
   std::vector<double> l1;
   for (double s : {0.25e-3, 0.125e-3, 0.0625e-3}) {
     cfg.spacing = s;
-    const auto r = scene::run_flyer_plate<Elastic2>(cfg, sic);
+    const auto r = cases::run_flyer_plate<Elastic2>(cfg, sic);
     INFO("spacing " << s << " m: L1 " << r.l1_error);
     check_single_run(r, cfg);
     CHECK(r.l1_window_s == Approx(6 * r.exact.w / r.exact.cl));
@@ -102,12 +102,12 @@ TEST_CASE("Total energy is conserved to the time-integration error", "[verificat
   // the impulsive start (the velocity jumps at the impact face at t = 0), which shrinks with the
   // step: measured 0.33%, 0.14%, 0.063% at CFL 0.3, 0.15, 0.075. Tolerance: 1% at CFL 0.3, and
   // at least a factor 1.6 per halving of the step (first order).
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.end_time = 3.5e-6;
   double prev = 1;
   for (double cfl : {0.3, 0.15, 0.075}) {
     cfg.cfl = cfl;
-    const auto r = scene::run_flyer_plate<Elastic1>(cfg, sic);
+    const auto r = cases::run_flyer_plate<Elastic1>(cfg, sic);
     const double err = max_energy_error(r.energies);
     INFO("cfl " << cfl << ": energy error " << err);
     CHECK(err < 0.01);
@@ -127,11 +127,11 @@ struct Spall1 : SchemeDefaults<1> {
 }  // namespace
 
 TEST_CASE("Flyer-plate spall: JH-1 with pseudo-springs, damage on and off", "[verification]") {
-  scene::FlyerPlateConfig cfg;  // chapter defaults: 148 m/s, 16 particles through the flyer
+  cases::FlyerPlateConfig cfg;  // chapter defaults: 148 m/s, 16 particles through the flyer
   cfg.end_time = 2.0e-6;
   const auto jh1 = material::presets::sic_jh1();
-  const auto on = scene::run_flyer_plate<Spall1>(cfg, jh1);
-  const auto off = scene::run_flyer_plate<Spall1>(cfg, jh1.with_failure(false));
+  const auto on = cases::run_flyer_plate<Spall1>(cfg, jh1);
+  const auto off = cases::run_flyer_plate<Spall1>(cfg, jh1.with_failure(false));
   const double wt = on.exact.wt, cl = on.exact.cl, h = cfg.h_ratio * cfg.spacing;
   for (const auto* r : {&on, &off}) {
     // The compressive pulse (2.9 GPa) stays elastic: plateau 2 u_p = 148 m/s (notes section 4),
@@ -176,11 +176,11 @@ struct Spall2 : SchemeDefaults<2> {
 TEST_CASE("Flyer-plate spall in 2D plane strain, on the centre line", "[verification]") {
   // The chapter's geometry and spacing in plane strain (50 mm wide: the edge release reaches
   // the centre line after 2 us, past the spall signal). Same checks and tolerances as in 1D.
-  scene::FlyerPlateConfig cfg;
+  cases::FlyerPlateConfig cfg;
   cfg.end_time = 1.6e-6;
   const auto jh1 = material::presets::sic_jh1();
-  const auto on = scene::run_flyer_plate<Spall2>(cfg, jh1);
-  const auto off = scene::run_flyer_plate<Spall2>(cfg, jh1.with_failure(false));
+  const auto on = cases::run_flyer_plate<Spall2>(cfg, jh1);
+  const auto off = cases::run_flyer_plate<Spall2>(cfg, jh1.with_failure(false));
   const double wt = on.exact.wt, cl = on.exact.cl;
   CHECK(on.pullback.plateau == Approx(148.0).margin(3.0));
   CHECK(std::abs(on.spall_plane_position_m - 0.5 * wt) < 0.1 * wt);

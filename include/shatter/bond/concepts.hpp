@@ -1,20 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <concepts>
+#include <type_traits>
 
 namespace shatter::bond {
-
-/// \brief A bond model on the fixed connectivity. `enabled` = false (NoBonds) means the scheme
-/// stores no spring arrays and does no spring work.
-template <class B>
-concept Bonds = requires {
-  { B::enabled } -> std::convertible_to<bool>;
-};
-
-/// \brief No pseudo-springs: every pair interacts with f_ij = 1; nothing stored.
-struct NoBonds {
-  static constexpr bool enabled = false;
-};
 
 /// \brief The rule that turns the two particles' damage into the spring's interaction factor.
 ///
@@ -28,5 +17,23 @@ concept BondRule = requires(const R& r, float f, double Di, double Dj) {
   { R::name } -> std::convertible_to<const char*>;
   { r.factor(f, Di, Dj) } -> std::convertible_to<float>;
 };
+
+/// \brief No pseudo-springs: every pair interacts with f_ij = 1; nothing stored.
+struct NoBonds {
+  static constexpr bool enabled = false;
+  static constexpr const char* name = "none";
+};
+
+/// \brief A bond model on the fixed connectivity: `enabled`, `name`, and when enabled a `rule`
+/// member that is a BondRule. `enabled` = false (NoBonds) means the scheme stores no spring
+/// arrays and does no spring work.
+// Kept by hand: clang-format 14 mangles a conjunction of requires-expressions.
+// clang-format off
+template <class B>
+concept Bonds = requires {
+  { B::enabled } -> std::convertible_to<bool>;
+  { B::name } -> std::convertible_to<const char*>;
+} && (!B::enabled || requires(const B& b) { requires BondRule<std::decay_t<decltype(b.rule)>>; });
+// clang-format on
 
 }  // namespace shatter::bond

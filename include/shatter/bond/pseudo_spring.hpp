@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "shatter/bond/concepts.hpp"
+#include "shatter/core/fields.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/neighbour/pair_list.hpp"
@@ -23,6 +24,9 @@ namespace shatter::bond {
 template <BondRule Rule>
 struct PseudoSpring {
   static constexpr bool enabled = true;
+  static constexpr const char* name = "pseudo-spring";
+  /// Each particle's damage as the springs read it (float: it feeds f_ij).
+  using particle_fields = field::List<field::Damage>;
   Rule rule{};
 };
 
@@ -49,6 +53,17 @@ struct SpringState {
   std::vector<float> iface_strength;
   std::vector<std::uint8_t> iface_broken;
   std::vector<std::uint8_t> initial_count;  ///< springs per particle at t = 0
+
+  /// Calls f(Tag{}, array) for every array, with its tag from core/fields.hpp.
+  template <class F>
+  void for_each_array(F&& f) {
+    f(field::SpringFactor{}, this->f);
+    f(field::InitialSprings{}, initial_count);
+    f(field::InterfaceEntry{}, iface_entry);
+    f(field::InterfaceLength{}, iface_r0);
+    f(field::InterfaceStrength{}, iface_strength);
+    f(field::InterfaceBroken{}, iface_broken);
+  }
 
   /// Number of broken springs (each spring is stored from both ends, counted once).
   std::size_t broken() const {

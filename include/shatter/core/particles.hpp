@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "shatter/core/fields.hpp"
 #include "shatter/core/types.hpp"
 
 namespace shatter {
@@ -59,9 +60,19 @@ struct Particles {
     return S[i].template block<Dim>() - p[i] * Mat<Dim, Real>::Identity();
   }
 
+  /// \brief Calls f(Tag{}, array) for every field, with its tag from core/fields.hpp.
+  template <class F>
+  void for_each_array(F&& f) {
+    each(*this, f);
+  }
+  template <class F>
+  void for_each_array(F&& f) const {
+    each(*this, f);
+  }
+
   /// \brief Reorders every field: new index k takes old index order[k].
   void permute(std::span<const std::uint32_t> order) {
-    apply(order, x, v, a, m, rho, h, e, p, c, S, body, id);
+    for_each_array([&](auto, auto& array) { permute_one(order, array); });
   }
 
   /// Reorders any per-particle array the same way (used for model state and scheme fields).
@@ -71,6 +82,21 @@ struct Particles {
   }
 
  private:
+  template <class Self, class F>
+  static void each(Self& s, F& f) {
+    f(field::Position{}, s.x);
+    f(field::Velocity{}, s.v);
+    f(field::Acceleration{}, s.a);
+    f(field::Mass{}, s.m);
+    f(field::Density{}, s.rho);
+    f(field::SmoothingLength{}, s.h);
+    f(field::InternalEnergy{}, s.e);
+    f(field::Pressure{}, s.p);
+    f(field::SoundSpeed{}, s.c);
+    f(field::DeviatoricStress{}, s.S);
+    f(field::BodyIndex{}, s.body);
+    f(field::CreationId{}, s.id);
+  }
   template <class T>
   static void permute_one(std::span<const std::uint32_t> order, std::vector<T>& f) {
     std::vector<T> out(f.size());

@@ -12,6 +12,7 @@ namespace shatter::neighbour {
 template <int Dim, class Real = double>
 class BruteForce {
  public:
+  static constexpr const char* name = "brute-force";
   void build(std::span<const Vec<Dim, Real>> /*x*/, Real /*r*/) {}
 
   template <class Accept>

@@ -25,6 +25,7 @@ namespace shatter::neighbour {
 template <int Dim, class Real = double>
 class CellList {
  public:
+  static constexpr const char* name = "cell-list";
   void build(std::span<const Vec<Dim, Real>> x, Real r) {
     n_ = x.size();
     cell_of_.resize(n_);
@@ -76,6 +77,11 @@ class CellList {
   /// Particles in cell order (stable within a cell): the permutation new_index -> old_index.
   /// Cells are numbered with x varying fastest, then y, then z.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
+  /// Heap bytes of the grid (cell starts, sorted indices, cell of each point).
+  std::size_t bytes() const {
+    return cell_start_.capacity() * sizeof(std::uint32_t) +
+           sorted_.capacity() * sizeof(std::uint32_t) + cell_of_.capacity() * sizeof(std::size_t);
+  }
 
   /// \brief All j != i with |x_i - x_j| < r and accept(i, j, r_ij^2), j ascending. `x` and `r`
   /// must be those of the last build (r may be smaller).

@@ -25,11 +25,15 @@ struct AcceptAll {
 /// - `build(x, r)`: prepares the search structure;
 /// - `find(x, r, out, accept)`: fills the PairList `out` with, for every i, all j != i with
 ///   |x_i - x_j| < r for which accept(i, j, r_ij^2) is true, j ascending. The result is the
-///   same for every implementation (the brute-force search is the reference).
+///   same for every implementation (the brute-force search is the reference);
+/// - `S::name`: label for output.
+/// Optional: `cell_order()` after build, a permutation of the points by cell that the driver
+/// re-sorts particles by for locality (without it, particles keep their order).
 // Kept by hand: clang-format 14 mangles requirement braces that have no return constraint.
 // clang-format off
 template <class S, int Dim, class Real = double>
 concept NeighbourSearch = requires(S s, std::span<const Vec<Dim, Real>> x, Real r, PairList& out) {
+  { S::name } -> std::convertible_to<const char*>;
   { s.build(x, r) };
   { s.find(x, r, out, detail::AcceptAll{}) };
 };

@@ -29,6 +29,9 @@ struct Body {
   Real spacing = 0;                                  ///< lattice spacing [m]
   Real h_ratio = 1.2;                                ///< smoothing length / spacing
   Vec<Dim, Real> velocity = Vec<Dim, Real>::Zero();  ///< initial velocity [m/s]
+
+  /// The particle positions [m]: the lattice filling the box (see lattice()).
+  std::vector<Vec<Dim, Real>> points() const;
 };
 
 /// \brief A box-shaped body from its corners [m], lattice spacing [m] and velocity [m/s].
@@ -73,6 +76,11 @@ std::vector<Vec<Dim, Real>> lattice(const Box<Dim, Real>& box, Real spacing,
         pts.push_back(p);
       }
   return pts;
+}
+
+template <int Dim, class Real>
+std::vector<Vec<Dim, Real>> Body<Dim, Real>::points() const {
+  return lattice(box, spacing, name);
 }
 
 }  // namespace shatter::scene

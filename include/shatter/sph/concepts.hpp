@@ -14,20 +14,15 @@ concept Correction = requires {
   { C::name } -> std::convertible_to<const char*>;
 };
 
-/// \brief Artificial viscosity Pi_ij [m^2/s^2 per (kg/m^3)... i.e. Pa m^3/kg^2 * kg/m^3]: the
-/// term added to sigma_i/rho_i^2 + sigma_j/rho_j^2 in the momentum equation (as -Pi_ij I).
-/// `pi(v_ij . x_ij, r_ij^2, h_ij, c_ij, rho_ij)` returns it; `enabled` = false for NoViscosity.
+/// \brief Artificial viscosity (`name` labels it in summaries) Pi_ij [m^2/s^2 per (kg/m^3)... i.e.
+/// Pa m^3/kg^2 * kg/m^3]: the term added to sigma_i/rho_i^2 + sigma_j/rho_j^2 in the momentum
+/// equation (as -Pi_ij I). `pi(v_ij . x_ij, r_ij^2, h_ij, c_ij, rho_ij)` returns it; `enabled` =
+/// false for NoViscosity.
 template <class V>
 concept Viscosity = requires(const V& v, double d) {
   { V::enabled } -> std::convertible_to<bool>;
+  { V::name } -> std::convertible_to<const char*>;
   { v.pi(d, d, d, d, d) } -> std::convertible_to<double>;
-};
-
-/// \brief Contact between particles that share no interaction (different bodies, or broken
-/// pseudo-springs). `enabled` = false for NoContact: no contact search is made at all.
-template <class C>
-concept Contact = requires {
-  { C::enabled } -> std::convertible_to<bool>;
 };
 
 /// \brief Interaction list: which pairs enter the SPH sums. `fixed` = true means built once at

@@ -2,6 +2,7 @@
 #pragma once
 #include <cmath>
 
+#include "shatter/core/fields.hpp"
 #include "shatter/core/types.hpp"
 
 namespace shatter::sph {
@@ -24,6 +25,7 @@ struct NoCorrection {
 struct RandlesLibersky {
   static constexpr bool enabled = true;
   static constexpr const char* name = "randles-libersky";
+  using particle_fields = field::List<field::Correction>;  ///< C_i, symmetric
   double min_rcond = 1e-6;
 
   /// Returns true and sets C = M^-T when M is invertible enough; else C = I and false.

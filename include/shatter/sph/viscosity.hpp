@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include "shatter/core/error.hpp"
+#include "shatter/core/fields.hpp"
 
 namespace shatter::sph {
 
 /// \brief No artificial viscosity.
 struct NoViscosity {
   static constexpr bool enabled = false;
+  static constexpr const char* name = "none";
   double pi(double, double, double, double, double) const { return 0.0; }
 };
 
@@ -16,6 +18,9 @@ struct NoViscosity {
 /// Units: Pa m^3/kg^2 (it is added to sigma/rho^2). Bars denote pair means.
 struct MonaghanViscosity {
   static constexpr bool enabled = true;
+  static constexpr const char* name = "monaghan";
+  /// Cumulative viscous heating per particle [J/kg], for the energy budget by mechanism.
+  using particle_fields = field::List<field::ViscousHeat>;
   double alpha = 1.0;  ///< linear (bulk) coefficient, solids 0.5-1.5
   double beta = 1.0;   ///< quadratic (von Neumann-Richtmyer) coefficient, solids 1-2.5
 

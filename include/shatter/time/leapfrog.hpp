@@ -7,6 +7,7 @@
 #include "shatter/core/error.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
+#include "shatter/time/concepts.hpp"
 
 namespace shatter::time {
 
@@ -15,6 +16,7 @@ namespace shatter::time {
 /// conservative forces. The step is dt = cfl * min_i h_i / (c_i + |v_i|) (Monaghan 1992),
 /// with c the longitudinal sound speed sqrt((K + 4G/3)/rho) so the fastest wave is resolved.
 struct Leapfrog {
+  static constexpr const char* name = "leapfrog-kdk";
   double cfl = 0.3;  ///< Courant number, 0.1-0.4 for solids
 
   Leapfrog() = default;
@@ -39,5 +41,7 @@ struct Leapfrog {
     return Real(cfl) * m;
   }
 };
+
+static_assert(Integrator<Leapfrog>);
 
 }  // namespace shatter::time

@@ -5,9 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include <shatter/kernel/cubic_spline.hpp>
-#include <shatter/scene/probes.hpp>
-#include <shatter/scene/simulation.hpp>
+#include <shatter/shatter.hpp>
 
 // Override only the policies that change; the others come from SchemeDefaults.
 struct MyScheme : shatter::SchemeDefaults<1> {
@@ -32,8 +30,8 @@ int main() {
   shatter::Simulation<MyScheme> sim;
   sim.add_body(flyer, sic);
   const auto tb = sim.add_body(target, sic);
-  shatter::scene::EnergyTally<1> tally(1);
-  shatter::scene::BodyMeanVelocity target_v(tb);
+  shatter::observe::EnergyTally<1> tally(1);
+  shatter::observe::BodyMeanVelocity target_v(tb);
   const double t_end = 0.1e-6;  // [s]: before any wave meets a free surface (w / C_l = 0.16 us)
   sim.run(t_end, tally, target_v);
 

@@ -11,7 +11,7 @@
 
 #include "shatter/material/set.hpp"
 
-namespace shatter::scene {
+namespace shatter::solver {
 
 /// \brief Per-particle model state; an empty State (elastic) stores nothing at all.
 template <class T, bool Empty = std::is_empty_v<T>>
@@ -66,4 +66,4 @@ void for_each_group(Tuple& groups, F&& f) {
       groups);
 }
 
-}  // namespace shatter::scene
+}  // namespace shatter::solver

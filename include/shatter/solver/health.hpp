@@ -11,7 +11,7 @@
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 
-namespace shatter {
+namespace shatter::solver {
 
 /// \brief Limits of the health check.
 struct HealthLimits {
@@ -39,20 +39,25 @@ const char* what_is_wrong(const Particles<Dim, Real>& ps, std::size_t i, double 
 
 /// \brief Throws HealthError naming the step, time, particle (id at creation), its position
 /// and what went wrong, on NaN/Inf, a runaway velocity or a collapsing time step.
-template <int Dim, class Real>
+/// Every rank takes part in the global reductions of `comm` (solver/communication.hpp), so all
+/// stop together; the rank that holds the bad particle names it.
+template <int Dim, class Real, class Comm>
 void health_check(const Particles<Dim, Real>& ps, HealthLimits& lim, std::size_t step, Real t,
-                  Real dt, Real dt_initial) {
+                  Real dt, Real dt_initial, const Comm& comm) {
   if (lim.max_velocity <= 0.0) {
     Real cmax = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) cmax = std::max(cmax, ps.c[i]);
-    lim.max_velocity = 10.0 * double(cmax);
+    lim.max_velocity = 10.0 * double(-comm.min(-cmax));
   }
   const double vmax = lim.max_velocity;
   const Real none = std::numeric_limits<Real>::infinity();
   const Real bad = parallel_min<Real>(0, ps.size(), none, [&](std::size_t i) {
     return detail::what_is_wrong(ps, i, vmax) ? Real(i) : none;
   });
-  if (bad < none) {
+  if (comm.any(bad < none)) {
+    if (!(bad < none))
+      throw HealthError(
+          fmt::format("health check failed at step {} (t = {:.6g} s) on another rank", step, t));
     const auto i = static_cast<std::size_t>(bad);
     std::string pos;
     for (int d = 0; d < Dim; ++d) pos += fmt::format("{}{:.6g}", d ? ", " : "", ps.x[i][d]);
@@ -70,4 +75,9 @@ void health_check(const Particles<Dim, Real>& ps, HealthLimits& lim, std::size_t
   }
 }
 
+}  // namespace shatter::solver
+
+namespace shatter {
+using solver::health_check;
+using solver::HealthLimits;
 }  // namespace shatter

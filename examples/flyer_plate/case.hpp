@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The flyer-plate test (chapter section 7.4): a flyer of thickness w hits a target of thickness
-// ~2w of the same material; the target's free-surface velocity is the measured signal. Used by
-// examples/flyer_plate, the verification tests and the accuracy benchmark, so all three run the
-// same scene.
+// The flyer-plate case (chapter section 7.4): a flyer of thickness w hits a target of thickness
+// ~2w of the same material; the target's free-surface velocity is the measured signal. Scene
+// builder and case analysis (pullback, spall plane). Used by examples/flyer_plate, the
+// verification tests and the accuracy benchmark, so all three run the same scene; not part of
+// the installed library (CMake target shatter::cases).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,13 +12,65 @@
 #include <string>
 #include <vector>
 
-#include "shatter/core/error.hpp"
-#include "shatter/scene/body.hpp"
-#include "shatter/scene/plate_impact.hpp"
-#include "shatter/scene/probes.hpp"
-#include "shatter/scene/simulation.hpp"
+#include <shatter/analysis/plate_impact.hpp>
+#include <shatter/analysis/signal.hpp>
+#include <shatter/contact/penalty.hpp>
+#include <shatter/core/error.hpp>
+#include <shatter/material/wave_speed.hpp>
+#include <shatter/observe/energies.hpp>
+#include <shatter/observe/probes.hpp>
+#include <shatter/scene/body.hpp>
+#include <shatter/solver/simulation.hpp>
 
-namespace shatter::scene {
+namespace cases {
+
+using namespace shatter;
+using analysis::ElasticPlateImpact;
+using material::longitudinal_speed;
+
+/// \brief The spall signal of a free-surface history: plateau, first minimum after it, pullback.
+struct Pullback {
+  double plateau = 0;          ///< mean velocity over the middle half of the first pulse [m/s]
+  double minimum = 0;          ///< first minimum after the plateau [m/s]
+  double time_of_minimum = 0;  ///< [s]
+  bool recovered = false;      ///< the velocity rose again after the minimum (a spall signal)
+  double pullback() const { return plateau - minimum; }  ///< Delta v_sp [m/s]
+};
+
+/// \brief Finds the pullback of a free-surface history (t, v) whose first pulse arrives at t1
+/// and lasts tau [s] (from the exact elastic solution of the same geometry).
+///
+/// Plateau: the mean over [t1 + tau/4, t1 + 3 tau/4], away from the rounded fronts. Minimum:
+/// in [t1 + 3 tau/4, t1 + 3 tau/2], the lowest velocity before the history rises again by more
+/// than `recovery` [m/s] above it (the spall signal, Dandekar & Bartkowski 2001). Without such a
+/// rise in the window (no spall: the free surface comes to rest until the pulse, ringing in the
+/// target, returns after 2 wt/C_l >= 2 tau) the lowest velocity in the window.
+inline Pullback find_pullback(const std::vector<double>& t, const std::vector<double>& v, double t1,
+                              double tau, double recovery) {
+  Pullback p;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= t1 + 0.25 * tau && t[k] <= t1 + 0.75 * tau) {
+      sum += v[k];
+      ++n;
+    }
+  p.plateau = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+  p.minimum = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < t1 + 0.75 * tau) continue;
+    if (t[k] > t1 + 1.5 * tau) break;
+    if (v[k] < p.minimum) {
+      p.minimum = v[k];
+      p.time_of_minimum = t[k];
+    } else if (v[k] > p.minimum + recovery) {
+      p.recovered = true;
+      break;
+    }
+  }
+  if (!std::isfinite(p.minimum)) p.minimum = std::numeric_limits<double>::quiet_NaN();
+  return p;
+}
 
 /// \brief Flyer-plate geometry and numerics, SI units. Defaults: the chapter's SiC shot at
 /// 148 m/s with 16 particles through the flyer (spacing 0.1955 mm, chapter section 7.4).
@@ -61,7 +114,7 @@ template <int Dim>
 struct FlyerPlateResult {
   std::vector<double> time, velocity;              ///< free-surface history [s], [m/s]
   std::vector<double> flyer_time, flyer_velocity;  ///< flyer mean velocity [s], [m/s]
-  std::vector<EnergyRecord> energies;
+  std::vector<observe::EnergyRecord> energies;
   std::vector<Vec<Dim, double>> momentum;
   ElasticPlateImpact exact;  ///< exact elastic solution for the same geometry
   std::size_t particles = 0, steps = 0, probe_particles = 0, correction_fallbacks = 0;
@@ -84,16 +137,6 @@ struct FlyerPlateResult {
   std::vector<int> final_body;
 };
 
-/// \brief Longitudinal wave speed sqrt((K + 4G/3)/rho) [m/s] of a model at rest.
-template <class Model>
-double longitudinal_speed(const Model& model) {
-  material::Point<typename Model::Real> pt;
-  pt.rho = model.reference_density();
-  typename Model::State st{};
-  model.update(pt, st);
-  return double(pt.c);
-}
-
 /// \brief Runs the flyer-plate scene with scheme S and material `model` for flyer and target.
 /// Extra observers (snapshots, progress) are called beside the built-in probes.
 template <class S, class Model, class... Obs>
@@ -104,10 +147,10 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   cfg.validate(dim);
   Simulation<S> sim;
   if constexpr (S::Viscosity::enabled) sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
-  if constexpr (S::Contact::enabled) sim.contact = sph::PenaltyContact(cfg.contact_kappa);
+  if constexpr (S::Contact::enabled) sim.contact = contact::PenaltyContact(cfg.contact_kappa);
   sim.integrator = time::Leapfrog(cfg.cfl);
 
-  Body<dim> flyer, target;
+  scene::Body<dim> flyer, target;
   flyer.name = "flyer";
   target.name = "target";
   // Whole numbers of rows, laid from the impact plane x = 0 outwards, so the facing rows are one
@@ -129,9 +172,9 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   sim.add_body(flyer, model);
   const std::size_t tb = sim.add_body(target, model);
 
-  FreeSurfaceProbe probe(tb);
-  BodyMeanVelocity flyer_v(0);
-  EnergyTally<dim> energies(10);
+  observe::FreeSurfaceProbe probe(tb);
+  observe::BodyMeanVelocity flyer_v(0);
+  observe::EnergyTally<dim> energies(10);
   const auto start = std::chrono::steady_clock::now();
   sim.run(cfg.end_time, probe, flyer_v, energies, extra...);
   FlyerPlateResult<dim> r;
@@ -160,8 +203,8 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   }
   if (cfg.l1_window > 0) window = cfg.l1_window;
   r.l1_window_s = window;
-  r.l1_error = l1_error(r.time, r.velocity, r.exact, 0.0, window);
-  r.arrival_time_s = first_crossing(r.time, r.velocity, 0.5 * cfg.velocity);
+  r.l1_error = analysis::l1_error(r.time, r.velocity, r.exact, 0.0, window);
+  r.arrival_time_s = analysis::first_crossing(r.time, r.velocity, 0.5 * cfg.velocity);
   for (double v : r.velocity) r.peak_velocity = std::max(r.peak_velocity, v);
   // Spall signal: a rise of 5% of the impact velocity after the minimum counts as recovery.
   r.pullback = find_pullback(r.time, r.velocity, r.exact.arrival(), r.exact.pulse_length(),
@@ -206,4 +249,4 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   return r;
 }
 
-}  // namespace shatter::scene
+}  // namespace cases

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Output observers: VTK snapshots and a progress line. (scene/ is the only library folder that
+// Output observers: VTK snapshots and a progress line. (observe/ is the only library folder that
 // may include io/.)
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include "shatter/core/types.hpp"
 #include "shatter/io/vtk.hpp"
 
-namespace shatter::scene {
+namespace shatter::observe {
 
 /// \brief Writes DIR/PREFIX_NNNN.vtp every `interval` seconds of simulated time (and at the
 /// start and end), and DIR/PREFIX.pvd at the end. Fields: velocity [m/s], density [kg/m^3],
@@ -115,4 +115,4 @@ class Progress {
   Clock::time_point start_{}, last_{};
 };
 
-}  // namespace shatter::scene
+}  // namespace shatter::observe

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// In-memory observers: a free-surface velocity probe and energy/momentum tallies.
+// In-memory observers: a free-surface velocity probe and a body's mean velocity.
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -9,7 +9,7 @@
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
 
-namespace shatter::scene {
+namespace shatter::observe {
 
 /// \brief Mean x-velocity of a body's rear (largest x) face near its centre line: the particles
 /// of the last row within one spacing of the body's centre in the other coordinates. The
@@ -111,58 +111,4 @@ class BodyMeanVelocity {
   std::vector<double> t_, v_;
 };
 
-/// \brief One row of the energy tally [J] (per unit depth in 2D, per unit area in 1D).
-struct EnergyRecord {
-  double time = 0, kinetic = 0, internal = 0, contact = 0, plastic_work = 0;
-  double total() const { return kinetic + internal + contact; }
-};
-
-/// \brief Kinetic, internal (includes elastic strain energy and heat), contact-spring energy and
-/// cumulative plastic work, and linear momentum, every `interval` steps (and at start and end).
-template <int Dim>
-class EnergyTally {
- public:
-  explicit EnergyTally(std::size_t interval = 10) : interval_(interval ? interval : 1) {}
-
-  template <class Sim>
-  void on_start(const Sim& sim) {
-    record(sim);
-  }
-  template <class Sim>
-  void on_step(const Sim& sim) {
-    if (sim.step_count() % interval_ == 0) record(sim);
-  }
-  template <class Sim>
-  void on_end(const Sim& sim) {
-    if (rows_.empty() || rows_.back().time != double(sim.time())) record(sim);
-  }
-
-  const std::vector<EnergyRecord>& rows() const { return rows_; }
-  const std::vector<Vec<Dim, double>>& momentum() const { return momentum_; }
-
- private:
-  template <class Sim>
-  void record(const Sim& sim) {
-    const auto& ps = sim.particles();
-    const auto& wp = sim.plastic_work();
-    EnergyRecord r;
-    r.time = double(sim.time());
-    Vec<Dim, double> mom = Vec<Dim, double>::Zero();
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const double m = double(ps.m[i]);
-      r.kinetic += 0.5 * m * ps.v[i].template cast<double>().squaredNorm();
-      r.internal += m * double(ps.e[i]);
-      if (!wp.empty()) r.plastic_work += m * double(wp[i]);
-      mom += m * ps.v[i].template cast<double>();
-    }
-    r.contact = double(sim.contact_energy());
-    rows_.push_back(r);
-    momentum_.push_back(mom);
-  }
-
-  std::size_t interval_;
-  std::vector<EnergyRecord> rows_;
-  std::vector<Vec<Dim, double>> momentum_;
-};
-
-}  // namespace shatter::scene
+}  // namespace shatter::observe

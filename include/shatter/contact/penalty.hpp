@@ -1,24 +1,20 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Contact between particles that share no SPH interaction: particles of different bodies (and,
-// with pseudo-springs, particles whose spring has broken). The pair list of candidate contacts
-// is found by the driver each step; here is only the pair force.
+// Penalty contact between particles that share no SPH interaction: particles of different
+// bodies (and, with pseudo-springs, particles whose spring has broken). The candidate pairs come
+// from contact/candidates.hpp; here is only the pair force.
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
 
+#include "shatter/contact/concepts.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 
-namespace shatter::sph {
-
-/// \brief No contact: bodies pass through each other; no contact search is made.
-struct NoContact {
-  static constexpr bool enabled = false;
-};
+namespace shatter::contact {
 
 /// \brief Frictionless penalty contact that only pushes.
 ///
@@ -35,6 +31,7 @@ struct NoContact {
 /// the same scale as the kernel smoothing, and the spring's period stays above the CFL step.
 struct PenaltyContact {
   static constexpr bool enabled = true;
+  static constexpr const char* name = "penalty";
   double kappa = 1.0;
   /// Verlet skin of the candidate list, in spacings: candidates are searched within (1 + skin)
   /// spacings and the search is repeated once a particle has moved skin/2 spacings.
@@ -94,4 +91,4 @@ struct PenaltyContact {
   }
 };
 
-}  // namespace shatter::sph
+}  // namespace shatter::contact

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "shatter/boundary/concepts.hpp"
+#include "shatter/core/error.hpp"
+#include "shatter/core/parallel.hpp"
+#include "shatter/core/particles.hpp"
+
+namespace shatter::boundary {
+
+/// \brief One rigid plane: points x with (x - point) . normal >= 0 are on the body side.
+template <int Dim, class Real = double>
+struct Wall {
+  Vec<Dim, Real> point = Vec<Dim, Real>::Zero();   ///< a point of the plane [m]
+  Vec<Dim, Real> normal = Vec<Dim, Real>::Zero();  ///< unit normal towards the bodies
+  Real friction = 0;                               ///< Coulomb coefficient mu >= 0
+};
+
+/// \brief Rigid, fixed walls with penalty contact and optional Coulomb friction.
+///
+/// A particle meets the wall as it would meet its own mirror image in contact/penalty.hpp: at a
+/// distance d < s/2 from the plane (s its body's spacing) the wall pushes with
+/// F_n = k (s - 2d) along the normal, k = kappa rho c^2 s^(Dim-2), so a particle at rest on the
+/// wall sits where a lattice neighbour would. Friction opposes the tangential velocity v_t with
+/// |F_t| = min(mu F_n, m |v_t| / dt) (Coulomb, capped so that one step never reverses v_t).
+/// The wall does no work in the normal direction over a closed contact (the penalty is
+/// conservative); friction removes energy, recorded in work() together with the penalty's
+/// stored energy being returned, as the time integral of F . v over the particles.
+template <int Dim, class Real = double>
+class RigidWalls {
+ public:
+  static constexpr bool enabled = true;
+  static constexpr const char* name = "rigid-walls";
+  double kappa = 1.0;  ///< penalty stiffness factor, as PenaltyContact's
+
+  /// Adds a wall; the normal is normalised and must not be zero; friction in [0, inf).
+  void add(const Wall<Dim, Real>& w) {
+    const Real n = w.normal.norm();
+    require(n > Real(0), "RigidWalls", "|normal|", double(n), "(0, inf)");
+    require(w.friction >= Real(0), "RigidWalls", "friction coefficient", double(w.friction),
+            "[0, inf)");
+    Wall<Dim, Real> u = w;
+    u.normal /= n;
+    walls_.push_back(u);
+  }
+  const std::vector<Wall<Dim, Real>>& walls() const { return walls_; }
+
+  /// Adds the wall accelerations to ps.a; returns the shortest sqrt(m / (2 k)) of the particles
+  /// touching a wall [s] (+inf when none does).
+  Real add_forces(Particles<Dim, Real>& ps, std::span<const Real> body_spacing, Real dt) {
+    Real tmin = std::numeric_limits<Real>::infinity();
+    for (const auto& w : walls_) {
+      // Power of the wall forces, accumulated per particle in gather form and summed serially
+      // afterwards (order-independent of the thread count).
+      power_.assign(ps.size(), Real(0));
+      const Real t = parallel_min<Real>(
+          0, ps.size(), std::numeric_limits<Real>::infinity(), [&](std::size_t i) {
+            const Real s = body_spacing[ps.body[i]];
+            const Real d = (ps.x[i] - w.point).dot(w.normal);
+            if (d >= Real(0.5) * s) return std::numeric_limits<Real>::infinity();
+            const Real k = Real(kappa) * ps.rho[i] * ps.c[i] * ps.c[i] * std::pow(s, Real(Dim - 2));
+            const Real fn = k * (s - Real(2) * d);
+            Vec<Dim, Real> f = fn * w.normal;
+            if (w.friction > Real(0)) {
+              const Vec<Dim, Real> vt = ps.v[i] - ps.v[i].dot(w.normal) * w.normal;
+              const Real vtn = vt.norm();
+              if (vtn > Real(0)) {
+                const Real ft =
+                    std::min(w.friction * fn, dt > Real(0) ? ps.m[i] * vtn / dt : Real(0));
+                f -= (ft / vtn) * vt;
+              }
+            }
+            ps.a[i] += f / ps.m[i];
+            power_[i] = f.dot(ps.v[i]);
+            return std::sqrt(ps.m[i] / (Real(2) * k));
+          });
+      tmin = std::min(tmin, t);
+      Real p = 0;
+      for (Real q : power_) p += q;
+      work_ += double(p) * double(dt);
+    }
+    return tmin;
+  }
+
+  /// Work done by the walls on the particles so far [J], F . v integrated over the steps with
+  /// the velocity of the half step (per unit depth in 2D, per unit area in 1D).
+  double work() const { return work_; }
+
+ private:
+  std::vector<Wall<Dim, Real>> walls_;
+  std::vector<Real> power_;
+  double work_ = 0;
+};
+
+}  // namespace shatter::boundary

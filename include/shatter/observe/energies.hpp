@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Energy and momentum tallies: totals and per body, by mechanism.
+#include <cmath>
+#include <vector>
+
+#include "shatter/core/types.hpp"
+
+namespace shatter::observe {
+
+/// \brief One row of the energy tally [J] (per unit depth in 2D, per unit area in 1D).
+///
+/// `internal` is the whole specific internal energy times mass: elastic strain energy, the
+/// EOS's compression energy, plastic work and artificial-viscosity heat. The last two are also
+/// tallied on their own (cumulative), so internal - plastic_work - viscous_heat is the
+/// recoverable (elastic and compression) part. `contact` is the energy stored in contact springs
+/// (penalty contact is conservative); `boundary_work` the work walls have done on the particles.
+/// Pseudo-springs store no energy (they carry no stiffness of their own), so breaking them
+/// releases none; the energy of cracking is in the material's plastic work and internal energy.
+struct EnergyRecord {
+  double time = 0, kinetic = 0, internal = 0, contact = 0, plastic_work = 0, viscous_heat = 0;
+  double boundary_work = 0;
+  double total() const { return kinetic + internal + contact; }
+  /// Recoverable internal energy: internal - plastic work - viscous heat.
+  double elastic() const { return internal - plastic_work - viscous_heat; }
+};
+
+/// \brief Kinetic, internal, contact energy, plastic work and viscous heat, in total and per
+/// body, and linear momentum, every `interval` steps (and at start and end). The closure error
+/// is (total - boundary work) - total at the start, relative to the start's total.
+template <int Dim>
+class EnergyTally {
+ public:
+  explicit EnergyTally(std::size_t interval = 10) : interval_(interval ? interval : 1) {}
+
+  template <class Sim>
+  void on_start(const Sim& sim) {
+    record(sim);
+  }
+  template <class Sim>
+  void on_step(const Sim& sim) {
+    if (sim.step_count() % interval_ == 0) record(sim);
+  }
+  template <class Sim>
+  void on_end(const Sim& sim) {
+    if (rows_.empty() || rows_.back().time != double(sim.time())) record(sim);
+  }
+
+  const std::vector<EnergyRecord>& rows() const { return rows_; }
+  /// Rows per body: body_rows()[b][k] at the time of rows()[k] (contact and boundary work are
+  /// not split by body: 0 there).
+  const std::vector<std::vector<EnergyRecord>>& body_rows() const { return body_rows_; }
+  const std::vector<Vec<Dim, double>>& momentum() const { return momentum_; }
+  /// Largest |total - boundary work - first total| / |first total| over the rows.
+  double closure_error() const {
+    double worst = 0;
+    for (const auto& r : rows_)
+      worst = std::max(worst, std::abs(r.total() - r.boundary_work - rows_.front().total()) /
+                                  std::abs(rows_.front().total()));
+    return worst;
+  }
+
+ private:
+  template <class Sim>
+  void record(const Sim& sim) {
+    const auto& ps = sim.particles();
+    const auto& wp = sim.plastic_work();
+    const auto& heat = sim.viscous_heat();
+    const auto& bodies = sim.bodies();
+    if (body_rows_.size() != bodies.size()) body_rows_.assign(bodies.size(), {});
+    EnergyRecord r;
+    r.time = double(sim.time());
+    Vec<Dim, double> mom = Vec<Dim, double>::Zero();
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      EnergyRecord rb;
+      rb.time = r.time;
+      for (std::size_t i = bodies[b].begin; i < bodies[b].end; ++i) {
+        const double m = double(ps.m[i]);
+        rb.kinetic += 0.5 * m * ps.v[i].template cast<double>().squaredNorm();
+        rb.internal += m * double(ps.e[i]);
+        if (!wp.empty()) rb.plastic_work += m * double(wp[i]);
+        if (!heat.empty()) rb.viscous_heat += m * double(heat[i]);
+        mom += m * ps.v[i].template cast<double>();
+      }
+      r.kinetic += rb.kinetic;
+      r.internal += rb.internal;
+      r.plastic_work += rb.plastic_work;
+      r.viscous_heat += rb.viscous_heat;
+      body_rows_[b].push_back(rb);
+    }
+    r.contact = double(sim.contact_energy());
+    r.boundary_work = double(sim.boundary_work());
+    rows_.push_back(r);
+    momentum_.push_back(mom);
+  }
+
+  std::size_t interval_;
+  std::vector<EnergyRecord> rows_;
+  std::vector<std::vector<EnergyRecord>> body_rows_;
+  std::vector<Vec<Dim, double>> momentum_;
+};
+
+}  // namespace shatter::observe

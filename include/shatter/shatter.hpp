@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Everything a user composes a scene and a scheme from, in one include (for users only: the
+// library's own headers include what they use).
+#include "shatter/analysis/plate_impact.hpp"
+#include "shatter/analysis/signal.hpp"
+#include "shatter/bond/connectivity.hpp"
+#include "shatter/bond/pseudo_spring.hpp"
+#include "shatter/bond/rules.hpp"
+#include "shatter/boundary/rigid_wall.hpp"
+#include "shatter/contact/penalty.hpp"
+#include "shatter/formulation/cartesian.hpp"
+#include "shatter/kernel/cubic_spline.hpp"
+#include "shatter/kernel/wendland_c2.hpp"
+#include "shatter/kernel/wendland_c4.hpp"
+#include "shatter/material/material_point.hpp"
+#include "shatter/material/presets.hpp"
+#include "shatter/material/wave_speed.hpp"
+#include "shatter/neighbour/brute_force.hpp"
+#include "shatter/neighbour/cell_list.hpp"
+#include "shatter/observe/energies.hpp"
+#include "shatter/observe/output.hpp"
+#include "shatter/observe/probes.hpp"
+#include "shatter/scene/body.hpp"
+#include "shatter/solver/simulation.hpp"
+#include "shatter/version.hpp"

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The neighbour phase of a step: re-sorting by cell, the fixed or rebuilt interaction list, and
+// the contact candidates between bodies and fragments.
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "shatter/bond/connectivity.hpp"
+#include "shatter/core/error.hpp"
+#include "shatter/solver/state.hpp"
+
+namespace shatter::solver {
+
+/// \brief Radius of every search [m]: the fixed-connectivity radius (or the kernel support) of
+/// the body that needs the farthest, and at least one spacing (contact).
+template <Scheme S>
+typename S::Real search_radius(const State<S>& st, const typename S::Interaction& inter) {
+  using Real = typename S::Real;
+  Real r = 0;
+  for (const auto& b : st.bodies) {
+    Real rb = Real(S::Kernel::support) * b.h_ratio * b.spacing;
+    if constexpr (S::Interaction::fixed) rb = Real(inter.radius(S::dim, b.spacing));
+    r = std::max({r, rb, b.spacing});
+  }
+  return r;
+}
+
+/// \brief Rejects a kernel too short for the interaction list, naming the body.
+template <Scheme S>
+void check_support(const State<S>& st, const typename S::Interaction& inter) {
+  using Real = typename S::Real;
+  for (const auto& b : st.bodies) {
+    const Real support = Real(S::Kernel::support) * b.h_ratio;
+    if constexpr (S::Interaction::fixed) {
+      const Real rf = Real(inter.radius(S::dim, 1.0));
+      require(support > rf, b.name,
+              "kernel support / spacing (support * h_ratio) for fixed connectivity",
+              double(support),
+              fmt::format("({:g}, inf): the kernel must reach the immediate neighbours", rf));
+    } else {
+      require(support > Real(1), b.name, "kernel support / spacing", double(support), "(1, inf)");
+    }
+  }
+}
+
+/// \brief Sorts particles by cell inside each body (a body stays one contiguous range) and
+/// carries every array of the registry along (solver::permute).
+template <Scheme S>
+void resort(State<S>& st, const typename S::Interaction& inter) {
+  typename S::NeighbourSearch search;
+  search.build(std::span<const Vec<S::dim, typename S::Real>>(st.particles.x),
+               search_radius(st, inter));
+  std::vector<std::vector<std::uint32_t>> per_body(st.bodies.size());
+  if constexpr (requires { search.cell_order(); }) {
+    for (auto i : search.cell_order()) per_body[st.particles.body[i]].push_back(i);
+  } else {
+    for (std::uint32_t i = 0; i < st.size(); ++i) per_body[st.particles.body[i]].push_back(i);
+  }
+  std::vector<std::uint32_t> order;
+  order.reserve(st.size());
+  for (auto& v : per_body) order.insert(order.end(), v.begin(), v.end());
+  permute(st, order);
+}
+
+/// \brief Fixed connectivity (at t = 0): every pair of the same body closer than the body's
+/// connectivity radius, and pairs of bonded bodies closer than the smaller of their radii; with
+/// bonds, a spring on every entry (bond::init_springs) and zero damage.
+template <Scheme S>
+void build_fixed_connectivity(State<S>& st, const typename S::Interaction& inter) {
+  using Real = typename S::Real;
+  typename S::NeighbourSearch search;
+  const auto& ps = st.particles;
+  const std::span<const Vec<S::dim, Real>> x(ps.x);
+  const Real r = search_radius(st, inter);
+  search.build(x, r);
+  std::vector<Real> rb2;
+  for (const auto& b : st.bodies) {
+    const Real rr = Real(inter.radius(S::dim, b.spacing));
+    rb2.push_back(rr * rr);
+  }
+  search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    const auto bi = ps.body[i], bj = ps.body[j];
+    if (bi == bj) return d2 < rb2[bi];
+    return bond::find_interface(st.interfaces, bi, bj) != nullptr &&
+           d2 < std::min(rb2[bi], rb2[bj]);
+  });
+  if constexpr (S::Bonds::enabled) {
+    bond::init_springs(ps, st.pairs, st.interfaces, st.springs, st.entry_row);
+    st.template get<field::Damage>().assign(ps.size(), 0.0f);
+  }
+}
+
+/// \brief True if i and j share a spring that still carries interaction (binary search in
+/// row i; rows are sorted).
+template <Scheme S>
+bool connected(const State<S>& st, std::uint32_t i, std::uint32_t j) {
+  const auto* b = st.pairs.index.data() + st.pairs.begin(i);
+  const auto* e = st.pairs.index.data() + st.pairs.end(i);
+  const auto* it = std::lower_bound(b, e, j);
+  if (it == e || *it != j) return false;
+  if constexpr (S::Bonds::enabled)
+    return st.springs.f[std::size_t(it - st.pairs.index.data())] > 0;
+  else
+    return true;
+}
+
+/// \brief The neighbour phase after the drift: ordinary SPH rebuilds its list (within the
+/// kernel support, same body) in `search`; fixed connectivity keeps the list of t = 0. Then the
+/// contact candidates (contact/candidates.hpp): pairs of different bodies, and with bonds pairs
+/// whose spring has broken; none at all in a one-body scene without bonds.
+template <Scheme S>
+void update_neighbours(State<S>& st, const typename S::Interaction& inter,
+                       const typename S::Contact& contact, typename S::NeighbourSearch& search,
+                       typename S::Real dt) {
+  using Real = typename S::Real;
+  const auto& ps = st.particles;
+  const std::span<const Vec<S::dim, Real>> x(ps.x);
+  const Real r = search_radius(st, inter);
+  bool built = false;
+  if constexpr (!S::Interaction::fixed) {
+    search.build(x, r);
+    built = true;
+    const Real sup = Real(S::Kernel::support);
+    search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+      const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
+      return ps.body[i] == ps.body[j] && d2 < rr * rr;
+    });
+  }
+  if constexpr (S::Contact::enabled) {
+    if (st.bodies.size() < 2 && !S::Bonds::enabled) {
+      st.contact.set_none(ps.size());  // one body whose pairs all interact: nothing to touch
+      return;
+    }
+    Real smax = 0;
+    for (const auto& b : st.bodies) smax = std::max(smax, b.spacing);
+    st.contact.update(search, built, r, ps, smax, Real(contact.skin), dt,
+                      [&](std::uint32_t i, std::uint32_t j) {
+                        if (ps.body[i] != ps.body[j]) return true;
+                        // Within a body, fragments (broken springs) meet through contact.
+                        if constexpr (S::Bonds::enabled)
+                          return !connected(st, i, j);
+                        else
+                          return false;
+                      });
+  }
+}
+
+}  // namespace shatter::solver

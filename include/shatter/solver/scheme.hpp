@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A scheme is a bag of independent policies. Users derive from SchemeDefaults and override
+// only what they change, by name, in any order:
+//
+//   struct MyScheme : shatter::SchemeDefaults<2> {
+//     using Kernel = shatter::kernel::CubicSpline;
+//     using Materials = shatter::material::Set<MyModel>;
+//   };
+//
+// (Named members instead of a long positional template list: a positional list breaks every
+// user scheme whenever a policy is added, and reads badly with eight parameters.)
+#include <array>
+#include <concepts>
+#include <string_view>
+#include <utility>
+
+#include "shatter/bond/concepts.hpp"
+#include "shatter/boundary/concepts.hpp"
+#include "shatter/contact/concepts.hpp"
+#include "shatter/contact/penalty.hpp"
+#include "shatter/formulation/cartesian.hpp"
+#include "shatter/kernel/concepts.hpp"
+#include "shatter/kernel/wendland_c2.hpp"
+#include "shatter/material/eos/linear.hpp"
+#include "shatter/material/set.hpp"
+#include "shatter/material/strength/elastic.hpp"
+#include "shatter/neighbour/cell_list.hpp"
+#include "shatter/neighbour/concepts.hpp"
+#include "shatter/solver/communication.hpp"
+#include "shatter/sph/concepts.hpp"
+#include "shatter/sph/correction.hpp"
+#include "shatter/sph/interaction.hpp"
+#include "shatter/sph/viscosity.hpp"
+#include "shatter/time/concepts.hpp"
+#include "shatter/time/leapfrog.hpp"
+
+namespace shatter {
+
+/// \brief Defaults for every scheme policy: elastic material, Wendland C2, cell list, fixed
+/// connectivity, Randles-Libersky correction, Monaghan viscosity, penalty contact, no bonds,
+/// no boundaries, leapfrog, Cartesian particles (uniaxial / plane strain / 3D), one process.
+/// Dimension and precision are template parameters.
+template <int Dim, class Real_ = double>
+struct SchemeDefaults {
+  static constexpr int dim = Dim;
+  using Real = Real_;
+  using Kernel = kernel::WendlandC2;
+  using NeighbourSearch = neighbour::CellList<Dim, Real_>;
+  using Interaction = sph::FixedConnectivity;
+  using Correction = sph::RandlesLibersky;
+  using Viscosity = sph::MonaghanViscosity;
+  using Contact = contact::PenaltyContact;
+  using Bonds = bond::NoBonds;
+  using Boundaries = boundary::None;
+  using Integrator = time::Leapfrog;
+  using Formulation = formulation::Cartesian;
+  using Communication = solver::Serial;
+  using Materials = material::Set<material::Elastic<material::Linear<Real_>>>;
+};
+
+/// \brief What the driver needs of a scheme; a readable error instead of a template backtrace.
+template <class S>
+concept Scheme = requires {
+  { S::dim } -> std::convertible_to<int>;
+  typename S::Real;
+  typename S::Kernel;
+  typename S::NeighbourSearch;
+  typename S::Interaction;
+  typename S::Correction;
+  typename S::Viscosity;
+  typename S::Contact;
+  typename S::Bonds;
+  typename S::Boundaries;
+  typename S::Integrator;
+  typename S::Formulation;
+  typename S::Communication;
+  typename S::Materials;
+  requires S::dim >= 1 && S::dim <= 3;
+  requires kernel::Kernel<typename S::Kernel, S::dim, typename S::Real>;
+  requires neighbour::NeighbourSearch<typename S::NeighbourSearch, S::dim, typename S::Real>;
+  requires sph::InteractionList<typename S::Interaction>;
+  requires sph::Correction<typename S::Correction>;
+  requires sph::Viscosity<typename S::Viscosity>;
+  requires contact::Contact<typename S::Contact, S::dim, typename S::Real>;
+  requires bond::Bonds<typename S::Bonds>;
+  requires boundary::Boundary<typename S::Boundaries, S::dim, typename S::Real>;
+  requires time::Integrator<typename S::Integrator>;
+  requires formulation::Formulation<typename S::Formulation, S::dim, typename S::Real>;
+};
+
+/// \brief Rules that join two policies, one readable message each (checked where a Simulation
+/// of the scheme is instantiated).
+template <Scheme S>
+constexpr bool check_scheme() {
+  static_assert(!S::Bonds::enabled || S::Interaction::fixed,
+                "scheme: pseudo-spring bonds need fixed connectivity (Interaction = "
+                "sph::FixedConnectivity): springs attach to the pairs of t = 0");
+  static_assert(!S::Bonds::enabled || S::Contact::enabled,
+                "scheme: pseudo-spring bonds need a contact policy: broken pairs and fragments "
+                "meet only through contact");
+  static_assert(std::is_same_v<typename S::Real, double> || std::is_same_v<typename S::Real, float>,
+                "scheme: Real must be double or float");
+  return true;
+}
+
+/// \brief The resolved policy names of a scheme, {slot, name} (for summaries: a mistyped
+/// override shows there).
+template <Scheme S>
+std::array<std::pair<std::string_view, std::string_view>, 11> policy_names() {
+  return {{{"dimension", S::dim == 1   ? "1"
+                         : S::dim == 2 ? "2"
+                                       : "3"},
+           {"kernel", S::Kernel::name},
+           {"neighbour_search", S::NeighbourSearch::name},
+           {"interaction", S::Interaction::name},
+           {"correction", S::Correction::name},
+           {"viscosity", S::Viscosity::name},
+           {"contact", S::Contact::name},
+           {"bonds", S::Bonds::name},
+           {"boundaries", S::Boundaries::name},
+           {"integrator", S::Integrator::name},
+           {"formulation", S::Formulation::name}}};
+}
+
+}  // namespace shatter

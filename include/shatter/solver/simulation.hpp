@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The thin driver: holds the state and the policies, assembles bodies, runs the step of
+// solver/step.hpp in a time loop and calls observers. What a step does is in step.hpp.
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "shatter/core/error.hpp"
+#include "shatter/solver/queries.hpp"
+#include "shatter/solver/step.hpp"
+
+namespace shatter::solver {
+
+/// \brief What add_body needs of a body description (scene::Body is one): a name, the lattice
+/// spacing [m], h / spacing, the initial velocity [m/s] and the particle positions [m].
+template <class B, int Dim, class Real>
+concept BodyDescription = requires(const B& b) {
+  { b.name } -> std::convertible_to<std::string>;
+  { b.spacing } -> std::convertible_to<Real>;
+  { b.h_ratio } -> std::convertible_to<Real>;
+  { b.velocity } -> std::convertible_to<Vec<Dim, Real>>;
+  { b.points() } -> std::convertible_to<std::vector<Vec<Dim, Real>>>;
+};
+
+/// \brief The simulation driver for a scheme S (see SchemeDefaults).
+///
+/// Usage: set policy parameters (sim.viscosity, sim.contact, sim.integrator, ...; the members
+/// of Policies<S>), add bodies with their materials, call initialise() (or let run() do it),
+/// then run(t_end, observers...).
+template <Scheme S>
+class Simulation : public Policies<S> {
+  static_assert(check_scheme<S>());
+
+ public:
+  static constexpr int dim = S::dim;
+  using Real = typename S::Real;
+  using Kernel = typename S::Kernel;
+  using Materials = typename S::Materials;
+  using ParticleSet = Particles<dim, Real>;
+  using VecD = Vec<dim, Real>;
+  using StateT = State<S>;
+
+  /// \brief Adds a body made of `model`, its particles where body.points() says. Returns its
+  /// index.
+  template <class B, material::StrengthModel M>
+  requires BodyDescription<B, dim, Real> std::size_t add_body(const B& body, const M& model) {
+    static_assert(Materials::template contains<M>,
+                  "add_body: this material type is not in the scheme's material::Set");
+    require(!initialised_, body.name, "add_body after initialise", 1, "(not allowed)");
+    require_positive(body.name, "spacing", body.spacing, "m");
+    require_positive(body.name, "h_ratio (smoothing length / spacing)", body.h_ratio);
+    const std::vector<VecD> pts = body.points();
+    auto& ps = st_.particles;
+    const std::size_t b = st_.bodies.size(), n0 = ps.size();
+    require(b < 65535, body.name, "number of bodies", double(b + 1), "[1, 65535]");
+    ps.resize(n0 + pts.size());
+    const Real rho0 = model.reference_density();
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const std::size_t i = n0 + k;
+      ps.x[i] = pts[k];
+      ps.v[i] = body.velocity;
+      ps.m[i] = S::Formulation::particle_mass(rho0, Real(body.spacing), pts[k]);
+      ps.rho[i] = rho0;
+      ps.h[i] = body.h_ratio * body.spacing;
+      ps.body[i] = static_cast<std::uint16_t>(b);
+      ps.id[i] = static_cast<std::uint32_t>(i);
+    }
+    st_.bodies.push_back({body.name, body.spacing, body.h_ratio, n0, ps.size()});
+    st_.spacing.push_back(body.spacing);
+    auto& vec = std::get<std::vector<Group<M>>>(st_.groups);
+    vec.push_back({model, n0, ps.size(), {}});
+    vec.back().state.resize(pts.size());
+    return b;
+  }
+
+  /// \brief Bonds bodies a and b with tension-only interface springs that break when the
+  /// tensile normal stress across them reaches `strength` [Pa] (the weaker material's tensile
+  /// strength; see bond::Interface). Needs a scheme with pseudo-springs.
+  void bond_bodies(std::size_t a, std::size_t b, Real strength) {
+    static_assert(S::Bonds::enabled, "bond_bodies needs a scheme with pseudo-spring bonds");
+    require(!initialised_, "bond_bodies", "call after initialise", 1, "(not allowed)");
+    require(a < st_.bodies.size() && b < st_.bodies.size() && a != b, "bond_bodies", "body index",
+            double(std::max(a, b)), "two different bodies already added");
+    require_positive("bond_bodies", "interface strength", double(strength), "Pa");
+    st_.interfaces.push_back({std::uint16_t(a), std::uint16_t(b), double(strength)});
+  }
+
+  /// \brief Sorts particles by cell inside each body, builds the interaction list, evaluates
+  /// the materials and the first accelerations and time step.
+  void initialise() {
+    if (initialised_) return;
+    require(!st_.bodies.empty(), "Simulation", "number of bodies", 0, "[1, inf)");
+    check_support(st_, this->interaction);
+    resort(st_, this->interaction);
+    ++clock_.layout_version;
+    if constexpr (S::Interaction::fixed) build_fixed_connectivity(st_, this->interaction);
+    evaluate(st_, clock_, *this, search_);
+    clock_.dt = time_step(st_, clock_, *this);
+    clock_.dt_initial = clock_.dt;
+    initialised_ = true;
+  }
+
+  /// \brief Advances one step of at most max_dt [s] (solver/step.hpp).
+  void step(Real max_dt = std::numeric_limits<Real>::infinity()) {
+    if (!initialised_) initialise();
+    solver::step(st_, clock_, *this, search_, max_dt);
+  }
+
+  /// \brief Runs to t_end [s], calling observers after every step. If the health check stops
+  /// the run, observers' on_end still runs (the failing state is written), then it rethrows.
+  template <class... Obs>
+  void run(Real t_end, Obs&... obs) {
+    if (!initialised_) initialise();
+    require(t_end >= clock_.t, "Simulation::run", "end time", t_end, "[current time, inf)", "s");
+    (notify_start(obs), ...);
+    try {
+      while (clock_.t < t_end * (Real(1) - Real(1e-12))) {
+        step(t_end - clock_.t);
+        (obs.on_step(*this), ...);
+      }
+    } catch (const HealthError&) {
+      (notify_end(obs), ...);
+      throw;
+    }
+    (notify_end(obs), ...);
+  }
+
+  /// \brief Breaks every spring (i, j) with pred(x_i, x_j) true (a pre-crack or notch, or a cut
+  /// in a test); broken springs never heal. Initialises first. Returns the springs broken.
+  template <class Pred>
+  std::size_t break_springs(Pred&& pred) {
+    static_assert(S::Bonds::enabled, "break_springs needs a scheme with pseudo-spring bonds");
+    initialise();
+    auto& sp = st_.springs;
+    const auto& ps = st_.particles;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      for (std::uint32_t k = st_.pairs.begin(i); k < st_.pairs.end(i); ++k)
+        if (sp.f[k] > 0 && pred(ps.x[i], ps.x[st_.pairs.index[k]])) {
+          sp.f[k] = 0;
+          ++n;
+        }
+    for (std::size_t q = 0; q < sp.iface_entry.size(); ++q)
+      if (sp.f[sp.iface_entry[q]] == 0) sp.iface_broken[q] = 1;
+    if (n > 0) st_.contact.invalidate();
+    // The accelerations of the next half kick see the cut.
+    forces(st_, *this, Real(0));
+    clock_.contact_time = contact_forces(st_, *this);
+    return n / 2;
+  }
+
+  // The state, for observers, probes, tests and solvers built on the phases. Velocities and
+  // stresses may be set between steps; positions only before initialise() (the contact
+  // candidates track displacement from the velocities the steps drift with).
+  StateT& state() { return st_; }
+  const StateT& state() const { return st_; }
+  const Clock<Real>& clock() const { return clock_; }
+  const ParticleSet& particles() const { return st_.particles; }
+  ParticleSet& particles() { return st_.particles; }
+  const std::vector<BodyInfo<Real>>& bodies() const { return st_.bodies; }
+  std::span<const Real> body_spacing() const { return st_.spacing; }
+  const neighbour::PairList& pairs() const { return st_.pairs; }
+  const neighbour::PairList& contact_pairs() const { return st_.contact.pairs; }
+  /// Correction matrices C_i (symmetric); schemes with correction only.
+  const auto& correction_matrices() const { return st_.template get<field::Correction>(); }
+  std::size_t correction_fallbacks() const { return clock_.correction_fallbacks; }
+  /// How many times the contact candidates were searched (0 without contact).
+  std::size_t contact_searches() const { return st_.contact.searches(); }
+  Real time() const { return clock_.t; }
+  Real dt() const { return clock_.dt; }
+  std::size_t step_count() const { return clock_.steps; }
+  bool initialised() const { return initialised_; }
+  /// Incremented whenever particles are re-sorted (indices change; creation ids do not).
+  std::size_t layout_version() const { return clock_.layout_version; }
+  /// Cumulative plastic work per particle [J/kg].
+  const std::vector<Real>& plastic_work() const { return st_.template get<field::PlasticWork>(); }
+  /// Cumulative artificial-viscosity heat per particle [J/kg]; empty without viscosity.
+  const std::vector<Real>& viscous_heat() const {
+    if constexpr (StateT::template has<field::ViscousHeat>)
+      return st_.template get<field::ViscousHeat>();
+    else
+      return no_field_;
+  }
+  /// Work the boundaries have done on the particles [J] (0 without boundaries).
+  double boundary_work() const {
+    if constexpr (S::Boundaries::enabled)
+      return this->boundaries.work();
+    else
+      return 0.0;
+  }
+  auto& groups() { return st_.groups; }
+  const auto& groups() const { return st_.groups; }
+  /// Heap bytes of every array the state holds (solver::state_bytes) and of the search grid
+  /// the driver keeps between steps.
+  std::size_t bytes() {
+    std::size_t n = state_bytes(st_);
+    if constexpr (requires { search_.bytes(); }) n += search_.bytes();
+    return n;
+  }
+  /// The search grid's share of bytes() (0 for searches that report none).
+  std::size_t search_bytes() const {
+    if constexpr (requires { search_.bytes(); })
+      return search_.bytes();
+    else
+      return 0;
+  }
+  /// Spring state (interaction factor per pair-list entry); schemes with bonds only.
+  const auto& springs() const {
+    static_assert(S::Bonds::enabled, "springs(): this scheme has no pseudo-spring bonds");
+    return st_.springs;
+  }
+  std::size_t broken_springs() const { return solver::broken_springs(st_); }
+  std::vector<Real> intact_fraction() const { return solver::intact_fraction(st_); }
+  std::vector<Real> damage_field() const { return solver::damage_field(st_); }
+  Real contact_energy() const { return solver::contact_energy(st_, this->contact); }
+
+  /// True when the scheme stores spring arrays (compile-time; for the zero-cost check).
+  static constexpr bool stores_springs = !std::is_empty_v<typename StateT::Springs>;
+
+ private:
+  template <class O>
+  void notify_start(O& o) {
+    if constexpr (requires { o.on_start(*this); }) o.on_start(*this);
+  }
+  template <class O>
+  void notify_end(O& o) {
+    if constexpr (requires { o.on_end(*this); }) o.on_end(*this);
+  }
+
+  StateT st_;
+  Clock<Real> clock_;
+  inline static const std::vector<Real> no_field_{};
+  typename S::NeighbourSearch search_;
+  bool initialised_ = false;
+};
+
+}  // namespace shatter::solver
+
+namespace shatter {
+using solver::BodyInfo;
+using solver::Simulation;
+}  // namespace shatter

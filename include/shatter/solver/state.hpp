@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The solver's state: one registry of every per-particle and per-pair array a scheme keeps.
+// Re-sorting, the memory report, field output and (later) checkpoints and halo packing all walk
+// it through for_each_array, so none of them keeps a hand-written list of arrays.
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "shatter/bond/pseudo_spring.hpp"
+#include "shatter/contact/candidates.hpp"
+#include "shatter/core/fields.hpp"
+#include "shatter/core/particles.hpp"
+#include "shatter/neighbour/pair_list.hpp"
+#include "shatter/solver/material_groups.hpp"
+#include "shatter/solver/scheme.hpp"
+
+namespace shatter::solver {
+
+/// \brief What the driver knows of a body after it is added.
+template <class Real>
+struct BodyInfo {
+  std::string name;
+  Real spacing = 0, h_ratio = 0;
+  std::size_t begin = 0, end = 0;  ///< particle range
+};
+
+namespace detail {
+struct NoSprings {
+  template <class F>
+  void for_each_array(F&&) {}
+};
+}  // namespace detail
+
+/// \brief Every array of a scheme S, grouped as the step uses them.
+///
+/// Per-particle fields beyond the particle set are declared by the policies that need them
+/// (`particle_fields` of the correction, viscosity and bond policies, core/fields.hpp) plus the
+/// solver's own stress factors and plastic work; spring arrays exist only with bonds.
+template <Scheme S>
+struct State {
+  static constexpr int dim = S::dim;
+  using Real = typename S::Real;
+  using ParticleSet = Particles<dim, Real>;
+  using Fields =
+      field::Join<field::List<field::StressFactor, field::PlasticWork>,
+                  field::FieldsOf<typename S::Correction>, field::FieldsOf<typename S::Viscosity>,
+                  field::FieldsOf<typename S::Bonds>>;
+  using Springs = std::conditional_t<S::Bonds::enabled, bond::SpringState<Real>, detail::NoSprings>;
+  using Groups = typename GroupTuple<typename S::Materials>::type;
+
+  ParticleSet particles;
+  field::Store<dim, Real, Fields> fields;
+  neighbour::PairList pairs;              ///< interaction list (fixed or rebuilt)
+  contact::Candidates<Real> contact;      ///< contact candidates (empty without contact)
+  [[no_unique_address]] Springs springs;  ///< spring factors per entry (bonds only)
+  std::vector<std::uint32_t> entry_row;   ///< row of each entry (bonded interfaces only)
+  Groups groups;                          ///< material groups with their model state
+  std::vector<BodyInfo<Real>> bodies;
+  std::vector<Real> spacing;  ///< lattice spacing per body [m]
+  std::vector<bond::Interface> interfaces;
+
+  /// Whether the scheme stores field Tag.
+  template <class Tag>
+  static constexpr bool has = field::Store<dim, Real, Fields>::template has<Tag>;
+  template <class Tag>
+  auto& get() {
+    return fields.template get<Tag>();
+  }
+  template <class Tag>
+  const auto& get() const {
+    return fields.template get<Tag>();
+  }
+  std::size_t size() const { return particles.size(); }
+};
+
+/// \brief Calls f(Tag{}, array) for every array of the state (particle set, policy fields,
+/// spring arrays, pair lists as field::InteractionList / ContactList with their offsets and
+/// indices in turn, and each material group's model state as field::ModelState<M>).
+template <Scheme S, class F>
+void for_each_array(State<S>& st, F&& f) {
+  st.particles.for_each_array(f);
+  st.fields.for_each(f);
+  st.springs.for_each_array(f);
+  if constexpr (S::Bonds::enabled) f(field::EntryRow{}, st.entry_row);
+  f(field::InteractionList{}, st.pairs.offset);
+  f(field::InteractionList{}, st.pairs.index);
+  f(field::ContactList{}, st.contact.pairs.offset);
+  f(field::ContactList{}, st.contact.pairs.index);
+  for_each_group(st.groups, [&](auto& g) {
+    using M = std::decay_t<decltype(g.model)>;
+    if constexpr (!std::is_empty_v<typename M::State>) f(field::ModelState<M>{}, g.state.data);
+  });
+}
+
+/// \brief Heap bytes of every array of the state (capacity, not size).
+template <Scheme S>
+std::size_t state_bytes(State<S>& st) {
+  std::size_t n = 0;
+  for_each_array(st, [&](auto, auto& a) { n += a.capacity() * sizeof(a[0]); });
+  return n;
+}
+
+namespace detail {
+template <class T>
+void reorder(std::span<const std::uint32_t> order, std::vector<T>& f) {
+  std::vector<T> out(f.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = f[order[k]];
+  f.swap(out);
+}
+}  // namespace detail
+
+/// \brief Re-sorts the particles: new index k takes old index order[k]. Every per-particle
+/// array of the registry moves with them; model states move inside their group (a body stays
+/// one contiguous range, so `order` must map each body's range onto itself); with fixed
+/// connectivity the interaction list and every per-entry array (spring factors, interface
+/// springs) are carried to the new indices, each row again in ascending order, so springs keep
+/// their pairs and their damage across a re-sort. The contact candidates are invalidated.
+template <Scheme S>
+void permute(State<S>& st, std::span<const std::uint32_t> order) {
+  const std::size_t n = st.size();
+  for_each_array(st, [&](auto tag, auto& a) {
+    if constexpr (decltype(tag)::extent == field::Extent::particle)
+      if (a.size() == n) detail::reorder(order, a);
+  });
+  for_each_group(st.groups, [&](auto& g) {
+    std::vector<std::uint32_t> local(g.end - g.begin);
+    for (std::size_t k = g.begin; k < g.end; ++k)
+      local[k - g.begin] = order[k] - static_cast<std::uint32_t>(g.begin);
+    g.state.permute(local);
+  });
+  st.contact.invalidate();
+  if constexpr (S::Interaction::fixed) {
+    if (st.pairs.particles() != n || st.pairs.entries() == 0) return;
+    std::vector<std::uint32_t> where(n);  // old index -> new index
+    for (std::size_t k = 0; k < n; ++k) where[order[k]] = std::uint32_t(k);
+    // New entry e comes from old entry from[e]: rows in the new particle order, each sorted by
+    // its neighbours' new indices.
+    neighbour::PairList out;
+    out.offset.assign(n + 1, 0);
+    out.index.resize(st.pairs.entries());
+    std::vector<std::uint32_t> from(st.pairs.entries());
+    for (std::size_t k = 0; k < n; ++k)
+      out.offset[k + 1] = out.offset[k] + (st.pairs.end(order[k]) - st.pairs.begin(order[k]));
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t b = st.pairs.begin(order[k]), e = st.pairs.end(order[k]);
+      std::uint32_t* f = from.data() + out.offset[k];
+      std::iota(f, f + (e - b), b);
+      std::sort(f, f + (e - b), [&](std::uint32_t p, std::uint32_t q) {
+        return where[st.pairs.index[p]] < where[st.pairs.index[q]];
+      });
+      for (std::uint32_t q = 0; q < e - b; ++q)
+        out.index[out.offset[k] + q] = where[st.pairs.index[f[q]]];
+    }
+    st.pairs = std::move(out);
+    for_each_array(st, [&](auto tag, auto& a) {
+      if constexpr (decltype(tag)::extent == field::Extent::entry)
+        if (a.size() == from.size()) detail::reorder(from, a);
+    });
+    if constexpr (S::Bonds::enabled) {
+      std::vector<std::uint32_t> to(from.size());  // old entry -> new entry
+      for (std::size_t e = 0; e < from.size(); ++e) to[from[e]] = std::uint32_t(e);
+      for (auto& e : st.springs.iface_entry) e = to[e];
+      if (!st.entry_row.empty())
+        for (std::size_t k = 0; k < n; ++k)
+          for (std::uint32_t e = st.pairs.begin(k); e < st.pairs.end(k); ++e)
+            st.entry_row[e] = std::uint32_t(k);
+    }
+  }
+}
+
+}  // namespace shatter::solver

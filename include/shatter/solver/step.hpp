@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// One time step, phase by phase (kick-drift-kick leapfrog). `step` at the bottom of this file is
+// the whole sequence; each phase above it is a free function over the state and the policies it
+// uses:
+//   kick, drift                 v += dt/2 a, x += dt v
+//   exchange_kinematics         communication: ghosts of x, v, m, h, rho (serial: nothing)
+//   neighbours                  ordinary SPH rebuilds its list (re-sorting by cell every few
+//                               steps); fixed connectivity keeps the list of t = 0; contact
+//                               candidates (solver/neighbours.hpp)
+//   velocity gradient + material  per material group on its concrete model, one fused loop:
+//                               pair pass 1 (correction, velocity gradient), the material update
+//                               (continuity, Jaumann, strength, EOS, sound speed, energy) and the
+//                               particle's stress factor sigma C / rho^2 for pass 2
+//   refresh                     communication: ghosts of stress factors, correction, damage, c
+//   bonds                       spring factors from the new damage; interface springs
+//   forces                      pair pass 2 from the new stress, artificial viscosity (its heat
+//                               goes into the energy); formulation source terms
+//   contact, boundaries         penalty contact between bodies and fragments; walls
+//   kick, time step, health     v += dt/2 a; the global CFL / contact / wall step; the check
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "shatter/bond/pseudo_spring.hpp"
+#include "shatter/core/parallel.hpp"
+#include "shatter/material/point.hpp"
+#include "shatter/material/update_range.hpp"
+#include "shatter/solver/health.hpp"
+#include "shatter/solver/neighbours.hpp"
+#include "shatter/solver/state.hpp"
+#include "shatter/sph/pair_rates.hpp"
+
+namespace shatter::solver {
+
+/// \brief The runtime parameters of every policy of scheme S. Empty "off" policies take no
+/// space. Simulation<S> derives from it, so `sim.viscosity = ...` sets a parameter.
+template <Scheme S>
+struct Policies {
+  [[no_unique_address]] typename S::Interaction interaction{};
+  [[no_unique_address]] typename S::Correction correction{};
+  [[no_unique_address]] typename S::Viscosity viscosity{};
+  [[no_unique_address]] typename S::Contact contact{};
+  [[no_unique_address]] typename S::Bonds bonds{};
+  [[no_unique_address]] typename S::Boundaries boundaries{};
+  [[no_unique_address]] typename S::Integrator integrator{};
+  [[no_unique_address]] typename S::Communication communication{};
+  HealthLimits health{};
+};
+
+/// \brief Time and step bookkeeping of a run, kept with the state (a checkpoint needs it).
+template <class Real>
+struct Clock {
+  Real t = 0, dt = 0, dt_initial = 0;  ///< [s]
+  std::size_t steps = 0;
+  std::size_t layout_version = 0;  ///< bumped by every re-sort
+  std::size_t correction_fallbacks = 0;
+  int since_resort = 0;
+  Real contact_time = std::numeric_limits<Real>::infinity();   ///< [s], see time_step
+  Real boundary_time = std::numeric_limits<Real>::infinity();  ///< [s]
+};
+
+namespace detail {
+/// Pair weights: the spring factors with bonds, 1 for every pair without.
+template <Scheme S>
+auto weights(const State<S>& st) {
+  if constexpr (S::Bonds::enabled)
+    return sph::EntryWeights{st.springs.f.data()};
+  else
+    return sph::UnitWeights{};
+}
+
+/// Where pass 2 puts the viscous heating: into e, and into the cumulative viscous heat when the
+/// viscosity declares that field (energy budget by mechanism).
+template <class Real>
+struct AddAndTallyHeating {
+  Real* e = nullptr;
+  Real* heat = nullptr;
+  Real dt = 0;
+  void operator()(std::size_t i, Real rate) const {
+    e[i] += dt * rate;
+    heat[i] += dt * rate;
+  }
+};
+}  // namespace detail
+
+/// \brief Phase "neighbours" with the re-sort of ordinary SPH every `resort_interval` steps.
+template <Scheme S>
+void neighbours(State<S>& st, Clock<typename S::Real>& clock, const Policies<S>& pol,
+                typename S::NeighbourSearch& search, typename S::Real dt) {
+  if constexpr (!S::Interaction::fixed) {
+    if (++clock.since_resort >= std::max(1, pol.interaction.resort_interval)) {
+      resort(st, pol.interaction);
+      ++clock.layout_version;
+      clock.since_resort = 0;
+    }
+  }
+  update_neighbours(st, pol.interaction, pol.contact, search, dt);
+}
+
+/// \brief Phase "velocity gradient + material": per group on its concrete model, pass 1 at
+/// each particle, its material update and its stress factor for pass 2, in one loop. Pass 1 at
+/// i reads only x, v, m, h of the neighbours and rho_i, none of which another particle's update
+/// writes, so the fused loop gives what the separate passes give. Returns the particles whose
+/// correction fell back to the identity.
+template <Scheme S>
+std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
+                                           typename S::Real dt) {
+  constexpr int dim = S::dim;
+  using Real = typename S::Real;
+  auto& ps = st.particles;
+  const std::size_t n = ps.size();
+  if constexpr (S::Correction::enabled) st.template get<field::Correction>().resize(n);
+  auto& A = st.template get<field::StressFactor>();
+  auto& wp = st.template get<field::PlasticWork>();
+  A.resize(n);
+  if (wp.size() != n) wp.assign(n, Real(0));
+  const auto w = detail::weights(st);
+  std::size_t fallbacks = 0;
+  for_each_group(st.groups, [&](auto& g) {
+    fallbacks += parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
+      Mat<dim, Real> L;
+      SymMat<dim, Real> Ci;
+      const bool ok =
+          sph::velocity_gradient_at<typename S::Kernel>(ps, st.pairs, pol.correction, w, i, L, Ci);
+      material::Point<Real> pt;
+      pt.rho = ps.rho[i];
+      pt.e = ps.e[i];
+      pt.S = ps.S[i].matrix();
+      pt.p = ps.p[i];
+      auto& state = g.state[i - g.begin];
+      material::step_point(g.model, S::Formulation::velocity_gradient(L, ps.x[i], ps.v[i]), dt, pt,
+                           state);
+      ps.rho[i] = pt.rho;
+      ps.e[i] = pt.e;
+      ps.S[i] = Particles<dim, Real>::Stress::from(pt.S);
+      ps.p[i] = pt.p;
+      ps.c[i] = pt.c;
+      wp[i] += pt.plastic_work / pt.rho;
+      if constexpr (S::Bonds::enabled)
+        st.template get<field::Damage>()[i] = float(g.model.damage(state));
+      if constexpr (S::Correction::enabled) st.template get<field::Correction>()[i] = Ci;
+      A[i] = sph::stress_factor<typename S::Correction>(ps, i, Ci);
+      return ok ? 0 : 1;
+    });
+  });
+  return fallbacks;
+}
+
+/// \brief Phase "bonds": spring factors from the new damage (bond rule), then the interface
+/// springs. Broken springs make new fragment pairs, so the contact candidates are searched
+/// again.
+template <Scheme S>
+void update_bonds(State<S>& st, const Policies<S>& pol) {
+  if constexpr (S::Bonds::enabled) {
+    const auto& damage = st.template get<field::Damage>();
+    if (bond::update_springs(pol.bonds.rule, st.pairs, damage, st.springs) > 0)
+      st.contact.invalidate();
+    if (!st.springs.iface_entry.empty())
+      bond::update_interfaces(st.particles, st.pairs, st.entry_row, damage, st.springs);
+  }
+}
+
+/// \brief Phase "forces": pair pass 2 from the stress factors of the last material update; the
+/// viscous heating of the step, dt_heat de, goes into the energy (dt_heat = 0 when only the
+/// forces are wanted); the formulation's source terms.
+template <Scheme S>
+void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
+  using Real = typename S::Real;
+  auto& ps = st.particles;
+  static const std::vector<SymMat<S::dim, Real>> no_correction;
+  const auto& C = [&]() -> const auto& {
+    if constexpr (S::Correction::enabled)
+      return st.template get<field::Correction>();
+    else
+      return no_correction;
+  }
+  ();
+  const auto& A = st.template get<field::StressFactor>();
+  if constexpr (State<S>::template has<field::ViscousHeat>) {
+    auto& heat = st.template get<field::ViscousHeat>();
+    if (heat.size() != ps.size()) heat.assign(ps.size(), Real(0));
+    sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
+        ps, st.pairs, C, pol.viscosity, A,
+        detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, detail::weights(st));
+  } else {
+    sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
+        ps, st.pairs, C, pol.viscosity, A, sph::AddHeating<Real>{ps.e.data(), dt_heat},
+        detail::weights(st));
+  }
+  if constexpr (S::Formulation::has_source)
+    parallel_for(0, ps.size(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
+}
+
+/// \brief Phase "contact": penalty forces between candidates; returns the pair time scale.
+template <Scheme S>
+typename S::Real contact_forces(State<S>& st, const Policies<S>& pol) {
+  using Real = typename S::Real;
+  if constexpr (S::Contact::enabled) {
+    if (st.contact.pairs.entries() == 0) return std::numeric_limits<Real>::infinity();
+    return pol.contact.add_forces(st.particles, st.contact.pairs,
+                                  std::span<const Real>(st.spacing));
+  } else {
+    return std::numeric_limits<Real>::infinity();
+  }
+}
+
+/// \brief Phase "boundaries": wall forces and the like; returns their time scale.
+template <Scheme S>
+typename S::Real boundary_forces(State<S>& st, Policies<S>& pol, typename S::Real dt) {
+  using Real = typename S::Real;
+  if constexpr (S::Boundaries::enabled)
+    return pol.boundaries.add_forces(st.particles, std::span<const Real>(st.spacing), dt);
+  else
+    return std::numeric_limits<Real>::infinity();
+}
+
+/// \brief The next step [s]: the integrator's CFL limit, and a CFL fraction of the penalty
+/// springs' 2 sqrt(m/k) (leapfrog is stable for dt < 2 sqrt(m/k)), as a global minimum.
+template <Scheme S>
+typename S::Real time_step(const State<S>& st, const Clock<typename S::Real>& clock,
+                           const Policies<S>& pol) {
+  using Real = typename S::Real;
+  Real dt = pol.integrator.stable_dt(st.particles);
+  const Real springs = std::min(clock.contact_time, clock.boundary_time);
+  if constexpr (S::Contact::enabled || S::Boundaries::enabled)
+    dt = std::min(dt, Real(2) * Real(pol.integrator.cfl) * springs);
+  return pol.communication.min(dt);
+}
+
+/// \brief The rates of the current state (material, bonds, forces) without moving it: what
+/// initialise() and a cut of springs need before the first half kick.
+template <Scheme S>
+void evaluate(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
+              typename S::NeighbourSearch& search) {
+  using Real = typename S::Real;
+  update_neighbours(st, pol.interaction, pol.contact, search, Real(0));
+  clock.correction_fallbacks = velocity_gradient_and_material(st, pol, Real(0));
+  pol.communication.refresh(st);
+  forces(st, pol, Real(0));
+  clock.contact_time = contact_forces(st, pol);
+  clock.boundary_time = boundary_forces(st, pol, Real(0));
+}
+
+/// \brief One step of at most max_dt [s]: the whole sequence of phases.
+template <Scheme S>
+void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
+          typename S::NeighbourSearch& search, typename S::Real max_dt) {
+  using Real = typename S::Real;
+  const Real dt = std::min(clock.dt, max_dt);
+  pol.integrator.kick(st.particles, Real(0.5) * dt);
+  pol.integrator.drift(st.particles, dt);
+  pol.communication.exchange_kinematics(st);
+  neighbours(st, clock, pol, search, dt);
+  clock.correction_fallbacks = velocity_gradient_and_material(st, pol, dt);
+  pol.communication.refresh(st);
+  update_bonds(st, pol);
+  forces(st, pol, dt);
+  clock.contact_time = contact_forces(st, pol);
+  clock.boundary_time = boundary_forces(st, pol, dt);
+  pol.integrator.kick(st.particles, Real(0.5) * dt);
+  clock.t += dt;
+  ++clock.steps;
+  clock.dt = time_step(st, clock, pol);
+  health_check(st.particles, pol.health, clock.steps, clock.t, clock.dt, clock.dt_initial,
+               pol.communication);
+}
+
+}  // namespace shatter::solver

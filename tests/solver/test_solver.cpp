@@ -1,0 +1,335 @@
+// SPDX-License-Identifier: MIT
+// The solver layer: the state registry, re-sorting that keeps springs keyed to their pairs, the
+// communication points of the step, rigid walls, the scheme's policy names.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <tuple>
+
+#include "shatter/bond/rules.hpp"
+#include "shatter/boundary/rigid_wall.hpp"
+#include "shatter/material/wave_speed.hpp"
+#include "shatter/observe/energies.hpp"
+#include "shatter/observe/probes.hpp"
+#include "shatter/scene/body.hpp"
+#include "shatter/solver/simulation.hpp"
+
+using namespace shatter;
+
+namespace {
+const auto sic = material::make_elastic(3215.0, 449e9, 0.16);  // rho, E [Pa], nu (chapter 7.4)
+
+struct Springs2 : SchemeDefaults<2> {
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+};
+struct AllOff2 : SchemeDefaults<2> {
+  using Correction = sph::NoCorrection;
+  using Viscosity = sph::NoViscosity;
+  using Contact = contact::NoContact;
+};
+
+template <class Sim>
+std::set<std::string> labels(Sim& sim) {
+  std::set<std::string> out;
+  solver::for_each_array(sim.state(), [&](auto tag, auto&) { out.insert(decltype(tag)::label); });
+  return out;
+}
+
+/// Two bonded 2D blocks, a cut through the first, and a few springs at fractional factors.
+Simulation<Springs2> bonded_blocks() {
+  Simulation<Springs2> sim;
+  const double s = 2e-4;
+  sim.add_body(scene::box_body<2>("a", Vec<2>(0, 0), Vec<2>(2e-3, 1.6e-3), s), sic);
+  sim.add_body(scene::box_body<2>("b", Vec<2>(2e-3, 0), Vec<2>(3.2e-3, 1.6e-3), s), sic);
+  sim.bond_bodies(0, 1, 0.5e9);
+  sim.initialise();
+  sim.break_springs([](const Vec<2>& a, const Vec<2>& b) {
+    return (a[1] - 0.8e-3) * (b[1] - 0.8e-3) < 0 && a[0] < 1e-3;  // a horizontal cut
+  });
+  auto& st = sim.state();
+  for (std::size_t i = 0; i < st.size(); ++i)  // fractional factors on a diagonal band, symmetric
+    for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k) {
+      const std::uint32_t j = st.pairs.index[k];
+      const double mx = 0.5 * (st.particles.x[i][0] + st.particles.x[j][0]);
+      if (st.springs.f[k] > 0 && std::abs(mx - 1.5e-3) < 1.5e-4) st.springs.f[k] = 20000;
+    }
+  return sim;
+}
+
+using SpringKey = std::tuple<std::uint32_t, std::uint32_t>;
+std::map<SpringKey, std::uint16_t> springs_by_id(const solver::State<Springs2>& st) {
+  std::map<SpringKey, std::uint16_t> out;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k)
+      out[{st.particles.id[i], st.particles.id[st.pairs.index[k]]}] = st.springs.f[k];
+  return out;
+}
+std::map<SpringKey, std::tuple<float, float, std::uint8_t>> interfaces_by_id(
+    const solver::State<Springs2>& st) {
+  std::map<SpringKey, std::tuple<float, float, std::uint8_t>> out;
+  const auto& sp = st.springs;
+  for (std::size_t q = 0; q < sp.iface_entry.size(); ++q) {
+    const auto k = sp.iface_entry[q];
+    const auto i = st.entry_row[k], j = st.pairs.index[k];
+    out[{st.particles.id[i], st.particles.id[j]}] = {sp.iface_r0[q], sp.iface_strength[q],
+                                                     sp.iface_broken[q]};
+  }
+  return out;
+}
+
+/// A random permutation that maps each body's range onto itself.
+template <class St>
+std::vector<std::uint32_t> shuffle_within_bodies(const St& st, unsigned seed) {
+  std::vector<std::uint32_t> order(st.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::mt19937 rng(seed);
+  for (const auto& b : st.bodies)
+    std::shuffle(order.begin() + long(b.begin), order.begin() + long(b.end), rng);
+  return order;
+}
+}  // namespace
+
+TEST_CASE("The state registry lists every array of the scheme and only those", "[solver]") {
+  Simulation<Springs2> on;
+  on.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4), sic);
+  on.initialise();
+  const auto l = labels(on);
+  for (const char* name : {"position",
+                           "velocity",
+                           "acceleration",
+                           "mass",
+                           "density",
+                           "smoothing_length",
+                           "internal_energy",
+                           "pressure",
+                           "sound_speed",
+                           "deviatoric_stress",
+                           "body",
+                           "id",
+                           "correction_matrix",
+                           "stress_factor",
+                           "plastic_work",
+                           "viscous_heat",
+                           "damage",
+                           "spring_factor",
+                           "initial_springs",
+                           "interaction_list",
+                           "contact_candidates"})
+    CHECK(l.count(name) == 1);
+  // Every per-particle array has one value per particle, so a re-sort can move all of them.
+  const std::size_t n = on.particles().size();
+  std::size_t particle_arrays = 0;
+  solver::for_each_array(on.state(), [&](auto tag, auto& a) {
+    if constexpr (decltype(tag)::extent == field::Extent::particle) {
+      CHECK(a.size() == n);
+      ++particle_arrays;
+    }
+  });
+  CHECK(particle_arrays == 12 + 6);  // the particle set + C, A, wp, heat, damage, spring count
+  // The memory report is the registry's sum plus the search grid the driver keeps.
+  CHECK(on.bytes() == solver::state_bytes(on.state()) + on.search_bytes());
+
+  Simulation<AllOff2> off;
+  off.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4), sic);
+  off.initialise();
+  const auto lo = labels(off);
+  for (const char* name : {"correction_matrix", "viscous_heat", "damage", "spring_factor"})
+    CHECK(lo.count(name) == 0);
+  CHECK(off.bytes() < on.bytes());
+}
+
+TEST_CASE(
+    "A re-sort carries every spring, its factor and the interface springs to the new "
+    "indices",
+    "[solver]") {
+  auto sim = bonded_blocks();
+  auto& st = sim.state();
+  const auto before = springs_by_id(st);
+  const auto faces_before = interfaces_by_id(st);
+  REQUIRE(sim.broken_springs() > 0);
+  REQUIRE(!faces_before.empty());
+  std::size_t fractional = 0;
+  for (const auto& [k, f] : before) fractional += f > 0 && f < sph::PairFactor::one;
+  REQUIRE(fractional > 0);
+
+  solver::permute(st, shuffle_within_bodies(st, 7));
+  CHECK(springs_by_id(st) == before);
+  CHECK(interfaces_by_id(st) == faces_before);
+  for (std::size_t i = 0; i < st.size(); ++i) {  // rows stay sorted (connected() bisects them)
+    CHECK(std::is_sorted(st.pairs.index.begin() + st.pairs.begin(i),
+                         st.pairs.index.begin() + st.pairs.end(i)));
+    for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k) CHECK(st.entry_row[k] == i);
+  }
+}
+
+TEST_CASE("A run re-sorted midway follows the run that is not, to round-off", "[solver]") {
+  auto a = bonded_blocks(), b = bonded_blocks();
+  for (auto* s : {&a, &b})
+    for (auto& v : s->particles().v) v = Vec<2>(-30.0, 10.0);  // closing on the interface
+  auto& pa = a.particles();
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    if (pa.body[i] == 1) pa.v[i] = Vec<2>(-60.0, 10.0), b.particles().v[i] = pa.v[i];
+  for (int k = 0; k < 10; ++k) a.step(), b.step();
+  solver::permute(b.state(), shuffle_within_bodies(b.state(), 11));
+  for (int k = 0; k < 30; ++k) a.step(), b.step();
+  // Sums now run in another order: agreement to round-off of the 40-step history.
+  std::map<std::uint32_t, Vec<2>> xa, va;
+  for (std::size_t i = 0; i < pa.size(); ++i) xa[pa.id[i]] = pa.x[i], va[pa.id[i]] = pa.v[i];
+  const auto& pb = b.particles();
+  double dx = 0, dv = 0;
+  for (std::size_t i = 0; i < pb.size(); ++i) {
+    dx = std::max(dx, (pb.x[i] - xa[pb.id[i]]).norm());
+    dv = std::max(dv, (pb.v[i] - va[pb.id[i]]).norm());
+  }
+  CHECK(dx < 1e-12 * 3.2e-3);
+  CHECK(dv < 1e-9 * 60.0);
+  CHECK(a.broken_springs() == b.broken_springs());
+}
+
+namespace {
+/// A communication policy that counts its calls (and otherwise behaves as Serial).
+struct Counter {
+  static constexpr bool enabled = false;
+  static constexpr const char* name = "counter";
+  static inline int kinematics = 0, refreshes = 0, mins = 0, anys = 0;
+  template <class State>
+  void exchange_kinematics(State&) const {
+    ++kinematics;
+  }
+  template <class State>
+  void refresh(State&) const {
+    ++refreshes;
+  }
+  template <class T>
+  T min(T x) const {
+    ++mins;
+    return x;
+  }
+  template <class T>
+  T sum(T x) const {
+    return x;
+  }
+  bool any(bool b) const {
+    ++anys;
+    return b;
+  }
+  int rank() const { return 0; }
+  int ranks() const { return 1; }
+};
+struct Counted2 : SchemeDefaults<2> {
+  using Communication = Counter;
+};
+}  // namespace
+
+TEST_CASE("The step communicates at its two exchange points and at its global reductions",
+          "[solver]") {
+  static_assert(solver::Communication<Counter, solver::State<Counted2>>);
+  static_assert(solver::Communication<solver::Serial, solver::State<Counted2>>);
+  auto run = [](auto sim) {
+    sim.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4, Vec<2>(5, 0)),
+                 sic);
+    sim.add_body(
+        scene::box_body<2>("flyer", Vec<2>(-1e-3, 0), Vec<2>(0, 1e-3), 1e-4, Vec<2>(50, 0)), sic);
+    sim.initialise();
+    for (int k = 0; k < 12; ++k) sim.step();
+    return sim;
+  };
+  Counter::kinematics = Counter::refreshes = Counter::mins = Counter::anys = 0;
+  const auto counted = run(Simulation<Counted2>{});
+  CHECK(Counter::kinematics == 12);     // after each drift
+  CHECK(Counter::refreshes == 12 + 1);  // after each material update, and at initialise
+  CHECK(Counter::anys == 12);           // the health check's verdict, every step
+  // The time step (initialise + every step) and the health check's runaway limit (once).
+  CHECK(Counter::mins == 12 + 1 + 1);
+  // The serial policy does nothing else: the same run bit for bit.
+  const auto serial = run(Simulation<SchemeDefaults<2>>{});
+  CHECK(serial.particles().x == counted.particles().x);
+  CHECK(serial.particles().v == counted.particles().v);
+}
+
+namespace {
+struct Walled1 : SchemeDefaults<1> {
+  using Boundaries = boundary::RigidWalls<1>;
+};
+struct Walled2 : SchemeDefaults<2> {
+  using Boundaries = boundary::RigidWalls<2>;
+};
+}  // namespace
+
+TEST_CASE("A bar rebounds elastically from a frictionless rigid wall", "[solver][boundary]") {
+  // 1D elastic bar of length L at v0 onto a wall at x = 0: it stays in contact for 2L/C_l and
+  // leaves at -v0 (the elastic rebound of a bar on a rigid wall; its mirror image is the
+  // collision of two equal bars). Momentum change -2 m v0; kinetic energy returns.
+  Simulation<Walled1> sim;
+  const double L = 2e-3, s = 5e-5, v0 = 20.0;
+  sim.boundaries.add({Vec<1>(0.0), Vec<1>(1.0), 0.0});
+  // The first particle sits s/2 from the wall: just touching, as a lattice neighbour would.
+  sim.add_body(scene::box_body<1>("bar", Vec<1>(0.0), Vec<1>(L), s, Vec<1>(-v0)), sic);
+  observe::BodyMeanVelocity bar(0);
+  observe::EnergyTally<1> tally(1);
+  const double cl = material::longitudinal_speed(sic);
+  sim.run(3 * L / cl, bar, tally);
+  // Measured -19.5 m/s (the viscosity and the penalty layer take ~2%): within 5% of -v0.
+  CHECK(bar.velocity().back() == Approx(v0 * -1.0).epsilon(0.05));
+  // The wall is conservative: the work it did over the closed contact is ~0 against the
+  // kinetic energy it handled.
+  const double e0 = tally.rows().front().kinetic;
+  CHECK(std::abs(sim.boundary_work()) < 1e-3 * e0);
+  CHECK(tally.closure_error() < 0.01);
+  for (const auto& x : sim.particles().x) CHECK(x[0] > 0.0);  // nothing went through the wall
+}
+
+TEST_CASE("Coulomb friction on a rigid wall takes mu times the normal impulse",
+          "[solver][boundary]") {
+  // A 2D block hits the wall x = 0 with v = (-v_n, v_t), v_t large enough that it slides the
+  // whole contact. Coulomb's law at every contact point: the tangential impulse is mu times the
+  // normal impulse, so Delta v_t = -mu Delta v_n for the block as a whole, and friction does
+  // negative work equal to the kinetic energy it removes.
+  Simulation<Walled2> sim;
+  const double s = 1e-4, vn = 20.0, vt = 30.0, mu = 0.2;
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(1, 0), mu});
+  sim.add_body(scene::box_body<2>("block", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), s, Vec<2>(-vn, vt)),
+               sic);
+  const double cl = material::longitudinal_speed(sic);
+  observe::EnergyTally<2> tally(1);
+  sim.run(4e-3 / cl, tally);
+  Vec<2> mv = Vec<2>::Zero();
+  double m = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    mv += sim.particles().m[i] * sim.particles().v[i];
+    m += sim.particles().m[i];
+  }
+  const Vec<2> v = mv / m;
+  const double dvn = v[0] + vn, dvt = v[1] - vt;
+  REQUIRE(v[0] > 0.5 * vn);  // it rebounded
+  CHECK(-dvt / dvn == Approx(mu).epsilon(0.02));
+  CHECK(sim.boundary_work() < 0);
+  CHECK(tally.closure_error() < 0.02);
+}
+
+TEST_CASE("A wall with a zero normal or a negative friction coefficient is rejected", "[solver]") {
+  boundary::RigidWalls<2> w;
+  CHECK_THROWS_WITH(w.add({Vec<2>(0, 0), Vec<2>(0, 0), 0.0}), Catch::Contains("|normal|"));
+  CHECK_THROWS_WITH(w.add({Vec<2>(0, 0), Vec<2>(1, 0), -0.1}),
+                    Catch::Contains("friction coefficient = -0.1"));
+}
+
+TEST_CASE("The scheme's policy names show the overrides", "[solver]") {
+  const auto names = policy_names<Springs2>();
+  std::map<std::string, std::string> m;
+  for (const auto& [slot, name] : names) m[std::string(slot)] = std::string(name);
+  CHECK(m["bonds"] == "pseudo-spring");
+  CHECK(m["kernel"] == "wendland-c2");
+  CHECK(m["contact"] == "penalty");
+  CHECK(m["boundaries"] == "none");
+  const auto off = policy_names<AllOff2>();
+  std::map<std::string, std::string> mo;
+  for (const auto& [slot, name] : off) mo[std::string(slot)] = std::string(name);
+  CHECK(mo["correction"] == "none");
+  CHECK(mo["viscosity"] == "none");
+  CHECK(mo["contact"] == "none");
+}
