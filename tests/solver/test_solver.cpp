@@ -260,26 +260,37 @@ struct Walled2 : SchemeDefaults<2> {
 };
 }  // namespace
 
-TEST_CASE("A bar rebounds elastically from a frictionless rigid wall", "[solver][boundary]") {
-  // 1D elastic bar of length L at v0 onto a wall at x = 0: it stays in contact for 2L/C_l and
-  // leaves at -v0 (the elastic rebound of a bar on a rigid wall; its mirror image is the
-  // collision of two equal bars). Momentum change -2 m v0; kinetic energy returns.
-  Simulation<Walled1> sim;
+TEST_CASE("A bar rebounds from a frictionless rigid wall as from its mirror image",
+          "[solver][boundary]") {
+  // 1D elastic bar of length L at v0 onto a wall at x = 0. Exact elastic solution: contact for
+  // 2L/C_l, then the bar leaves at +v0 (Meyers 1994, ch. 7). Its mirror image is the symmetric
+  // collision of two equal bars, which the solver runs through penalty contact: the wall must
+  // give that run's rebound. Energy: the wall's penalty is conservative, so kinetic + internal +
+  // wall energy stays at its start.
   const double L = 2e-3, s = 5e-5, v0 = 20.0;
+  const double cl = material::longitudinal_speed(sic);
+  Simulation<Walled1> sim;
   sim.boundaries.add({Vec<1>(0.0), Vec<1>(1.0), 0.0});
   // The first particle sits s/2 from the wall: just touching, as a lattice neighbour would.
   sim.add_body(scene::box_body<1>("bar", Vec<1>(0.0), Vec<1>(L), s, Vec<1>(-v0)), sic);
   observe::BodyMeanVelocity bar(0);
   observe::EnergyTally<1> tally(1);
-  const double cl = material::longitudinal_speed(sic);
   sim.run(3 * L / cl, bar, tally);
-  // Measured -19.5 m/s (the viscosity and the penalty layer take ~2%): within 5% of -v0.
-  CHECK(bar.velocity().back() == Approx(v0 * -1.0).epsilon(0.05));
-  // The wall is conservative: the work it did over the closed contact is ~0 against the
-  // kinetic energy it handled.
-  const double e0 = tally.rows().front().kinetic;
-  CHECK(std::abs(sim.boundary_work()) < 1e-3 * e0);
-  CHECK(tally.closure_error() < 0.01);
+
+  Simulation<SchemeDefaults<1>> pair;
+  pair.add_body(scene::box_body<1>("left", Vec<1>(-L), Vec<1>(0.0), s, Vec<1>(v0)), sic);
+  pair.add_body(scene::box_body<1>("right", Vec<1>(0.0), Vec<1>(L), s, Vec<1>(-v0)), sic);
+  observe::BodyMeanVelocity right(1);
+  pair.run(3 * L / cl, right);
+  // Measured: wall 17.926 m/s, mirror pair 17.926 m/s (equal to 1e-10: the wall force is the
+  // mirror pair's contact force); the artificial viscosity of the impact and the ringing left in
+  // the bar take ~10% of v0 in both (exact elastic rebound: 20 m/s).
+  CHECK(bar.velocity().back() == Approx(right.velocity().back()).epsilon(0.01));
+  CHECK(bar.velocity().back() == Approx(v0).epsilon(0.15));
+  CHECK(sim.boundary_energy() == 0.0);  // no particle touches the wall any more
+  CHECK(sim.boundary_work() == 0.0);    // frictionless
+  // Measured 0.0028 (the leapfrog error of the impulsive start, as in the flyer plate).
+  CHECK(tally.closure_error() < 0.005);
   for (const auto& x : sim.particles().x) CHECK(x[0] > 0.0);  // nothing went through the wall
 }
 
@@ -306,9 +317,12 @@ TEST_CASE("Coulomb friction on a rigid wall takes mu times the normal impulse",
   const Vec<2> v = mv / m;
   const double dvn = v[0] + vn, dvt = v[1] - vt;
   REQUIRE(v[0] > 0.5 * vn);  // it rebounded
-  CHECK(-dvt / dvn == Approx(mu).epsilon(0.02));
+  // Measured 0.2000: no contact point stuck, so the ratio is Coulomb's exactly.
+  CHECK(-dvt / dvn == Approx(mu).epsilon(0.01));
   CHECK(sim.boundary_work() < 0);
-  CHECK(tally.closure_error() < 0.02);
+  // Kinetic + internal + wall energy - friction work against the start: measured 0.0075 (the
+  // impulsive start, and friction work integrated with the step-end velocity).
+  CHECK(tally.closure_error() < 0.015);
 }
 
 TEST_CASE("A wall with a zero normal or a negative friction coefficient is rejected", "[solver]") {

@@ -26,11 +26,11 @@ struct Wall {
 /// A particle meets the wall as it would meet its own mirror image in contact/penalty.hpp: at a
 /// distance d < s/2 from the plane (s its body's spacing) the wall pushes with
 /// F_n = k (s - 2d) along the normal, k = kappa rho c^2 s^(Dim-2), so a particle at rest on the
-/// wall sits where a lattice neighbour would. Friction opposes the tangential velocity v_t with
-/// |F_t| = min(mu F_n, m |v_t| / dt) (Coulomb, capped so that one step never reverses v_t).
-/// The wall does no work in the normal direction over a closed contact (the penalty is
-/// conservative); friction removes energy, recorded in work() together with the penalty's
-/// stored energy being returned, as the time integral of F . v over the particles.
+/// wall sits where a lattice neighbour would. The normal force is conservative, with stored
+/// energy k (s - 2d)^2 / 4 (energy()). Friction opposes the tangential velocity v_t with
+/// |F_t| = min(mu F_n, m |v_t| / dt) (Coulomb, capped so that one step never reverses v_t);
+/// its work (negative: dissipation) is accumulated in work() with the velocity at the step's
+/// end, v + dt/2 a, so that it is centred on the interval the force acts over in the leapfrog.
 template <int Dim, class Real = double>
 class RigidWalls {
  public:
@@ -50,50 +50,70 @@ class RigidWalls {
   }
   const std::vector<Wall<Dim, Real>>& walls() const { return walls_; }
 
-  /// Adds the wall accelerations to ps.a; returns the shortest sqrt(m / (2 k)) of the particles
-  /// touching a wall [s] (+inf when none does).
+  /// Adds the wall accelerations to ps.a (called after every other force, so ps.a is then the
+  /// whole acceleration); returns the shortest sqrt(m / (2 k)) of the particles touching a wall
+  /// [s] (+inf when none does).
   Real add_forces(Particles<Dim, Real>& ps, std::span<const Real> body_spacing, Real dt) {
     Real tmin = std::numeric_limits<Real>::infinity();
+    const bool friction =
+        std::any_of(walls_.begin(), walls_.end(), [](const auto& w) { return w.friction > 0; });
+    if (friction) friction_.assign(ps.size(), Vec<Dim, Real>::Zero());
     for (const auto& w : walls_) {
-      // Power of the wall forces, accumulated per particle in gather form and summed serially
-      // afterwards (order-independent of the thread count).
-      power_.assign(ps.size(), Real(0));
       const Real t = parallel_min<Real>(
           0, ps.size(), std::numeric_limits<Real>::infinity(), [&](std::size_t i) {
             const Real s = body_spacing[ps.body[i]];
             const Real d = (ps.x[i] - w.point).dot(w.normal);
             if (d >= Real(0.5) * s) return std::numeric_limits<Real>::infinity();
-            const Real k = Real(kappa) * ps.rho[i] * ps.c[i] * ps.c[i] * std::pow(s, Real(Dim - 2));
+            const Real k = stiffness(ps, i, s);
             const Real fn = k * (s - Real(2) * d);
             Vec<Dim, Real> f = fn * w.normal;
             if (w.friction > Real(0)) {
               const Vec<Dim, Real> vt = ps.v[i] - ps.v[i].dot(w.normal) * w.normal;
               const Real vtn = vt.norm();
               if (vtn > Real(0)) {
-                const Real ft =
-                    std::min(w.friction * fn, dt > Real(0) ? ps.m[i] * vtn / dt : Real(0));
-                f -= (ft / vtn) * vt;
+                const Real cap = dt > Real(0) ? ps.m[i] * vtn / dt : Real(0);
+                const Vec<Dim, Real> ft = -(std::min(w.friction * fn, cap) / vtn) * vt;
+                f += ft;
+                friction_[i] += ft;
               }
             }
             ps.a[i] += f / ps.m[i];
-            power_[i] = f.dot(ps.v[i]);
             return std::sqrt(ps.m[i] / (Real(2) * k));
           });
       tmin = std::min(tmin, t);
-      Real p = 0;
-      for (Real q : power_) p += q;
-      work_ += double(p) * double(dt);
+    }
+    if (friction) {
+      double p = 0;  // serial sum: independent of the thread count
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        p += double(friction_[i].dot(ps.v[i] + Real(0.5) * dt * ps.a[i]));
+      work_ += p * double(dt);
     }
     return tmin;
   }
 
-  /// Work done by the walls on the particles so far [J], F . v integrated over the steps with
-  /// the velocity of the half step (per unit depth in 2D, per unit area in 1D).
+  /// Energy stored in the walls' penalty springs [J], sum of k (s - 2d)^2 / 4 (per unit depth
+  /// in 2D, per unit area in 1D).
+  double energy(const Particles<Dim, Real>& ps, std::span<const Real> body_spacing) const {
+    double u = 0;
+    for (const auto& w : walls_)
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const Real s = body_spacing[ps.body[i]];
+        const Real d = (ps.x[i] - w.point).dot(w.normal);
+        if (d < Real(0.5) * s) u += 0.25 * double(stiffness(ps, i, s) * (s - 2 * d) * (s - 2 * d));
+      }
+    return u;
+  }
+
+  /// Work done on the particles by friction so far [J] (<= 0; per unit depth in 2D, per unit
+  /// area in 1D).
   double work() const { return work_; }
 
  private:
+  Real stiffness(const Particles<Dim, Real>& ps, std::size_t i, Real s) const {
+    return Real(kappa) * ps.rho[i] * ps.c[i] * ps.c[i] * std::pow(s, Real(Dim - 2));
+  }
   std::vector<Wall<Dim, Real>> walls_;
-  std::vector<Real> power_;
+  std::vector<Vec<Dim, Real>> friction_;
   double work_ = 0;
 };
 

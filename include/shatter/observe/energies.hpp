@@ -14,13 +14,14 @@ namespace shatter::observe {
 /// EOS's compression energy, plastic work and artificial-viscosity heat. The last two are also
 /// tallied on their own (cumulative), so internal - plastic_work - viscous_heat is the
 /// recoverable (elastic and compression) part. `contact` is the energy stored in contact springs
-/// (penalty contact is conservative); `boundary_work` the work walls have done on the particles.
+/// (penalty contact is conservative), `boundary` the energy stored in walls' penalty springs;
+/// `boundary_work` the work friction at walls has done on the particles (<= 0).
 /// Pseudo-springs store no energy (they carry no stiffness of their own), so breaking them
 /// releases none; the energy of cracking is in the material's plastic work and internal energy.
 struct EnergyRecord {
   double time = 0, kinetic = 0, internal = 0, contact = 0, plastic_work = 0, viscous_heat = 0;
-  double boundary_work = 0;
-  double total() const { return kinetic + internal + contact; }
+  double boundary = 0, boundary_work = 0;
+  double total() const { return kinetic + internal + contact + boundary; }
   /// Recoverable internal energy: internal - plastic work - viscous heat.
   double elastic() const { return internal - plastic_work - viscous_heat; }
 };
@@ -89,6 +90,7 @@ class EnergyTally {
       body_rows_[b].push_back(rb);
     }
     r.contact = double(sim.contact_energy());
+    r.boundary = double(sim.boundary_energy());
     r.boundary_work = double(sim.boundary_work());
     rows_.push_back(r);
     momentum_.push_back(mom);

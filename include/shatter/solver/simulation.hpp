@@ -187,10 +187,17 @@ class Simulation : public Policies<S> {
     else
       return no_field_;
   }
-  /// Work the boundaries have done on the particles [J] (0 without boundaries).
+  /// Work the boundaries' non-conservative forces (friction) have done on the particles [J], and
+  /// the energy their conservative forces store now [J] (both 0 without boundaries).
   double boundary_work() const {
     if constexpr (S::Boundaries::enabled)
       return this->boundaries.work();
+    else
+      return 0.0;
+  }
+  double boundary_energy() const {
+    if constexpr (S::Boundaries::enabled)
+      return this->boundaries.energy(st_.particles, std::span<const Real>(st_.spacing));
     else
       return 0.0;
   }
