@@ -286,3 +286,272 @@ TEST_CASE("A thickness that is no multiple of the spacing leaves no gap at the i
   CHECK(r.exact.w == Approx(14 * cfg.spacing));
   CHECK(std::abs(r.arrival_time_s - r.exact.arrival()) < cfg.h_ratio * cfg.spacing / r.exact.cl);
 }
+
+// ---- Shapes (scene/shape.hpp) ----
+// Includes here rather than at the top, so this block merges as one appended piece.
+#include <array>
+#include <numbers>
+#include <set>
+
+#include "shatter/scene/shape.hpp"
+
+namespace {
+
+/// Area (2D) or volume (3D) of the band of points within delta of the boundary of a convex body
+/// with perimeter / surface P and integral mean curvature M (3D): the inner parallel body loses
+/// at most P delta, the outer one gains P delta + pi delta^2 (2D) or S delta + M delta^2 +
+/// 4 pi / 3 delta^3 (3D; Steiner's formula). A lattice point's cell (side s) crosses the
+/// boundary only if its centre lies within delta = half the cell diagonal = s sqrt(Dim) / 2, so
+/// |N s^Dim - |shape|| <= this band. The boundary of a union or difference lies on the
+/// operands' boundaries, so their bands added bound it too.
+double band_2d(double perimeter, double s) {
+  const double delta = s * std::sqrt(2.0) / 2;
+  return 2 * perimeter * delta + std::numbers::pi * delta * delta;
+}
+double band_3d(double surface, double mean_curvature, double s) {
+  const double delta = s * std::sqrt(3.0) / 2;
+  return 2 * surface * delta + mean_curvature * delta * delta +
+         4.0 / 3.0 * std::numbers::pi * delta * delta * delta;
+}
+
+/// A user shape (half-plane x < c): anything with contains and bounds is ShapeLike.
+struct HalfSpace {
+  double c;
+  bool contains(const Vec<2>& x) const { return x[0] < c; }
+  scene::Box<2> bounds() const { return {Vec<2>(-1e-3, -1e-3), Vec<2>(c, 1e-3)}; }
+};
+
+}  // namespace
+
+TEST_CASE("Shape concept: Shape and user types with contains and bounds model ShapeLike",
+          "[scene][shape]") {
+  STATIC_REQUIRE(scene::ShapeLike<scene::Shape<1>>);
+  STATIC_REQUIRE(scene::ShapeLike<scene::Shape<3, float>>);
+  STATIC_REQUIRE(scene::ShapeLike<HalfSpace>);
+  STATIC_REQUIRE(!scene::ShapeLike<scene::Box<2>>);  // a Box has its own lattice overload
+  STATIC_REQUIRE(!scene::ShapeLike<int>);
+  STATIC_REQUIRE(std::is_nothrow_move_constructible_v<scene::Shape<2>>);
+  const auto pts = scene::lattice(HalfSpace{0.0}, 0.25e-3);
+  CHECK(pts.size() == 4 * 8);
+}
+
+TEST_CASE("A box shape gives the box lattice point for point, in the same order",
+          "[scene][shape]") {
+  auto same = [](const auto& box, double s) {
+    const auto a = scene::lattice(box, s);
+    const auto b = scene::lattice(scene::box(box), s);
+    REQUIRE(a.size() == b.size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) differ += a[k] != b[k];
+    CHECK(differ == 0);
+    return a.size();
+  };
+  // Whole numbers of spacings, thicknesses that are not (14.14 rows), exactly half a spacing
+  // over (1.25 / 0.5 = 2.5 rows in binary: lround keeps the third, so must the shape), and
+  // half a spacing up to round-off ((2.25e-3 - 2e-3) / 1e-4 = 2.4999999999999996: two rows).
+  CHECK(same(scene::Box<1>{Vec<1>(-2e-3), Vec<1>(0.0)}, 0.1e-3) == 20);
+  CHECK(same(scene::Box<1>{Vec<1>(0.3), Vec<1>(0.3 + 2e-3)}, 0.1414e-3) == 14);
+  CHECK(same(scene::Box<2>{Vec<2>(0, 0), Vec<2>(1.0, 0.5)}, 0.1) == 50);
+  CHECK(same(scene::Box<1>{Vec<1>(0.0), Vec<1>(1.25)}, 0.5) == 3);
+  CHECK(same(scene::Box<2>{Vec<2>(-1.3e-3, 2e-3), Vec<2>(1.2e-3, 2.25e-3)}, 0.1e-3) == 25 * 2);
+  CHECK(same(scene::Box<3>{Vec<3>(0, 0, 0), Vec<3>(1e-3, 0.7e-3, 0.45e-3)}, 0.1e-3) == 10 * 7 * 5);
+  // And a body laid out from the shape is the body laid out from its box.
+  Simulation<Elastic2> a, b;
+  auto body = scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(2e-3, 1e-3), 0.13e-3);
+  a.add_body(body, sic);
+  body.shape = scene::box(body.box);
+  body.box = {};  // ignored when a shape is set
+  b.add_body(body, sic);
+  REQUIRE(a.particles().size() == b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i)
+    CHECK(a.particles().x[i] == b.particles().x[i]);
+}
+
+TEST_CASE("Lattice counts of discs, balls, unions and differences match their area or volume",
+          "[scene][shape]") {
+  constexpr double pi = std::numbers::pi;
+  const double R = 1e-3;
+  SECTION("1D disc (interval)") {
+    const double s = R / 13.7;
+    const auto n = scene::lattice(scene::disc<1>(Vec<1>(0.37e-3), R), s).size();
+    // Each end loses or gains less than one cell: |N s - 2R| < 2 s.
+    CHECK(std::abs(n * s - 2 * R) <= 2 * s);
+  }
+  SECTION("2D disc, off the lattice") {
+    const double s = R / 23.7;
+    const auto n = scene::lattice(scene::disc<2>(Vec<2>(0.31e-4, -0.17e-4), R), s).size();
+    CHECK(std::abs(n * s * s - pi * R * R) <= band_2d(2 * pi * R, s));
+    CHECK(std::abs(n * s * s - pi * R * R) <= 0.05 * pi * R * R);
+  }
+  SECTION("3D disc (cylinder) on a tilted axis") {
+    const double s = R / 9.3, L = 3 * R;
+    const auto shape = scene::disc<3>(Vec<3>(0, 0, 0), Vec<3>(1, 2, 2), R, L);
+    // Exact bounds: |a_d| L/2 + R sqrt(1 - a_d^2) with a = (1, 2, 2)/3.
+    CHECK(shape.bounds().hi[0] == Approx(L / 6 + R * std::sqrt(8.0) / 3));
+    CHECK(shape.bounds().lo[1] == Approx(-(L / 3 + R * std::sqrt(5.0) / 3)));
+    const auto n = scene::lattice(shape, s).size();
+    const double V = pi * R * R * L;
+    CHECK(std::abs(n * s * s * s - V) <=
+          band_3d(2 * pi * R * L + 2 * pi * R * R, pi * L + pi * pi * R, s));
+    CHECK(std::abs(n * s * s * s - V) <= 0.05 * V);
+  }
+  SECTION("3D ball") {
+    const double s = R / 10.3;
+    const auto n = scene::lattice(scene::ball<3>(Vec<3>(1e-5, 2e-5, 3e-5), R), s).size();
+    const double V = 4.0 / 3.0 * pi * R * R * R;
+    CHECK(std::abs(n * s * s * s - V) <= band_3d(4 * pi * R * R, 4 * pi * R, s));
+    CHECK(std::abs(n * s * s * s - V) <= 0.05 * V);
+  }
+  // Boxes of whole spacings (s = R / 17 or R / 7): what remains is the error of the curves,
+  // not the box lattice's rounding of a thickness to whole rows.
+  SECTION("2D union: a round-nosed projectile, box | disc") {
+    const double s = R / 17, L = 3 * R;
+    const auto shape =
+        scene::box<2>(Vec<2>(-L, -R), Vec<2>(0, R)) | scene::disc<2>(Vec<2>(0, 0), R);
+    CHECK(shape.bounds().hi[0] == Approx(R));
+    const auto n = scene::lattice(shape, s).size();
+    const double A = 2 * R * L + pi * R * R / 2;
+    CHECK(std::abs(n * s * s - A) <= band_2d(2 * (L + 2 * R), s) + band_2d(2 * pi * R, s));
+    CHECK(std::abs(n * s * s - A) <= 0.02 * A);
+  }
+  SECTION("2D difference and intersection: a plate with a hole, a half disc") {
+    const double s = R / 17, a = 2 * R;
+    const auto plate = scene::box<2>(Vec<2>(-R, -R), Vec<2>(R, R));
+    const auto hole = scene::disc<2>(Vec<2>(0, 0), R / 2);
+    const auto n = scene::lattice(plate - hole, s).size();
+    const double A = a * a - pi * R * R / 4;
+    CHECK(std::abs(n * s * s - A) <= band_2d(4 * a, s) + band_2d(pi * R, s));
+    CHECK(std::abs(n * s * s - A) <= 0.02 * A);
+    CHECK(scene::subtract(plate, hole).nodes().size() == 3);
+    const auto half = scene::intersect(scene::disc<2>(Vec<2>(0, 0), R),
+                                       scene::box<2>(Vec<2>(0, -R), Vec<2>(R, R)));
+    const auto m = scene::lattice(half, s).size();
+    CHECK(std::abs(m * s * s - pi * R * R / 2) <= band_2d(2 * pi * R, s) + band_2d(6 * R, s));
+  }
+  SECTION("3D union and difference: cylinder | ball nose, cube - cylindrical hole") {
+    const double s = R / 7, L = 2 * R;
+    const auto body = scene::disc<3>(Vec<3>(-L / 2, 0, 0), Vec<3>(1, 0, 0), R, L);
+    const auto nose = scene::ball<3>(Vec<3>(0, 0, 0), R);
+    const auto n = scene::lattice(body | nose, s).size();
+    const double V = pi * R * R * L + 2.0 / 3.0 * pi * R * R * R;
+    const double bound = band_3d(2 * pi * R * L + 2 * pi * R * R, pi * L + pi * pi * R, s) +
+                         band_3d(4 * pi * R * R, 4 * pi * R, s);
+    CHECK(std::abs(n * s * s * s - V) <= bound);
+    CHECK(std::abs(n * s * s * s - V) <= 0.05 * V);
+    const double a = 2 * R, r = R / 2;
+    const auto cube = scene::box<3>(Vec<3>(-R, -R, -R), Vec<3>(R, R, R));
+    const auto drill = scene::disc<3>(Vec<3>(0, 0, 0), Vec<3>(0, 0, 1), r, 2 * a);
+    const auto m = scene::lattice(cube - drill, s).size();
+    const double W = a * a * a - pi * r * r * a;
+    // Cube: S = 6 a^2, M = 3 pi a (12 edges of length a, dihedral pi/2: sum l theta / 2).
+    CHECK(std::abs(m * s * s * s - W) <=
+          band_3d(6 * a * a, 3 * pi * a, s) +
+              band_3d(2 * pi * r * 2 * a + 2 * pi * r * r, pi * 2 * a + pi * pi * r, s));
+    CHECK(std::abs(m * s * s * s - W) <= 0.06 * W);  // 4.1% measured: a hole of radius 3.5 s
+  }
+}
+
+TEST_CASE("A round-nosed projectile lies symmetric about its axis", "[scene][shape]") {
+  // Mirror images must be lattice points too. The lattice is symmetric about the axis when the
+  // axis lies on a lattice line or midway between two: here by the default origin (bounds of
+  // width 2R = a whole number of spacings), or by an origin put on the axis.
+  auto check_mirror = [](const auto& pts, const auto& origin, double s, auto mirror) {
+    using P = std::decay_t<decltype(pts[0])>;
+    std::set<std::array<long, 3>> keys;
+    auto key = [&](const P& x) {
+      std::array<long, 3> k{0, 0, 0};
+      for (int d = 0; d < P::RowsAtCompileTime; ++d)
+        k[d] = std::lround((x[d] - origin[d]) / s - 0.5);
+      return k;
+    };
+    for (const auto& x : pts) keys.insert(key(x));
+    REQUIRE(keys.size() == pts.size());
+    std::size_t missing = 0;
+    for (const auto& x : pts) missing += !keys.count(key(mirror(x)));
+    return missing;
+  };
+  const double s = 0.1e-3, L = 2e-3;
+  {
+    const double R = 10 * s;
+    const auto shape =
+        scene::box<2>(Vec<2>(-L, -R), Vec<2>(0, R)) | scene::disc<2>(Vec<2>(0, 0), R);
+    const auto pts = scene::lattice(shape, s, "projectile");
+    CHECK(pts.size() > scene::lattice(scene::box<2>(Vec<2>(-L, -R), Vec<2>(0, R)), s).size());
+    CHECK(check_mirror(pts, shape.bounds().lo, s, [](Vec<2> x) { return Vec<2>(x[0], -x[1]); }) ==
+          0);
+  }
+  {
+    const double R = 7.3 * s, y_axis = 0.45e-3;  // 2R is no multiple of s: origin on the axis
+    const auto shape = scene::box<2>(Vec<2>(-L, y_axis - R), Vec<2>(0, y_axis + R)) |
+                       scene::disc<2>(Vec<2>(0, y_axis), R);
+    const Vec<2> origin(-L, y_axis);
+    const auto pts = scene::lattice(shape, s, "projectile", origin);
+    CHECK(check_mirror(pts, origin, s, [&](Vec<2> x) { return Vec<2>(x[0], 2 * y_axis - x[1]); }) ==
+          0);
+    // With the default origin the same shape is not symmetric: the option matters.
+    const auto lop = scene::lattice(shape, s, "projectile");
+    CHECK(check_mirror(lop, shape.bounds().lo, s,
+                       [&](Vec<2> x) { return Vec<2>(x[0], 2 * y_axis - x[1]); }) > 0);
+  }
+  {
+    const double R = 6 * s;
+    const auto shape = scene::disc<3>(Vec<3>(-L / 2, 0, 0), Vec<3>(1, 0, 0), R, L) |
+                       scene::ball<3>(Vec<3>(0, 0, 0), R);
+    const auto pts = scene::lattice(shape, s, "projectile");
+    const Vec<3> o = shape.bounds().lo;
+    CHECK(check_mirror(pts, o, s, [](Vec<3> x) { return Vec<3>(x[0], -x[1], x[2]); }) == 0);
+    CHECK(check_mirror(pts, o, s, [](Vec<3> x) { return Vec<3>(x[0], x[1], -x[2]); }) == 0);
+    CHECK(check_mirror(pts, o, s, [](Vec<3> x) { return Vec<3>(x[0], x[2], x[1]); }) == 0);
+  }
+}
+
+TEST_CASE("Shapes and their lattices reject bad input by name, value and range", "[scene][shape]") {
+  CHECK_THROWS_WITH(scene::disc<2>(Vec<2>(0, 0), -1e-3),
+                    "disc shape: radius = -0.001 m is outside the allowed range (0, inf)");
+  CHECK_THROWS_WITH(scene::ball<3>(Vec<3>(0, 0, 0), 0.0),
+                    Catch::Contains("ball shape: radius = 0"));
+  CHECK_THROWS_WITH(scene::disc<3>(Vec<3>(0, 0, 0), Vec<3>(0, 0, 0), 1e-3, 1e-3),
+                    Catch::Contains("axis length |axis| = 0"));
+  CHECK_THROWS_WITH(scene::disc<3>(Vec<3>(0, 0, 0), Vec<3>(0, 0, 1), 1e-3, -2e-3),
+                    Catch::Contains("length = -0.002 m"));
+  CHECK_THROWS_WITH(scene::box<2>(Vec<2>(0, 0), Vec<2>(1e-3, -1e-3)),
+                    Catch::Contains("box shape: extent along axis 1 = -0.001 m"));
+  CHECK_THROWS_WITH(scene::disc<2>(Vec<2>(0, 0), 1e-3) & scene::disc<2>(Vec<2>(5e-3, 0), 1e-3),
+                    Catch::Contains("overlap of the operands' bounds along axis 0"));
+  const auto plate = scene::box<2>(Vec<2>(0, 0), Vec<2>(1e-3, 1e-3));
+  CHECK_THROWS_WITH(scene::lattice(plate, 0.0, "tile"),
+                    "tile: spacing = 0 m is outside the allowed range (0, inf)");
+  CHECK_THROWS_WITH(
+      scene::lattice(plate - scene::box<2>(Vec<2>(-1, -1), Vec<2>(1, 1)), 1e-4, "tile"),
+      Catch::Contains("tile: lattice points inside the shape = 0") &&
+          Catch::Contains("a difference removes everything"));
+  CHECK_THROWS_AS(scene::lattice(scene::disc<2>(Vec<2>(0, 0), 0.1e-3), 1e-3), ParameterError);
+  // Through a body: the body's name comes with the message.
+  Simulation<Elastic2> sim;
+  scene::Body<2> hollow;
+  hollow.name = "hollow";
+  hollow.spacing = 1e-4;
+  hollow.shape = plate - plate;
+  CHECK_THROWS_WITH(sim.add_body(hollow, sic), Catch::Contains("hollow: lattice points"));
+}
+
+TEST_CASE("A body laid out in a shape gets the shape's lattice, mass rho s^Dim each",
+          "[scene][shape]") {
+  Simulation<Elastic2> sim;
+  scene::Body<2> disc;
+  disc.name = "disc";
+  disc.spacing = 0.1e-3;
+  disc.velocity = Vec<2>(50, 0);
+  disc.shape = scene::disc<2>(Vec<2>(0, 0), 1e-3);
+  const auto b = sim.add_body(disc, sic);
+  const auto pts = scene::lattice(*disc.shape, disc.spacing, disc.name);
+  const auto& info = sim.bodies()[b];
+  REQUIRE(info.end - info.begin == pts.size());
+  const auto& ps = sim.particles();
+  for (std::size_t i = info.begin; i < info.end; ++i) {
+    CHECK(ps.x[i] == pts[i - info.begin]);
+    CHECK(ps.m[i] == Approx(3215.0 * 1e-8));
+  }
+  sim.run(1e-8);  // and it runs
+  CHECK(sim.step_count() > 0);
+}

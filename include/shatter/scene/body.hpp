@@ -3,6 +3,7 @@
 // Body descriptions and the lattices that fill them.
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -10,22 +11,18 @@
 
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
+#include "shatter/scene/shape.hpp"  // Box, Shape
 
 namespace shatter::scene {
 
-/// \brief An axis-aligned box [lo, hi) in Dim dimensions [m].
-template <int Dim, class Real = double>
-struct Box {
-  Vec<Dim, Real> lo = Vec<Dim, Real>::Zero();
-  Vec<Dim, Real> hi = Vec<Dim, Real>::Zero();
-};
-
-/// \brief A body: geometry, lattice spacing, smoothing length ratio and initial velocity. The
-/// material is passed beside it when the body is added to a simulation.
+/// \brief A body: geometry (a box, or a shape when one is set), lattice spacing, smoothing length
+/// ratio and initial velocity. The material is passed beside it when the body is added to a
+/// simulation.
 template <int Dim, class Real = double>
 struct Body {
   std::string name = "body";
   Box<Dim, Real> box;
+  std::optional<Shape<Dim, Real>> shape;             ///< when set, used instead of box
   Real spacing = 0;                                  ///< lattice spacing [m]
   Real h_ratio = 1.2;                                ///< smoothing length / spacing
   Vec<Dim, Real> velocity = Vec<Dim, Real>::Zero();  ///< initial velocity [m/s]

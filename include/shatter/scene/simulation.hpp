@@ -80,7 +80,8 @@ class Simulation {
     require(!initialised_, body.name, "add_body after initialise", 1, "(not allowed)");
     require_positive(body.name, "spacing", body.spacing, "m");
     require_positive(body.name, "h_ratio (smoothing length / spacing)", body.h_ratio);
-    const auto pts = scene::lattice(body.box, body.spacing, body.name);
+    const auto pts = body.shape ? scene::lattice(*body.shape, body.spacing, body.name)
+                                : scene::lattice(body.box, body.spacing, body.name);
     const std::size_t b = bodies_.size();
     require(b < 65535, body.name, "number of bodies", double(b + 1), "[1, 65535]");
     const std::size_t n0 = ps_.size();
