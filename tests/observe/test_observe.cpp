@@ -272,6 +272,28 @@ TEST_CASE("FaceProbe with n = +x and a radius of one spacing is the FreeSurfaceP
   std::remove(path.c_str());
 }
 
+TEST_CASE("Gauge and tracer restricted to one body see only that body", "[observe]") {
+  // Two blocks touching at x = 0, the left one moving at 100 m/s: a gauge on the interface
+  // mixes both (a value strictly between), restricted to one body it reads that body's constant
+  // velocity; a tracer restricted to a body picks that body's nearest particle.
+  Simulation<Elastic2> sim;
+  sim.add_body(scene::box_body<2>("left", Vec<2>(-6 * s, 0), Vec<2>(0, 6 * s), s, Vec<2>(100, 0)),
+               sic);
+  const auto right =
+      sim.add_body(scene::box_body<2>("right", Vec<2>(0, 0), Vec<2>(6 * s, 6 * s), s), sic);
+  const Vec<2> x(0.3 * s, 3 * s);  // nearer the right body's first row
+  observe::Gauge<2> both(x), only_left(x, 1, 0), only_right(x, 1, right);
+  observe::Tracer<2> any(x), in_left(x, 1, 0);
+  sample_now(sim, both, only_left, only_right, any, in_left);
+  CHECK(both.velocity(0).front() > 1.0);
+  CHECK(both.velocity(0).front() < 99.0);
+  CHECK(only_left.velocity(0).front() == Approx(100.0).epsilon(1e-14));
+  CHECK(only_right.velocity(0).front() == 0.0);
+  CHECK(any.initial_position()[0] == Approx(0.5 * s));
+  CHECK(in_left.initial_position()[0] == Approx(-0.5 * s));
+  CHECK(in_left.velocity(0).front() == 100.0);
+}
+
 TEST_CASE("Observers reject bad parameters by name, value and range", "[observe]") {
   CHECK_THROWS_WITH(
       observe::FaceProbe<2>(0, Vec<2>(0, 0)),
