@@ -294,6 +294,49 @@ TEST_CASE("Gauge and tracer restricted to one body see only that body", "[observ
   CHECK(in_left.velocity(0).front() == 100.0);
 }
 
+TEST_CASE("Observers in 1D and 3D: a bar and a cube in uniform motion", "[observe]") {
+  {
+    struct Elastic1 : SchemeDefaults<1> {};
+    Simulation<Elastic1> sim;
+    sim.add_body(scene::box_body<1>("bar", Vec<1>(0.0), Vec<1>(20 * s), s, Vec<1>(-40.0)), sic);
+    observe::Tracer<1> tracer(Vec<1>(7.2 * s));
+    observe::Gauge<1> gauge(Vec<1>(10 * s));
+    observe::FaceProbe<1> face(0, Vec<1>(-1.0));
+    sim.run(20 * sim.dt(), tracer, gauge, face);
+    CHECK(tracer.initial_position()[0] == Approx(7.5 * s));
+    CHECK(tracer.position(0).back() ==
+          Approx(7.5 * s - 40.0 * tracer.time().back()).epsilon(1e-13));
+    CHECK(gauge.velocity(0).back() == Approx(-40.0).epsilon(1e-13));
+    CHECK(face.particles() == 1);
+    CHECK(face.velocity().back() == Approx(40.0).epsilon(1e-14));
+    CHECK(tracer.columns().header.size() == 1 + 1 + 1 + 4 + 2);
+  }
+  {
+    Simulation<Elastic3> sim;
+    const Vec<3> v(10.0, -20.0, 30.0);
+    sim.add_body(scene::box_body<3>("cube", Vec<3>(0, 0, 0), Vec<3>(6 * s, 6 * s, 6 * s), s, v),
+                 sic);
+    observe::Tracer<3> tracer(Vec<3>(3 * s, 3 * s, 3 * s), 4);
+    observe::Gauge<3> gauge(Vec<3>(2.9 * s, 3.2 * s, 3.05 * s), 4);
+    // Top face (n = +z) about the centre line: the 4 rows at (+-s/2, +-s/2) lie 0.71 s off it,
+    // the next 8 at (+-3s/2, +-s/2) 1.58 s, so a radius of 1.5 s takes 4 and 1.6 s takes 12.
+    observe::FaceProbe<3> top(0, Vec<3>(0, 0, 1), 4, 1.5 * s),
+        top12(0, Vec<3>(0, 0, 1), 4, 1.6 * s);
+    sim.run(10 * sim.dt(), tracer, gauge, top, top12);
+    CHECK(top.particles() == 4);
+    CHECK(top12.particles() == 12);
+    CHECK(top.velocity().back() == Approx(30.0).epsilon(1e-14));
+    for (int d = 0; d < 3; ++d) {
+      CHECK(tracer.velocity(d).back() == v[d]);
+      CHECK(gauge.velocity(d).back() == Approx(v[d]).epsilon(1e-13));
+    }
+    const auto c = tracer.columns();
+    REQUIRE(c.header.size() == 1 + 3 + 3 + 6 + 2);
+    CHECK(c.header[3] == "position_z_m");
+    CHECK(c.header[12] == "stress_yz_pa");
+  }
+}
+
 TEST_CASE("Observers reject bad parameters by name, value and range", "[observe]") {
   CHECK_THROWS_WITH(
       observe::FaceProbe<2>(0, Vec<2>(0, 0)),
