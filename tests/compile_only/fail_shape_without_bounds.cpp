@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A type with contains(x) but no bounds() is not ShapeLike (lattice() could not size its
-// grid): must not compile. With SHATTER_COMPILE_CONTROL defined it has bounds() and compiles, so the file
-// fails for that reason only.
+// grid): must not compile. With SHATTER_COMPILE_CONTROL defined it has bounds() and compiles, so
+// the file fails for that reason only.
 #include "shatter/scene/shape.hpp"
 
 struct Disc {

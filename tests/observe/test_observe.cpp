@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Observers: Lagrangian tracer, Eulerian gauge (Shepard interpolation), face probe. Checked
 // against fields set by hand (constant, linear, prescribed stress), rigid translation, and
-// scene::FreeSurfaceProbe.
+// observe::FreeSurfaceProbe.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,8 +13,10 @@
 #include "shatter/observe/face_probe.hpp"
 #include "shatter/observe/gauge.hpp"
 #include "shatter/observe/tracer.hpp"
-#include "shatter/scene/probes.hpp"
-#include "shatter/scene/simulation.hpp"
+#include "shatter/observe/energies.hpp"
+#include "shatter/observe/probes.hpp"
+#include "shatter/scene/body.hpp"
+#include "shatter/solver/simulation.hpp"
 
 using namespace shatter;
 
@@ -213,7 +215,7 @@ TEST_CASE("Re-sorting particles does not change which particle the tracer or fac
   const auto version0 = sim.layout_version();
   observe::Tracer<2> tracer(Vec<2>(3.5 * s, 6.5 * s), 1, mover);
   observe::FaceProbe<2> face(mover, Vec<2>(-1, 0));  // its trailing face, moving at -v . n
-  scene::FreeSurfaceProbe rear(mover);
+  observe::FreeSurfaceProbe rear(mover);
   sim.run(150 * sim.dt(), tracer, face, rear);
   REQUIRE(sim.layout_version() > version0 + 50);
   REQUIRE(sim.particles().id != ids0);  // the order really changed
@@ -243,7 +245,7 @@ TEST_CASE("FaceProbe with n = +x and a radius of one spacing is the FreeSurfaceP
   sim.add_body(scene::box_body<2>("flyer", Vec<2>(-w, -w), Vec<2>(0, w), s, Vec<2>(150, 0)), sic);
   const auto target =
       sim.add_body(scene::box_body<2>("target", Vec<2>(0, -w), Vec<2>(2 * w, w), s), sic);
-  scene::FreeSurfaceProbe fsp(target);
+  observe::FreeSurfaceProbe fsp(target);
   observe::FaceProbe<2> face(target, Vec<2>(1, 0), 1, s);
   observe::FaceProbe<2> whole(target, Vec<2>(1, 0), 10);
   observe::FaceProbe<2> flyer_back(0, Vec<2>(-1, 0), 10);

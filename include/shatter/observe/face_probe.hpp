@@ -23,7 +23,7 @@ namespace shatter::observe {
 /// |(x - c) - ((x - c) . n) n| of a centre point c (default: the centre of the body's bounding
 /// box at the start). Recorded every `interval` steps and at the start and end.
 ///
-/// With n = +x and a radius of one spacing this is scene::FreeSurfaceProbe in 2D (the rear face
+/// With n = +x and a radius of one spacing this is observe::FreeSurfaceProbe in 2D (the rear face
 /// within one spacing of the centre line); in 3D the probe region is a disc, not a square. The
 /// particles are chosen at the start by creation id, so re-sorting does not move the probe.
 template <int Dim>
