@@ -347,3 +347,91 @@ TEST_CASE("The scheme's policy names show the overrides", "[solver]") {
   CHECK(mo["viscosity"] == "none");
   CHECK(mo["contact"] == "none");
 }
+
+namespace {
+struct PerBody2 : SchemeDefaults<2> {
+  using Interaction = sph::PerBody;
+};
+struct Ordinary2 : SchemeDefaults<2> {
+  using Interaction = sph::AllNeighbours;
+};
+/// A flyer closing on a plate at 300 m/s, each body with the list `kind`.
+template <class S>
+Simulation<S> flyer_on_plate(sph::ListKind flyer_kind, sph::ListKind plate_kind, int steps) {
+  Simulation<S> sim;
+  const double s = 1e-4;
+  auto plate = scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(1e-3, 2e-3), s);
+  auto flyer =
+      scene::box_body<2>("flyer", Vec<2>(-6e-4, 6e-4), Vec<2>(0, 1.4e-3), s, Vec<2>(300.0, 0.0));
+  plate.interaction = plate_kind;
+  flyer.interaction = flyer_kind;
+  sim.add_body(plate, sic);
+  sim.add_body(flyer, sic);
+  sim.initialise();
+  for (int k = 0; k < steps; ++k) sim.step();
+  return sim;
+}
+}  // namespace
+
+TEST_CASE(
+    "Per-body lists: all fixed is fixed connectivity, all rebuilt is ordinary SPH, bit for "
+    "bit",
+    "[solver]") {
+  using K = sph::ListKind;
+  const auto fixed = flyer_on_plate<SchemeDefaults<2>>(K::scheme, K::scheme, 60);
+  const auto per_fixed = flyer_on_plate<PerBody2>(K::fixed, K::fixed, 60);
+  CHECK(per_fixed.particles().x == fixed.particles().x);
+  CHECK(per_fixed.particles().v == fixed.particles().v);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < fixed.particles().size(); ++i)
+    differ += per_fixed.particles().S[i].c != fixed.particles().S[i].c;
+  CHECK(differ == 0);
+  // 60 steps pass two re-sorts of ordinary SPH (every 25 steps): both runs re-sort alike.
+  const auto ordinary = flyer_on_plate<Ordinary2>(K::scheme, K::scheme, 60);
+  const auto per_all = flyer_on_plate<PerBody2>(K::all, K::all, 60);
+  CHECK(per_all.layout_version() == ordinary.layout_version());
+  CHECK(per_all.particles().x == ordinary.particles().x);
+  CHECK(per_all.particles().v == ordinary.particles().v);
+}
+
+TEST_CASE("Per-body lists: a rebuilt flyer on a fixed plate conserves momentum", "[solver]") {
+  using K = sph::ListKind;
+  auto sim = flyer_on_plate<PerBody2>(K::all, K::fixed, 0);
+  const auto& st = sim.state();
+  const std::size_t fixed_entries = st.pairs.entries();
+  const auto& plate = st.bodies[0];
+  const auto& flyer = st.bodies[1];
+  REQUIRE(flyer.rebuilt);
+  REQUIRE(!plate.rebuilt);
+  // The flyer's rows are in the rebuilt list only, the plate's in the fixed list only.
+  for (std::size_t i = flyer.begin; i < flyer.end; ++i) CHECK(st.pairs.end(i) == st.pairs.begin(i));
+  for (std::size_t i = plate.begin; i < plate.end; ++i)
+    CHECK(st.rebuilt_pairs.end(i) == st.rebuilt_pairs.begin(i));
+  // All neighbours within the support 2h = 3 spacings reach farther than the 8 immediate ones.
+  const std::size_t i0 = flyer.begin + (flyer.end - flyer.begin) / 2;
+  CHECK(st.rebuilt_pairs.end(i0) - st.rebuilt_pairs.begin(i0) > 8);
+  observe::EnergyTally<2> tally(1);
+  const double cl = material::longitudinal_speed(sic);
+  sim.run(2e-3 / cl, tally);
+  CHECK(sim.state().pairs.entries() == fixed_entries);  // the plate keeps its pairs
+  const double p0 = tally.momentum().front()[0];
+  for (const auto& p : tally.momentum()) {
+    CHECK(std::abs(p[0] - p0) < 1e-12 * p0);
+    CHECK(std::abs(p[1]) < 1e-12 * p0);
+  }
+  double plate_v = 0, m = 0;
+  for (std::size_t i = plate.begin; i < plate.end; ++i) {
+    plate_v += sim.particles().m[i] * sim.particles().v[i][0];
+    m += sim.particles().m[i];
+  }
+  CHECK(plate_v / m > 10.0);  // the plate was hit: the flyer's momentum went across contact
+  CHECK(tally.closure_error() < 0.01);
+}
+
+TEST_CASE("A body asking for a list its scheme does not offer is rejected by name", "[solver]") {
+  Simulation<SchemeDefaults<2>> sim;
+  auto b = scene::box_body<2>("projectile", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4);
+  b.interaction = sph::ListKind::all;
+  CHECK_THROWS_WITH(sim.add_body(b, sic), Catch::Contains("projectile: interaction list") &&
+                                              Catch::Contains("sph::PerBody"));
+}

@@ -12,6 +12,7 @@
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/scene/shape.hpp"  // Box, Shape
+#include "shatter/sph/interaction.hpp"
 
 namespace shatter::scene {
 
@@ -26,6 +27,9 @@ struct Body {
   Real spacing = 0;                                  ///< lattice spacing [m]
   Real h_ratio = 1.2;                                ///< smoothing length / spacing
   Vec<Dim, Real> velocity = Vec<Dim, Real>::Zero();  ///< initial velocity [m/s]
+  /// Interaction list: the scheme's, or with sph::PerBody fixed connectivity (a ceramic that
+  /// keeps its neighbours, pseudo-springs) or all neighbours (a metal that flows past 2h).
+  sph::ListKind interaction = sph::ListKind::scheme;
 
   /// The particle positions [m]: the lattice filling the shape when one is set, else the box.
   std::vector<Vec<Dim, Real>> points() const;

@@ -23,7 +23,8 @@ typename S::Real search_radius(const State<S>& st, const typename S::Interaction
   Real r = 0;
   for (const auto& b : st.bodies) {
     Real rb = Real(S::Kernel::support) * b.h_ratio * b.spacing;
-    if constexpr (S::Interaction::fixed) rb = Real(inter.radius(S::dim, b.spacing));
+    if constexpr (S::Interaction::fixed)
+      if (!b.rebuilt) rb = Real(inter.radius(S::dim, b.spacing));
     r = std::max({r, rb, b.spacing});
   }
   return r;
@@ -36,14 +37,16 @@ void check_support(const State<S>& st, const typename S::Interaction& inter) {
   for (const auto& b : st.bodies) {
     const Real support = Real(S::Kernel::support) * b.h_ratio;
     if constexpr (S::Interaction::fixed) {
-      const Real rf = Real(inter.radius(S::dim, 1.0));
-      require(support > rf, b.name,
-              "kernel support / spacing (support * h_ratio) for fixed connectivity",
-              double(support),
-              fmt::format("({:g}, inf): the kernel must reach the immediate neighbours", rf));
-    } else {
-      require(support > Real(1), b.name, "kernel support / spacing", double(support), "(1, inf)");
+      if (!b.rebuilt) {
+        const Real rf = Real(inter.radius(S::dim, 1.0));
+        require(support > rf, b.name,
+                "kernel support / spacing (support * h_ratio) for fixed connectivity",
+                double(support),
+                fmt::format("({:g}, inf): the kernel must reach the immediate neighbours", rf));
+        continue;
+      }
     }
+    require(support > Real(1), b.name, "kernel support / spacing", double(support), "(1, inf)");
   }
 }
 
@@ -84,7 +87,7 @@ void build_fixed_connectivity(State<S>& st, const typename S::Interaction& inter
   }
   search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
     const auto bi = ps.body[i], bj = ps.body[j];
-    if (bi == bj) return d2 < rb2[bi];
+    if (bi == bj) return !st.bodies[bi].rebuilt && d2 < rb2[bi];
     return bond::find_interface(st.interfaces, bi, bj) != nullptr &&
            d2 < std::min(rb2[bi], rb2[bj]);
   });
@@ -92,6 +95,12 @@ void build_fixed_connectivity(State<S>& st, const typename S::Interaction& inter
     bond::init_springs(ps, st.pairs, st.interfaces, st.springs, st.entry_row);
     st.template get<field::Damage>().assign(ps.size(), 0.0f);
   }
+}
+
+/// \brief Whether some body rebuilds its list every step (sph::PerBody).
+template <Scheme S>
+bool any_rebuilt(const State<S>& st) {
+  return std::any_of(st.bodies.begin(), st.bodies.end(), [](const auto& b) { return b.rebuilt; });
 }
 
 /// \brief True if i and j share a spring that still carries interaction (binary search in
@@ -109,9 +118,10 @@ bool connected(const State<S>& st, std::uint32_t i, std::uint32_t j) {
 }
 
 /// \brief The neighbour phase after the drift: ordinary SPH rebuilds its list (within the
-/// kernel support, same body) in `search`; fixed connectivity keeps the list of t = 0. Then the
-/// contact candidates (contact/candidates.hpp): pairs of different bodies, and with bonds pairs
-/// whose spring has broken; none at all in a one-body scene without bonds.
+/// kernel support, same body) in `search`; fixed connectivity keeps the list of t = 0; with
+/// sph::PerBody the bodies that rebuild get their rows in st.rebuilt_pairs. Then the contact
+/// candidates (contact/candidates.hpp): pairs of different bodies, and with bonds pairs of a
+/// fixed body whose spring has broken; none at all in a one-body scene without bonds.
 template <Scheme S>
 void update_neighbours(State<S>& st, const typename S::Interaction& inter,
                        const typename S::Contact& contact, typename S::NeighbourSearch& search,
@@ -121,14 +131,25 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
   const std::span<const Vec<S::dim, Real>> x(ps.x);
   const Real r = search_radius(st, inter);
   bool built = false;
+  const Real sup = Real(S::Kernel::support);
   if constexpr (!S::Interaction::fixed) {
     search.build(x, r);
     built = true;
-    const Real sup = Real(S::Kernel::support);
     search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
       const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
       return ps.body[i] == ps.body[j] && d2 < rr * rr;
     });
+  } else if constexpr (S::Interaction::per_body) {
+    if (any_rebuilt(st)) {
+      search.build(x, r);
+      built = true;
+      search.find(x, r, st.rebuilt_pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+        const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
+        return ps.body[i] == ps.body[j] && st.bodies[ps.body[i]].rebuilt && d2 < rr * rr;
+      });
+    } else if (st.rebuilt_pairs.particles() != ps.size()) {
+      st.rebuilt_pairs.offset.assign(ps.size() + 1, 0);
+    }
   }
   if constexpr (S::Contact::enabled) {
     if (st.bodies.size() < 2 && !S::Bonds::enabled) {
@@ -140,6 +161,7 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
     st.contact.update(search, built, r, ps, smax, Real(contact.skin), dt,
                       [&](std::uint32_t i, std::uint32_t j) {
                         if (ps.body[i] != ps.body[j]) return true;
+                        if (st.bodies[ps.body[i]].rebuilt) return false;  // all interact
                         // Within a body, fragments (broken springs) meet through contact.
                         if constexpr (S::Bonds::enabled)
                           return !connected(st, i, j);

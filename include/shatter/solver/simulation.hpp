@@ -71,7 +71,22 @@ class Simulation : public Policies<S> {
       ps.body[i] = static_cast<std::uint16_t>(b);
       ps.id[i] = static_cast<std::uint32_t>(i);
     }
-    st_.bodies.push_back({body.name, body.spacing, body.h_ratio, n0, ps.size()});
+    bool rebuilt = !S::Interaction::fixed;
+    if constexpr (requires { body.interaction; }) {
+      const auto kind = body.interaction;
+      if constexpr (S::Interaction::per_body) {
+        rebuilt = kind == sph::ListKind::all;
+      } else {
+        const bool asks_other = (kind == sph::ListKind::all && S::Interaction::fixed) ||
+                                (kind == sph::ListKind::fixed && !S::Interaction::fixed);
+        require(!asks_other, body.name, "interaction list (0: scheme, 1: fixed, 2: all)",
+                double(int(kind)),
+                fmt::format("{{0, {}}}: the scheme's list is '{}'; sph::PerBody lets each "
+                            "body choose",
+                            S::Interaction::fixed ? 1 : 2, S::Interaction::name));
+      }
+    }
+    st_.bodies.push_back({body.name, body.spacing, body.h_ratio, n0, ps.size(), rebuilt});
     st_.spacing.push_back(body.spacing);
     auto& vec = std::get<std::vector<Group<M>>>(st_.groups);
     vec.push_back({model, n0, ps.size(), {}});

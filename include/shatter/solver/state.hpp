@@ -27,6 +27,7 @@ struct BodyInfo {
   std::string name;
   Real spacing = 0, h_ratio = 0;
   std::size_t begin = 0, end = 0;  ///< particle range
+  bool rebuilt = false;            ///< all-neighbour list rebuilt every step (sph::PerBody)
 };
 
 namespace detail {
@@ -56,6 +57,7 @@ struct State {
   ParticleSet particles;
   field::Store<dim, Real, Fields> fields;
   neighbour::PairList pairs;              ///< interaction list (fixed or rebuilt)
+  neighbour::PairList rebuilt_pairs;      ///< sph::PerBody: rows of the bodies that rebuild
   contact::Candidates<Real> contact;      ///< contact candidates (empty without contact)
   [[no_unique_address]] Springs springs;  ///< spring factors per entry (bonds only)
   std::vector<std::uint32_t> entry_row;   ///< row of each entry (bonded interfaces only)
@@ -89,6 +91,8 @@ void for_each_array(State<S>& st, F&& f) {
   if constexpr (S::Bonds::enabled) f(field::EntryRow{}, st.entry_row);
   f(field::InteractionList{}, st.pairs.offset);
   f(field::InteractionList{}, st.pairs.index);
+  f(field::InteractionList{}, st.rebuilt_pairs.offset);
+  f(field::InteractionList{}, st.rebuilt_pairs.index);
   f(field::ContactList{}, st.contact.pairs.offset);
   f(field::ContactList{}, st.contact.pairs.index);
   for_each_group(st.groups, [&](auto& g) {

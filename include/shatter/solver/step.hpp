@@ -89,8 +89,9 @@ struct AddAndTallyHeating {
 template <Scheme S>
 void neighbours(State<S>& st, Clock<typename S::Real>& clock, const Policies<S>& pol,
                 typename S::NeighbourSearch& search, typename S::Real dt) {
-  if constexpr (!S::Interaction::fixed) {
-    if (++clock.since_resort >= std::max(1, pol.interaction.resort_interval)) {
+  if constexpr (!S::Interaction::fixed || S::Interaction::per_body) {
+    const bool resorts = !S::Interaction::fixed || any_rebuilt(st);
+    if (resorts && ++clock.since_resort >= std::max(1, pol.interaction.resort_interval)) {
       resort(st, pol.interaction);
       ++clock.layout_version;
       clock.since_resort = 0;
@@ -116,14 +117,13 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
   auto& wp = st.template get<field::PlasticWork>();
   A.resize(n);
   if (wp.size() != n) wp.assign(n, Real(0));
-  const auto w = detail::weights(st);
   std::size_t fallbacks = 0;
-  for_each_group(st.groups, [&](auto& g) {
-    fallbacks += parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
+  auto update = [&](auto& g, const neighbour::PairList& pairs, auto w) {
+    return parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
       Mat<dim, Real> L;
       SymMat<dim, Real> Ci;
       const bool ok =
-          sph::velocity_gradient_at<typename S::Kernel>(ps, st.pairs, pol.correction, w, i, L, Ci);
+          sph::velocity_gradient_at<typename S::Kernel>(ps, pairs, pol.correction, w, i, L, Ci);
       material::Point<Real> pt;
       pt.rho = ps.rho[i];
       pt.e = ps.e[i];
@@ -144,6 +144,13 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
       A[i] = sph::stress_factor<typename S::Correction>(ps, i, Ci);
       return ok ? 0 : 1;
     });
+  };
+  for_each_group(st.groups, [&](auto& g) {
+    // A group is one body: with sph::PerBody it reads that body's list.
+    if (S::Interaction::per_body && g.end > g.begin && st.bodies[ps.body[g.begin]].rebuilt)
+      fallbacks += update(g, st.rebuilt_pairs, sph::UnitWeights{});
+    else
+      fallbacks += update(g, st.pairs, detail::weights(st));
   });
   return fallbacks;
 }
@@ -178,16 +185,28 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
   }
   ();
   const auto& A = st.template get<field::StressFactor>();
-  if constexpr (State<S>::template has<field::ViscousHeat>) {
-    auto& heat = st.template get<field::ViscousHeat>();
-    if (heat.size() != ps.size()) heat.assign(ps.size(), Real(0));
-    sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
-        ps, st.pairs, C, pol.viscosity, A,
-        detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, detail::weights(st));
+  auto pass = [&](std::size_t begin, std::size_t end, const neighbour::PairList& pairs, auto w) {
+    if constexpr (State<S>::template has<field::ViscousHeat>) {
+      auto& heat = st.template get<field::ViscousHeat>();
+      if (heat.size() != ps.size()) heat.assign(ps.size(), Real(0));
+      sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
+          begin, end, ps, pairs, C, pol.viscosity, A,
+          detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, w);
+    } else {
+      sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
+          begin, end, ps, pairs, C, pol.viscosity, A, sph::AddHeating<Real>{ps.e.data(), dt_heat},
+          w);
+    }
+  };
+  if constexpr (S::Interaction::per_body) {
+    for (const auto& b : st.bodies) {  // each body on its own list
+      if (b.rebuilt)
+        pass(b.begin, b.end, st.rebuilt_pairs, sph::UnitWeights{});
+      else
+        pass(b.begin, b.end, st.pairs, detail::weights(st));
+    }
   } else {
-    sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
-        ps, st.pairs, C, pol.viscosity, A, sph::AddHeating<Real>{ps.e.data(), dt_heat},
-        detail::weights(st));
+    pass(std::size_t(0), ps.size(), st.pairs, detail::weights(st));
   }
   if constexpr (S::Formulation::has_source)
     parallel_for(0, ps.size(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });

@@ -27,10 +27,12 @@ concept Viscosity = requires(const V& v, double d) {
 
 /// \brief Interaction list: which pairs enter the SPH sums. `fixed` = true means built once at
 /// t = 0 from initial immediate neighbours and kept (pseudo-springs attach to it); false means
-/// all neighbours within the kernel support, rebuilt every step.
+/// all neighbours within the kernel support, rebuilt every step. `per_body` = true means each
+/// body chooses (sph::PerBody); the fixed list then holds the fixed bodies' rows.
 template <class I>
 concept InteractionList = requires {
   { I::fixed } -> std::convertible_to<bool>;
+  { I::per_body } -> std::convertible_to<bool>;
   { I::name } -> std::convertible_to<const char*>;
 };
 

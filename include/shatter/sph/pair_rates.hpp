@@ -175,14 +175,18 @@ inline Mat<Dim, Real> stress_factor(const Particles<Dim, Real>& ps, std::size_t 
 /// \brief Pass 2 from precomputed stress factors A (see stress_factor): accelerations (stress
 /// divergence and artificial viscosity) into ps.a, and each particle's viscous heating rate
 /// handed to `heat(i, de_i)` (StoreHeating or AddHeating).
+///
+/// This overload runs over the particles [begin, end) only (rows of one body, e.g. with a list
+/// per body: sph::PerBody).
 template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
           class Weights = UnitWeights>
-void force_pair_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
-                     const std::vector<SymMat<Dim, Real>>& C, const Visc& visc,
-                     const std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {}) {
+void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps,
+                     const neighbour::PairList& pairs, const std::vector<SymMat<Dim, Real>>& C,
+                     const Visc& visc, const std::vector<Mat<Dim, Real>>& A, Heat heat,
+                     Weights weights = {}) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
-  parallel_for(0, ps.size(), [&](std::size_t i) {
+  parallel_for(begin, end, [&](std::size_t i) {
     const V vi = ps.v[i];
     const Real rhoi = ps.rho[i];
     const M& Ai = A[i];
@@ -213,6 +217,15 @@ void force_pair_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
     ps.a[i] = acc;
     heat(i, q);
   });
+}
+
+/// \brief Pass 2 over every particle (see the range overload above).
+template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
+          class Weights = UnitWeights>
+void force_pair_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
+                     const std::vector<SymMat<Dim, Real>>& C, const Visc& visc,
+                     const std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {}) {
+  force_pair_pass<K, Corr>(std::size_t(0), ps.size(), ps, pairs, C, visc, A, heat, weights);
 }
 
 /// \brief Pass 2: stress factors A (scratch, one Dim x Dim matrix per particle, kept by the
