@@ -8,6 +8,7 @@
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/rigid_wall.hpp"
+#include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/contact/penalty.hpp"
 #include "shatter/formulation/cartesian.hpp"
 #include "shatter/kernel/cubic_spline.hpp"

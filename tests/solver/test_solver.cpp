@@ -12,6 +12,7 @@
 
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/rigid_wall.hpp"
+#include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/material/wave_speed.hpp"
 #include "shatter/observe/energies.hpp"
 #include "shatter/observe/probes.hpp"
@@ -434,4 +435,79 @@ TEST_CASE("A body asking for a list its scheme does not offer is rejected by nam
   b.interaction = sph::ListKind::all;
   CHECK_THROWS_WITH(sim.add_body(b, sic), Catch::Contains("projectile: interaction list") &&
                                               Catch::Contains("sph::PerBody"));
+}
+
+namespace {
+struct Half2 : SchemeDefaults<2> {
+  using Boundaries = boundary::SymmetryPlanes<2>;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+};
+struct Full2 : SchemeDefaults<2> {
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+};
+/// A flyer at 300 m/s on a plate, symmetric about y = 0: the whole scene, or its upper half on
+/// a symmetry plane. Elastic SiC, fixed connectivity, pseudo-springs (intact), contact.
+template <class S>
+Simulation<S> symmetric_impact(bool half, int steps) {
+  Simulation<S> sim;
+  const double s = 1e-4, y0 = half ? 0.0 : -1e-3, f0 = half ? 0.0 : -6e-4;
+  sim.add_body(scene::box_body<2>("plate", Vec<2>(0, y0), Vec<2>(1e-3, 1e-3), s), sic);
+  sim.add_body(
+      scene::box_body<2>("flyer", Vec<2>(-6e-4, f0), Vec<2>(0, 6e-4), s, Vec<2>(300.0, 0.0)), sic);
+  if constexpr (S::Boundaries::enabled) sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  sim.initialise();
+  for (int k = 0; k < steps; ++k) sim.step();
+  return sim;
+}
+}  // namespace
+
+TEST_CASE("A half model on a symmetry plane equals the full model on its half",
+          "[solver][boundary]") {
+  auto full0 = symmetric_impact<Full2>(false, 0);
+  auto half0 = symmetric_impact<Half2>(true, 0);
+  // Which particle of the full model each half-model particle is: the same lattice point.
+  auto key = [](const Vec<2>& x) {
+    return std::pair{std::lround(x[0] * 2e4), std::lround(x[1] * 2e4)};
+  };
+  std::map<std::pair<long, long>, std::uint32_t> full_id;
+  for (std::size_t i = 0; i < full0.particles().size(); ++i)
+    full_id[key(full0.particles().x[i])] = full0.particles().id[i];
+  std::map<std::uint32_t, std::uint32_t> half_to_full;
+  const auto& h0 = half0.particles();
+  REQUIRE(half0.owned() * 2 == full0.particles().size());
+  REQUIRE(h0.size() > half0.owned());  // ghosts exist
+  for (std::size_t i = 0; i < half0.owned(); ++i) half_to_full[h0.id[i]] = full_id.at(key(h0.x[i]));
+  // Same time step: the ghosts carry the sources' sound speed, velocity and smoothing length.
+  CHECK(half0.dt() == full0.dt());
+
+  const int steps = 120;  // through the flyer's compression and into the plate's release
+  const auto full = symmetric_impact<Full2>(false, steps);
+  const auto half = symmetric_impact<Half2>(true, steps);
+  CHECK(half.time() == Approx(full.time()).epsilon(1e-12));
+  std::map<std::uint32_t, std::size_t> full_index;
+  for (std::size_t i = 0; i < full.particles().size(); ++i) full_index[full.particles().id[i]] = i;
+  const auto &ph = half.particles(), &pf = full.particles();
+  double dx = 0, dv = 0, ds = 0, smax = 0;
+  for (std::size_t i = 0; i < half.owned(); ++i) {
+    const std::size_t j = full_index.at(half_to_full.at(ph.id[i]));
+    dx = std::max(dx, (ph.x[i] - pf.x[j]).norm());
+    dv = std::max(dv, (ph.v[i] - pf.v[j]).norm());
+    ds = std::max(ds, (ph.stress(i) - pf.stress(j)).cwiseAbs().maxCoeff());
+    smax = std::max(smax, pf.stress(j).cwiseAbs().maxCoeff());
+  }
+  INFO("max |dx| " << dx << " m, |dv| " << dv << " m/s, |dsigma| " << ds << " Pa of " << smax);
+  // Sums run in another order (the ghosts sit at the end of the particle set): round-off only.
+  // Measured after 120 steps: |dx| 5e-19 m, |dv| 2e-12 m/s, |dsigma| 1.8e-4 Pa of 3.7 GPa. (A
+  // ghost density left at the previous step's value, read by the viscosity, gave 1e-3 m/s.)
+  CHECK(dx < 1e-15);
+  CHECK(dv < 1e-10 * 300.0);
+  CHECK(ds < 1e-12 * smax);
+  CHECK(smax > 1e9);  // the impact loaded the plate (GPa)
+}
+
+TEST_CASE("A particle on or behind a symmetry plane is rejected", "[solver][boundary]") {
+  Simulation<Half2> sim;
+  sim.add_body(scene::box_body<2>("plate", Vec<2>(0, -1e-4), Vec<2>(1e-3, 1e-3), 1e-4), sic);
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  CHECK_THROWS_WITH(sim.initialise(), Catch::Contains("signed distance of a particle"));
 }

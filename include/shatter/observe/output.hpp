@@ -42,7 +42,7 @@ class VtkSnapshots {
   template <class Sim>
   void write(const Sim& sim) {
     const auto& ps = sim.particles();
-    const std::size_t n = ps.size();
+    const std::size_t n = sim.owned();  // not the ghosts of symmetry planes
     constexpr int dim = Sim::dim;
     std::vector<double> xyz(3 * n, 0.0);
     io::PointField vel{"velocity", 3, std::vector<double>(3 * n, 0.0)};

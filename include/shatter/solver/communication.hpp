@@ -8,8 +8,9 @@
 // solver gathers ghost data after the first half kick and again between its two force passes):
 //   exchange_kinematics  after the drift: x, v, m, h, rho of ghosts (pass 1 reads them), and
 //                        migration of particles that crossed a domain boundary;
-//   refresh              after the material update: stress factors, correction matrices, damage
-//                        and sound speed of ghosts (bonds and pass 2 read them).
+//   refresh              after the material update: stress factors, correction matrices, damage,
+//                        density and sound speed of ghosts (bonds and pass 2 read them; the
+//                        viscosity of pass 2 reads the new density).
 #include <concepts>
 
 namespace shatter::solver {

@@ -85,7 +85,9 @@ void build_fixed_connectivity(State<S>& st, const typename S::Interaction& inter
     const Real rr = Real(inter.radius(S::dim, b.spacing));
     rb2.push_back(rr * rr);
   }
+  const std::size_t owned = st.owned();
   search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    if (i >= owned) return false;  // ghosts have no rows of their own
     const auto bi = ps.body[i], bj = ps.body[j];
     if (bi == bj) return !st.bodies[bi].rebuilt && d2 < rb2[bi];
     return bond::find_interface(st.interfaces, bi, bj) != nullptr &&

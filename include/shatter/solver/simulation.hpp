@@ -114,6 +114,19 @@ class Simulation : public Policies<S> {
     check_support(st_, this->interaction);
     resort(st_, this->interaction);
     ++clock_.layout_version;
+    if constexpr (requires { this->boundaries.make_ghosts(st_.particles, st_.spacing, 0); }) {
+      std::vector<Real> reach;
+      std::vector<char> rebuilt;
+      for (const auto& b : st_.bodies) {
+        Real r = Real(Kernel::support) * b.h_ratio * b.spacing;
+        if constexpr (S::Interaction::fixed)
+          if (!b.rebuilt) r = Real(this->interaction.radius(dim, b.spacing));
+        reach.push_back(r);
+        rebuilt.push_back(b.rebuilt);
+      }
+      st_.ghosts =
+          this->boundaries.make_ghosts(st_.particles, std::span<const Real>(reach), rebuilt);
+    }
     if constexpr (S::Interaction::fixed) build_fixed_connectivity(st_, this->interaction);
     evaluate(st_, clock_, *this, search_);
     clock_.dt = time_step(st_, clock_, *this);
@@ -176,6 +189,8 @@ class Simulation : public Policies<S> {
   StateT& state() { return st_; }
   const StateT& state() const { return st_; }
   const Clock<Real>& clock() const { return clock_; }
+  /// Particles [0, owned()) are the bodies'; [owned(), particles().size()) are ghosts.
+  std::size_t owned() const { return st_.owned(); }
   const ParticleSet& particles() const { return st_.particles; }
   ParticleSet& particles() { return st_.particles; }
   const std::vector<BodyInfo<Real>>& bodies() const { return st_.bodies; }

@@ -65,6 +65,9 @@ struct State {
   std::vector<BodyInfo<Real>> bodies;
   std::vector<Real> spacing;  ///< lattice spacing per body [m]
   std::vector<bond::Interface> interfaces;
+  /// Ghost particles at the end of the particle set (mirror images across symmetry planes):
+  /// particles [owned(), size()) have no rows, no material and no body range of their own.
+  std::size_t ghosts = 0;
 
   /// Whether the scheme stores field Tag.
   template <class Tag>
@@ -78,6 +81,7 @@ struct State {
     return fields.template get<Tag>();
   }
   std::size_t size() const { return particles.size(); }
+  std::size_t owned() const { return particles.size() - ghosts; }
 };
 
 /// \brief Calls f(Tag{}, array) for every array of the state (particle set, policy fields,

@@ -4,7 +4,8 @@
 // the whole sequence; each phase above it is a free function over the state and the policies it
 // uses:
 //   kick, drift                 v += dt/2 a, x += dt v
-//   exchange_kinematics         communication: ghosts of x, v, m, h, rho (serial: nothing)
+//   exchange_kinematics         communication: ghosts of x, v, m, h, rho (serial: nothing);
+//                               mirror ghosts of symmetry planes
 //   neighbours                  ordinary SPH rebuilds its list (re-sorting by cell every few
 //                               steps); fixed connectivity keeps the list of t = 0; contact
 //                               candidates (solver/neighbours.hpp)
@@ -12,7 +13,8 @@
 //                               pair pass 1 (correction, velocity gradient), the material update
 //                               (continuity, Jaumann, strength, EOS, sound speed, energy) and the
 //                               particle's stress factor sigma C / rho^2 for pass 2
-//   refresh                     communication: ghosts of stress factors, correction, damage, c
+//   refresh                     communication: ghosts of stress factors, correction, damage, c;
+//                               mirror ghosts likewise
 //   bonds                       spring factors from the new damage; interface springs
 //   forces                      pair pass 2 from the new stress, artificial viscosity (its heat
 //                               goes into the energy); formulation source terms
@@ -90,7 +92,8 @@ template <Scheme S>
 void neighbours(State<S>& st, Clock<typename S::Real>& clock, const Policies<S>& pol,
                 typename S::NeighbourSearch& search, typename S::Real dt) {
   if constexpr (!S::Interaction::fixed || S::Interaction::per_body) {
-    const bool resorts = !S::Interaction::fixed || any_rebuilt(st);
+    // Not with ghosts: their sources are indices (boundary/symmetry_plane.hpp).
+    const bool resorts = (!S::Interaction::fixed || any_rebuilt(st)) && st.ghosts == 0;
     if (resorts && ++clock.since_resort >= std::max(1, pol.interaction.resort_interval)) {
       resort(st, pol.interaction);
       ++clock.layout_version;
@@ -212,6 +215,33 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
     parallel_for(0, ps.size(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
 }
 
+/// \brief Ghosts of boundaries that keep them (symmetry planes): kinematics after the drift.
+template <Scheme S>
+void boundary_exchange_kinematics(State<S>& st, Policies<S>& pol) {
+  if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); })
+    pol.boundaries.mirror_kinematics(st.particles);
+}
+
+/// \brief ... and stress, correction, stress factors and damage after the material update.
+template <Scheme S>
+void boundary_refresh(State<S>& st, Policies<S>& pol) {
+  if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); }) {
+    auto* C = [&] {
+      if constexpr (S::Correction::enabled)
+        return &st.template get<field::Correction>();
+      else
+        return static_cast<std::vector<SymMat<S::dim, typename S::Real>>*>(nullptr);
+    }();
+    auto* damage = [&] {
+      if constexpr (State<S>::template has<field::Damage>)
+        return &st.template get<field::Damage>();
+      else
+        return static_cast<std::vector<float>*>(nullptr);
+    }();
+    pol.boundaries.mirror_stress(st.particles, &st.template get<field::StressFactor>(), C, damage);
+  }
+}
+
 /// \brief Phase "contact": penalty forces between candidates; returns the pair time scale.
 template <Scheme S>
 typename S::Real contact_forces(State<S>& st, const Policies<S>& pol) {
@@ -254,9 +284,11 @@ template <Scheme S>
 void evaluate(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
               typename S::NeighbourSearch& search) {
   using Real = typename S::Real;
+  boundary_exchange_kinematics(st, pol);
   update_neighbours(st, pol.interaction, pol.contact, search, Real(0));
   clock.correction_fallbacks = velocity_gradient_and_material(st, pol, Real(0));
   pol.communication.refresh(st);
+  boundary_refresh(st, pol);
   forces(st, pol, Real(0));
   clock.contact_time = contact_forces(st, pol);
   clock.boundary_time = boundary_forces(st, pol, Real(0));
@@ -271,9 +303,11 @@ void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   pol.integrator.kick(st.particles, Real(0.5) * dt);
   pol.integrator.drift(st.particles, dt);
   pol.communication.exchange_kinematics(st);
+  boundary_exchange_kinematics(st, pol);
   neighbours(st, clock, pol, search, dt);
   clock.correction_fallbacks = velocity_gradient_and_material(st, pol, dt);
   pol.communication.refresh(st);
+  boundary_refresh(st, pol);
   update_bonds(st, pol);
   forces(st, pol, dt);
   clock.contact_time = contact_forces(st, pol);
