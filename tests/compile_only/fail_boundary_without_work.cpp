@@ -10,6 +10,10 @@ struct Silent {
   Real add_forces(shatter::Particles<Dim, Real>&, std::span<const Real>, Real) {
     return Real(1);
   }
+  template <int Dim, class Real>
+  double energy(const shatter::Particles<Dim, Real>&, std::span<const Real>) const {
+    return 0;
+  }
 #ifdef SHATTER_COMPILE_CONTROL
   double work() const {
     return 0;
