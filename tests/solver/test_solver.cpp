@@ -341,6 +341,7 @@ TEST_CASE("The scheme's policy names show the overrides", "[solver]") {
   CHECK(m["kernel"] == "wendland-c2");
   CHECK(m["contact"] == "penalty");
   CHECK(m["boundaries"] == "none");
+  CHECK(m["communication"] == "serial");
   const auto off = policy_names<AllOff2>();
   std::map<std::string, std::string> mo;
   for (const auto& [slot, name] : off) mo[std::string(slot)] = std::string(name);

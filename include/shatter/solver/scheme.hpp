@@ -107,7 +107,7 @@ constexpr bool check_scheme() {
 /// \brief The resolved policy names of a scheme, {slot, name} (for summaries: a mistyped
 /// override shows there).
 template <Scheme S>
-std::array<std::pair<std::string_view, std::string_view>, 11> policy_names() {
+std::array<std::pair<std::string_view, std::string_view>, 12> policy_names() {
   return {{{"dimension", S::dim == 1   ? "1"
                          : S::dim == 2 ? "2"
                                        : "3"},
@@ -120,7 +120,8 @@ std::array<std::pair<std::string_view, std::string_view>, 11> policy_names() {
            {"bonds", S::Bonds::name},
            {"boundaries", S::Boundaries::name},
            {"integrator", S::Integrator::name},
-           {"formulation", S::Formulation::name}}};
+           {"formulation", S::Formulation::name},
+           {"communication", S::Communication::name}}};
 }
 
 }  // namespace shatter
