@@ -6,15 +6,19 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
+#include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/io/csv.hpp"
+#include "shatter/observe/energies.hpp"
 #include "shatter/observe/face_probe.hpp"
 #include "shatter/observe/gauge.hpp"
-#include "shatter/observe/tracer.hpp"
-#include "shatter/observe/energies.hpp"
+#include "shatter/observe/output.hpp"
 #include "shatter/observe/probes.hpp"
+#include "shatter/observe/tracer.hpp"
 #include "shatter/scene/body.hpp"
 #include "shatter/solver/simulation.hpp"
 
@@ -357,4 +361,34 @@ TEST_CASE("Observers reject bad parameters by name, value and range", "[observe]
   // A radius that leaves no particle of the face (rows at +-s/2 from the centre line).
   observe::FaceProbe<2> thin(0, Vec<2>(1, 0), 1, 0.1 * s);
   CHECK_THROWS_WITH(sample_now(sim, thin), Catch::Contains("FaceProbe: probe particles = 0"));
+}
+
+TEST_CASE("VTK snapshots carry every per-particle field of the registry, without ghosts",
+          "[observe]") {
+  struct Half : SchemeDefaults<2> {
+    using Boundaries = boundary::SymmetryPlanes<2>;
+  };
+  Simulation<Half> sim;
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  sim.add_body(scene::box_body<2>("block", Vec<2>(0, 0), Vec<2>(1e-3, 5e-4), 1e-4, Vec<2>(10, 0)),
+               material::make_elastic(3215.0, 449e9, 0.16));
+  const auto dir = std::filesystem::temp_directory_path() / "shatter_test_vtk";
+  std::filesystem::create_directories(dir);
+  observe::VtkSnapshots vtk(dir.string(), "block", 1.0);
+  sim.run(3 * 1e-9, vtk);
+  REQUIRE(vtk.written() == 2);                    // start and end
+  REQUIRE(sim.particles().size() > sim.owned());  // there are ghosts
+  std::ifstream in(dir / "block_0001.vtp");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  CHECK(s.find("NumberOfPoints=\"" + std::to_string(sim.owned()) + "\"") != std::string::npos);
+  for (const char* name :
+       {"velocity", "acceleration", "mass", "density", "smoothing_length", "internal_energy",
+        "pressure", "sound_speed", "body", "id", "plastic_work", "viscous_heat", "stress",
+        "von_mises", "damage", "intact_springs"})
+    CHECK(s.find(std::string("Name=\"") + name + "\"") != std::string::npos);
+  CHECK(s.find("Name=\"stress\" NumberOfComponents=\"6\"") != std::string::npos);
+  CHECK(s.find("Name=\"position\"") == std::string::npos);  // those are the points
+  std::filesystem::remove_all(dir);
 }

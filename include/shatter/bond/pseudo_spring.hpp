@@ -57,12 +57,11 @@ struct SpringState {
   /// Calls f(Tag{}, array) for every array, with its tag from core/fields.hpp.
   template <class F>
   void for_each_array(F&& f) {
-    f(field::SpringFactor{}, this->f);
-    f(field::InitialSprings{}, initial_count);
-    f(field::InterfaceEntry{}, iface_entry);
-    f(field::InterfaceLength{}, iface_r0);
-    f(field::InterfaceStrength{}, iface_strength);
-    f(field::InterfaceBroken{}, iface_broken);
+    each(*this, f);
+  }
+  template <class F>
+  void for_each_array(F&& f) const {
+    each(*this, f);
   }
 
   /// Number of broken springs (each spring is stored from both ends, counted once).
@@ -73,6 +72,17 @@ struct SpringState {
     for (std::size_t k = 0; k < iface_entry.size(); ++k)
       iface_off += f[iface_entry[k]] == 0 && !iface_broken[k];
     return (n - iface_off) / 2;
+  }
+
+ private:
+  template <class Self, class F>
+  static void each(Self& s, F& g) {
+    g(field::SpringFactor{}, s.f);
+    g(field::InitialSprings{}, s.initial_count);
+    g(field::InterfaceEntry{}, s.iface_entry);
+    g(field::InterfaceLength{}, s.iface_r0);
+    g(field::InterfaceStrength{}, s.iface_strength);
+    g(field::InterfaceBroken{}, s.iface_broken);
   }
 };
 

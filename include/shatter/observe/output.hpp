@@ -7,17 +7,24 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "shatter/core/fields.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/io/vtk.hpp"
+#include "shatter/solver/state.hpp"
 
 namespace shatter::observe {
 
 /// \brief Writes DIR/PREFIX_NNNN.vtp every `interval` seconds of simulated time (and at the
-/// start and end), and DIR/PREFIX.pvd at the end. Fields: velocity [m/s], density [kg/m^3],
-/// pressure [Pa], von_mises [Pa], internal_energy [J/kg], damage [-], intact_springs (the
-/// particle's summed spring factors over its springs at t = 0; 1 without bonds), body, id.
+/// start and end), and DIR/PREFIX.pvd at the end. Fields: every per-particle array of the state
+/// registry (solver::for_each_array; velocity [m/s], density [kg/m^3], pressure [Pa], plastic
+/// work [J/kg], ...: scalars and Dim-vectors as they are, padded to 3 components), the Cauchy
+/// stress sigma = S - p I [Pa, tension positive] as six components xx, yy, zz, xy, yz, xz (VTK's
+/// symmetric-tensor order), von_mises [Pa], damage [-] (the model's), intact_springs (the
+/// particle's summed spring factors over its springs at t = 0; 1 without bonds). Ghosts of
+/// symmetry planes are not written.
 class VtkSnapshots {
  public:
   VtkSnapshots(std::string dir, std::string prefix, double interval)
@@ -45,28 +52,44 @@ class VtkSnapshots {
     const std::size_t n = sim.owned();  // not the ghosts of symmetry planes
     constexpr int dim = Sim::dim;
     std::vector<double> xyz(3 * n, 0.0);
-    io::PointField vel{"velocity", 3, std::vector<double>(3 * n, 0.0)};
-    io::PointField rho{"density", 1, {}}, p{"pressure", 1, {}}, vm{"von_mises", 1, {}},
-        e{"internal_energy", 1, {}}, body{"body", 1, {}}, id{"id", 1, {}};
-    io::PointField dmg{"damage", 1, {}}, springs{"intact_springs", 1, {}};
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dim; ++k) xyz[3 * i + k] = double(ps.x[i][k]);
+    std::vector<io::PointField> fields;
+    solver::for_each_array(sim.state(), [&](auto tag, const auto& a) {
+      using Tag = decltype(tag);
+      using T = std::decay_t<decltype(a[0])>;
+      if constexpr (Tag::extent == field::Extent::particle &&
+                    !std::is_same_v<Tag, field::Position> && !std::is_same_v<Tag, field::Damage>) {
+        if (a.size() < n) return;  // not filled yet (before the first material update)
+        if constexpr (std::is_arithmetic_v<T>) {
+          io::PointField f{Tag::label, 1, {}};
+          f.values.reserve(n);
+          for (std::size_t i = 0; i < n; ++i) f.values.push_back(double(a[i]));
+          fields.push_back(std::move(f));
+        } else if constexpr (std::is_same_v<T, Vec<dim, typename Sim::Real>>) {
+          io::PointField f{Tag::label, 3, std::vector<double>(3 * n, 0.0)};
+          for (std::size_t i = 0; i < n; ++i)
+            for (int k = 0; k < dim; ++k) f.values[3 * i + k] = double(a[i][k]);
+          fields.push_back(std::move(f));
+        }
+      }
+    });
+    io::PointField sigma{"stress", 6, {}}, vm{"von_mises", 1, {}}, dmg{"damage", 1, {}},
+        springs{"intact_springs", 1, {}};
     const auto d = sim.damage_field();
     const auto f = sim.intact_fraction();
     for (std::size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < dim; ++k) {
-        xyz[3 * i + k] = double(ps.x[i][k]);
-        vel.values[3 * i + k] = double(ps.v[i][k]);
-      }
-      rho.values.push_back(double(ps.rho[i]));
-      p.values.push_back(double(ps.p[i]));
+      const Mat3<double> s =
+          ps.S[i].matrix().template cast<double>() - double(ps.p[i]) * Mat3<double>::Identity();
+      for (double c : {s(0, 0), s(1, 1), s(2, 2), s(0, 1), s(1, 2), s(0, 2)})
+        sigma.values.push_back(c);
       vm.values.push_back(double(von_mises(ps.S[i].matrix())));
-      e.values.push_back(double(ps.e[i]));
-      body.values.push_back(double(ps.body[i]));
-      id.values.push_back(double(ps.id[i]));
       dmg.values.push_back(double(d[i]));
       springs.values.push_back(double(f[i]));
     }
+    for (auto* extra : {&sigma, &vm, &dmg, &springs}) fields.push_back(std::move(*extra));
     const std::string name = fmt::format("{}_{:04d}.vtp", prefix_, series_.size());
-    io::write_vtp(dir_ + "/" + name, xyz, {vel, rho, p, vm, e, dmg, springs, body, id});
+    io::write_vtp(dir_ + "/" + name, xyz, fields);
     series_.add(double(sim.time()), name);
     last_ = double(sim.time());
     while (next_ <= last_ * (1 + 1e-12)) next_ += interval_;

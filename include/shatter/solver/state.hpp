@@ -33,7 +33,7 @@ struct BodyInfo {
 namespace detail {
 struct NoSprings {
   template <class F>
-  void for_each_array(F&&) {}
+  void for_each_array(F&&) const {}
 };
 }  // namespace detail
 
@@ -44,6 +44,7 @@ struct NoSprings {
 /// solver's own stress factors and plastic work; spring arrays exist only with bonds.
 template <Scheme S>
 struct State {
+  using SchemeT = S;
   static constexpr int dim = S::dim;
   using Real = typename S::Real;
   using ParticleSet = Particles<dim, Real>;
@@ -84,11 +85,13 @@ struct State {
   std::size_t owned() const { return particles.size() - ghosts; }
 };
 
-/// \brief Calls f(Tag{}, array) for every array of the state (particle set, policy fields,
-/// spring arrays, pair lists as field::InteractionList / ContactList with their offsets and
+/// \brief Calls f(Tag{}, array) for every array of a state, const or not (particle set, policy
+/// fields, spring arrays, pair lists as field::InteractionList / ContactList with their offsets and
 /// indices in turn, and each material group's model state as field::ModelState<M>).
-template <Scheme S, class F>
-void for_each_array(State<S>& st, F&& f) {
+template <class St, class F>
+requires std::is_same_v<std::remove_const_t<St>, State<typename St::SchemeT>>
+void for_each_array(St& st, F&& f) {
+  using S = typename St::SchemeT;
   st.particles.for_each_array(f);
   st.fields.for_each(f);
   st.springs.for_each_array(f);
