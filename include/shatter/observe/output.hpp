@@ -59,7 +59,8 @@ class VtkSnapshots {
       using Tag = decltype(tag);
       using T = std::decay_t<decltype(a[0])>;
       if constexpr (Tag::extent == field::Extent::particle &&
-                    !std::is_same_v<Tag, field::Position> && !std::is_same_v<Tag, field::Damage>) {
+                    !std::is_same_v<Tag, field::Position> && !std::is_same_v<Tag, field::Damage> &&
+                    !std::is_same_v<Tag, field::StressFactor>) {  // pass 2's scratch
         if (a.size() < n) return;  // not filled yet (before the first material update)
         if constexpr (std::is_arithmetic_v<T>) {
           io::PointField f{Tag::label, 1, {}};
