@@ -40,7 +40,10 @@ if(PROJECT_IS_TOP_LEVEL)
   endif()
   find_program(SHATTER_CCACHE ccache)
   if(SHATTER_CCACHE)
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${SHATTER_CCACHE})
+    # Paths under the source tree are hashed relative to it, so a clone in another folder (CI)
+    # reuses the objects of this one.
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+                                    ${SHATTER_CCACHE})
   endif()
   find_package(OpenMP)
   # Targets inside this project: warnings and OpenMP.

@@ -31,7 +31,7 @@ foreach(mode find_package wrong_version add_subdirectory)
                    -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
                    -DPREFIX=${prefix} -DSOURCE=${PROJECT_SOURCE_DIR}
                    "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER}
-                   "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                   "-DLAUNCHER=${SHATTER_CCACHE}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 endforeach()
 set_tests_properties(package_find_package package_wrong_version
