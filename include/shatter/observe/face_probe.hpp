@@ -14,6 +14,7 @@
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/observe/columns.hpp"
+#include "shatter/observe/particle_ids.hpp"
 
 namespace shatter::observe {
 
@@ -65,7 +66,7 @@ class FaceProbe {
       hi = hi.cwiseMax(x);
     }
     const VecD c = centre_ ? *centre_ : VecD(0.5 * (lo + hi));
-    ids_.clear();
+    probe_ = ParticleIds{};
     for (std::size_t i = b.begin; i < b.end; ++i) {
       const VecD x = ps.x[i].template cast<double>();
       if (x.dot(n_) < top - 0.5 * double(b.spacing)) continue;
@@ -74,11 +75,10 @@ class FaceProbe {
         // The same slack as FreeSurfaceProbe, so rows at exactly the radius are kept.
         if ((r - r.dot(n_) * n_).norm() > *radius_ * 1.0000001) continue;
       }
-      ids_.push_back(ps.id[i]);
+      probe_.ids.push_back(ps.id[i]);
     }
-    require(!ids_.empty(), "FaceProbe", "probe particles", 0.0,
+    require(!probe_.ids.empty(), "FaceProbe", "probe particles", 0.0,
             "[1, inf) (no particle of the face within the radius)");
-    index_.clear();
     record(sim);
   }
   template <class Sim>
@@ -95,9 +95,9 @@ class FaceProbe {
   const std::vector<double>& velocity() const { return v_; }
   const VecD& direction() const { return n_; }
   /// Number of probe particles.
-  std::size_t particles() const { return ids_.size(); }
+  std::size_t particles() const { return probe_.ids.size(); }
   /// Their creation ids.
-  const std::vector<std::uint32_t>& ids() const { return ids_; }
+  const std::vector<std::uint32_t>& ids() const { return probe_.ids; }
 
   /// \brief time_s, normal_velocity_m_per_s.
   Columns columns() const {
@@ -111,20 +111,8 @@ class FaceProbe {
   template <class Sim>
   void record(const Sim& sim) {
     const auto& ps = sim.particles();
-    if (index_.size() != ids_.size() || version_ != sim.layout_version()) {
-      std::unordered_map<std::uint32_t, std::size_t> where;
-      for (std::size_t i = 0; i < ps.size(); ++i) where[ps.id[i]] = i;
-      index_.clear();
-      for (auto id : ids_) {
-        const auto it = where.find(id);
-        require(it != where.end(), "FaceProbe", "probe particle id", double(id),
-                "ids present in the simulation");
-        index_.push_back(it->second);
-      }
-      version_ = sim.layout_version();
-    }
     double mv = 0, m = 0;
-    for (auto i : index_) {
+    for (auto i : probe_.indices(sim, "FaceProbe")) {
       mv += double(ps.m[i]) * ps.v[i].template cast<double>().dot(n_);
       m += double(ps.m[i]);
     }
@@ -137,9 +125,7 @@ class FaceProbe {
   std::size_t interval_;
   std::optional<double> radius_;
   std::optional<VecD> centre_;
-  std::vector<std::uint32_t> ids_;
-  std::vector<std::size_t> index_;
-  std::size_t version_ = 0;
+  ParticleIds probe_;
   std::vector<double> t_, v_;
 };
 

@@ -3,11 +3,11 @@
 // In-memory observers: a free-surface velocity probe and a body's mean velocity.
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
+#include "shatter/observe/particle_ids.hpp"
 
 namespace shatter::observe {
 
@@ -38,9 +38,9 @@ class FreeSurfaceProbe {
       bool near = true;
       for (int d = 1; d < dim; ++d)
         near = near && std::abs(double(ps.x[i][d]) - centre[d]) <= double(b.spacing) * 1.0000001;
-      if (near) ids_.push_back(ps.id[i]);
+      if (near) probe_.ids.push_back(ps.id[i]);
     }
-    require(!ids_.empty(), "FreeSurfaceProbe", "probe particles", 0, "[1, inf)");
+    require(!probe_.ids.empty(), "FreeSurfaceProbe", "probe particles", 0, "[1, inf)");
     record(sim);
   }
   template <class Sim>
@@ -50,21 +50,14 @@ class FreeSurfaceProbe {
 
   const std::vector<double>& time() const { return t_; }
   const std::vector<double>& velocity() const { return v_; }
-  std::size_t particles() const { return ids_.size(); }
+  std::size_t particles() const { return probe_.ids.size(); }
 
  private:
   template <class Sim>
   void record(const Sim& sim) {
     const auto& ps = sim.particles();
-    if (index_.size() != ids_.size() || version_ != sim.layout_version()) {
-      std::unordered_map<std::uint32_t, std::size_t> where;
-      for (std::size_t i = 0; i < ps.size(); ++i) where[ps.id[i]] = i;
-      index_.clear();
-      for (auto id : ids_) index_.push_back(where.at(id));
-      version_ = sim.layout_version();
-    }
     double mv = 0, m = 0;
-    for (auto i : index_) {
+    for (auto i : probe_.indices(sim, "FreeSurfaceProbe")) {
       mv += double(ps.m[i]) * double(ps.v[i][0]);
       m += double(ps.m[i]);
     }
@@ -73,9 +66,7 @@ class FreeSurfaceProbe {
   }
 
   std::size_t body_;
-  std::vector<std::uint32_t> ids_;
-  std::vector<std::size_t> index_;
-  std::size_t version_ = 0;
+  ParticleIds probe_;
   std::vector<double> t_, v_;
 };
 

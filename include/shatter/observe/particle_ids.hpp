@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstdint>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "shatter/core/error.hpp"
+
+namespace shatter::observe {
+
+/// \brief A set of particles chosen by their creation ids (stable under re-sorting), and their
+/// current indices, looked up again whenever the simulation's layout_version() changes.
+class ParticleIds {
+ public:
+  std::vector<std::uint32_t> ids;
+
+  /// The current index of every id, in the order of `ids`; `who` names the observer in the
+  /// error raised for an id the simulation does not hold.
+  template <class Sim>
+  const std::vector<std::size_t>& indices(const Sim& sim, std::string_view who) {
+    if (index_.size() != ids.size() || version_ != sim.layout_version()) {
+      const auto& ps = sim.particles();
+      std::unordered_map<std::uint32_t, std::size_t> where;
+      for (std::size_t i = 0; i < ps.size(); ++i) where[ps.id[i]] = i;
+      index_.clear();
+      for (auto id : ids) {
+        const auto it = where.find(id);
+        require(it != where.end(), who, "particle id", double(id), "ids present in the simulation");
+        index_.push_back(it->second);
+      }
+      version_ = sim.layout_version();
+    }
+    return index_;
+  }
+
+ private:
+  std::vector<std::size_t> index_;
+  std::size_t version_ = 0;
+};
+
+}  // namespace shatter::observe
