@@ -12,21 +12,11 @@
 #include <vector>
 
 #include "shatter/core/error.hpp"
+#include "shatter/solver/assembly.hpp"
 #include "shatter/solver/queries.hpp"
 #include "shatter/solver/step.hpp"
 
 namespace shatter::solver {
-
-/// \brief What add_body needs of a body description (scene::Body is one): a name, the lattice
-/// spacing [m], h / spacing, the initial velocity [m/s] and the particle positions [m].
-template <class B, int Dim, class Real>
-concept BodyDescription = requires(const B& b) {
-  { b.name } -> std::convertible_to<std::string>;
-  { b.spacing } -> std::convertible_to<Real>;
-  { b.h_ratio } -> std::convertible_to<Real>;
-  { b.velocity } -> std::convertible_to<Vec<Dim, Real>>;
-  { b.points() } -> std::convertible_to<std::vector<Vec<Dim, Real>>>;
-};
 
 /// \brief The simulation driver for a scheme S (see SchemeDefaults).
 ///
@@ -48,50 +38,12 @@ class Simulation : public Policies<S> {
 
   /// \brief Adds a body made of `model`, its particles where body.points() says. Returns its
   /// index.
+  /// (solver::add_body; a body description is anything with name, spacing, h_ratio, velocity
+  /// and points(), such as scene::Body.)
   template <class B, material::StrengthModel M>
-  requires BodyDescription<B, dim, Real> std::size_t add_body(const B& body, const M& model) {
-    static_assert(Materials::template contains<M>,
-                  "add_body: this material type is not in the scheme's material::Set");
+  std::size_t add_body(const B& body, const M& model) {
     require(!initialised_, body.name, "add_body after initialise", 1, "(not allowed)");
-    require_positive(body.name, "spacing", body.spacing, "m");
-    require_positive(body.name, "h_ratio (smoothing length / spacing)", body.h_ratio);
-    const std::vector<VecD> pts = body.points();
-    auto& ps = st_.particles;
-    const std::size_t b = st_.bodies.size(), n0 = ps.size();
-    require(b < 65535, body.name, "number of bodies", double(b + 1), "[1, 65535]");
-    ps.resize(n0 + pts.size());
-    const Real rho0 = model.reference_density();
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      const std::size_t i = n0 + k;
-      ps.x[i] = pts[k];
-      ps.v[i] = body.velocity;
-      ps.m[i] = S::Formulation::particle_mass(rho0, Real(body.spacing), pts[k]);
-      ps.rho[i] = rho0;
-      ps.h[i] = body.h_ratio * body.spacing;
-      ps.body[i] = static_cast<std::uint16_t>(b);
-      ps.id[i] = static_cast<std::uint32_t>(i);
-    }
-    bool rebuilt = !S::Interaction::fixed;
-    if constexpr (requires { body.interaction; }) {
-      const auto kind = body.interaction;
-      if constexpr (S::Interaction::per_body) {
-        rebuilt = kind == sph::ListKind::all;
-      } else {
-        const bool asks_other = (kind == sph::ListKind::all && S::Interaction::fixed) ||
-                                (kind == sph::ListKind::fixed && !S::Interaction::fixed);
-        require(!asks_other, body.name, "interaction list (0: scheme, 1: fixed, 2: all)",
-                double(int(kind)),
-                fmt::format("{{0, {}}}: the scheme's list is '{}'; sph::PerBody lets each "
-                            "body choose",
-                            S::Interaction::fixed ? 1 : 2, S::Interaction::name));
-      }
-    }
-    st_.bodies.push_back({body.name, body.spacing, body.h_ratio, n0, ps.size(), rebuilt});
-    st_.spacing.push_back(body.spacing);
-    auto& vec = std::get<std::vector<Group<M>>>(st_.groups);
-    vec.push_back({model, n0, ps.size(), {}});
-    vec.back().state.resize(pts.size());
-    return b;
+    return solver::add_body(st_, body, model);
   }
 
   /// \brief Bonds bodies a and b with tension-only interface springs that break when the
@@ -114,19 +66,7 @@ class Simulation : public Policies<S> {
     check_support(st_, this->interaction);
     resort(st_, this->interaction);
     ++clock_.layout_version;
-    if constexpr (requires { this->boundaries.make_ghosts(st_.particles, st_.spacing, 0); }) {
-      std::vector<Real> reach;
-      std::vector<char> rebuilt;
-      for (const auto& b : st_.bodies) {
-        Real r = Real(Kernel::support) * b.h_ratio * b.spacing;
-        if constexpr (S::Interaction::fixed)
-          if (!b.rebuilt) r = Real(this->interaction.radius(dim, b.spacing));
-        reach.push_back(r);
-        rebuilt.push_back(b.rebuilt);
-      }
-      st_.ghosts =
-          this->boundaries.make_ghosts(st_.particles, std::span<const Real>(reach), rebuilt);
-    }
+    make_ghosts(st_, *this);
     if constexpr (S::Interaction::fixed) build_fixed_connectivity(st_, this->interaction);
     evaluate(st_, clock_, *this, search_);
     clock_.dt = time_step(st_, clock_, *this);
@@ -165,22 +105,12 @@ class Simulation : public Policies<S> {
   std::size_t break_springs(Pred&& pred) {
     static_assert(S::Bonds::enabled, "break_springs needs a scheme with pseudo-spring bonds");
     initialise();
-    auto& sp = st_.springs;
-    const auto& ps = st_.particles;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-      for (std::uint32_t k = st_.pairs.begin(i); k < st_.pairs.end(i); ++k)
-        if (sp.f[k] > 0 && pred(ps.x[i], ps.x[st_.pairs.index[k]])) {
-          sp.f[k] = 0;
-          ++n;
-        }
-    for (std::size_t q = 0; q < sp.iface_entry.size(); ++q)
-      if (sp.f[sp.iface_entry[q]] == 0) sp.iface_broken[q] = 1;
+    const std::size_t n = solver::break_springs(st_, pred);
     if (n > 0) st_.contact.invalidate();
     // The accelerations of the next half kick see the cut.
     forces(st_, *this, Real(0));
     clock_.contact_time = contact_forces(st_, *this);
-    return n / 2;
+    return n;
   }
 
   // The state, for observers, probes, tests and solvers built on the phases. Velocities and
