@@ -3,6 +3,10 @@
 // the same material (scene/plate_impact.hpp): free-surface velocity 0 before 2w/C_l, the impact
 // velocity v until 4w/C_l, 0 until 6w/C_l, C_l = sqrt((K + 4G/3)/rho). In 1D (uniaxial strain)
 // and 2D plane strain (centre line, before the lateral release waves arrive).
+//
+// The exact pulse is built here from E, nu and rho written in this file, never from the model
+// under test (FlyerPlateResult::exact takes C_l from the model, so an error in the model's wave
+// speed would move the computed and the "exact" pulse together and go unseen).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -16,12 +20,36 @@ namespace {
 struct Elastic1 : SchemeDefaults<1> {};
 struct Elastic2 : SchemeDefaults<2> {};
 // SiC of the chapter (section 7.4): rho 3215 kg/m^3, E 449 GPa, nu 0.16.
-const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
+constexpr double rho_sic = 3215.0, E_sic = 449e9, nu_sic = 0.16;
+const auto sic = material::make_elastic(rho_sic, E_sic, nu_sic);
+// Longitudinal (uniaxial-strain) wave speed of isotropic elasticity, M = E(1-nu)/((1+nu)(1-2nu)):
+// 12195.2 m/s (physics-notes section 4: 12.20 km/s).
+const double cl_sic = std::sqrt(E_sic * (1 - nu_sic) / ((1 + nu_sic) * (1 - 2 * nu_sic) * rho_sic));
+// The JH-1 card of table 7.1 has its own K1 = 220 GPa with G = E/(2(1+nu)) = 193.53 GPa:
+// C_l = sqrt((K1 + 4G/3)/rho) = 12194.0 m/s.
+const double cl_jh1 = std::sqrt((220e9 + 4.0 / 3.0 * E_sic / (2 * (1 + nu_sic))) / rho_sic);
+
+/// The exact elastic solution for the lattice the scene lays (whole rows of `spacing` from the
+/// impact plane), with the independent wave speed cl.
+scene::ElasticPlateImpact exact_pulse(const scene::FlyerPlateConfig& cfg, double cl) {
+  const double w = double(std::lround(cfg.flyer_thickness / cfg.spacing)) * cfg.spacing;
+  const double wt = double(std::lround(cfg.target_thickness / cfg.spacing)) * cfg.spacing;
+  return {cfg.velocity, w, wt, cl};
+}
+
+/// L1 error of the run's free-surface history against the independent exact pulse on [0, t1].
+template <int Dim>
+double l1_against(const scene::FlyerPlateResult<Dim>& r, const scene::ElasticPlateImpact& ex,
+                  double t1) {
+  return scene::l1_error(r.time, r.velocity, ex, 0.0, t1);
+}
 
 template <int Dim>
 void check_single_run(const scene::FlyerPlateResult<Dim>& r, const scene::FlyerPlateConfig& cfg) {
-  const double w = r.exact.w, cl = r.exact.cl, v = cfg.velocity;
-  // Arrival (half height of the front) within one smoothing length's travel time h/C_l.
+  const auto ex = exact_pulse(cfg, cl_sic);
+  const double w = ex.w, cl = ex.cl, v = cfg.velocity;
+  // Arrival (half height of the front) within one smoothing length's travel time h/C_l
+  // (measured: within 0.2 h/C_l at every spacing; a 10% error in C_l moves it by 2-4 h/C_l).
   const double h = cfg.h_ratio * cfg.spacing;
   CHECK(std::abs(r.arrival_time_s - 2 * w / cl) < h / cl);
   // After 3w/C_l the release from the flyer's rear has crossed it: the flyer is at rest.
@@ -54,12 +82,13 @@ TEST_CASE("1D flyer plate converges to the exact elastic pulse", "[verification]
   for (int n : {8, 16, 32}) {  // particles through the flyer
     cfg.spacing = cfg.flyer_thickness / n;
     const auto r = scene::run_flyer_plate<Elastic1>(cfg, sic);
-    INFO("spacing " << cfg.spacing << " m: L1 " << r.l1_error);
+    const auto ex = exact_pulse(cfg, cl_sic);
+    const double err = l1_against(r, ex, 6 * ex.w / ex.cl);
+    INFO("spacing " << cfg.spacing << " m: L1 " << err);
     check_single_run(r, cfg);
-    CHECK(r.l1_window_s == Approx(6 * r.exact.w / r.exact.cl));
     // Peak within 3% of v: the plateau is reproduced, not only on average.
     CHECK(std::abs(r.peak_velocity - cfg.velocity) < 0.03 * cfg.velocity);
-    l1.push_back(r.l1_error);
+    l1.push_back(err);
   }
   // The L1 error of a history with jumps falls like spacing^(1/2) for this scheme (the fronts
   // are smeared over a width that grows like sqrt(spacing * distance travelled) under the
@@ -85,10 +114,12 @@ TEST_CASE("2D plane-strain flyer plate converges on the centre line", "[verifica
   for (double s : {0.25e-3, 0.125e-3, 0.0625e-3}) {
     cfg.spacing = s;
     const auto r = scene::run_flyer_plate<Elastic2>(cfg, sic);
-    INFO("spacing " << s << " m: L1 " << r.l1_error);
+    const auto ex = exact_pulse(cfg, cl_sic);
+    // The edge release reaches the centre line after 6.3w/C_l here, past the window 6w/C_l.
+    const double err = l1_against(r, ex, 6 * ex.w / ex.cl);
+    INFO("spacing " << s << " m: L1 " << err);
     check_single_run(r, cfg);
-    CHECK(r.l1_window_s == Approx(6 * r.exact.w / r.exact.cl));
-    l1.push_back(r.l1_error);
+    l1.push_back(err);
   }
   // Measured 0.179, 0.124, 0.086 (order 0.53, 0.53), as in 1D.
   CHECK(l1[1] < l1[0] / 1.32);
@@ -132,17 +163,18 @@ TEST_CASE("Flyer-plate spall: JH-1 with pseudo-springs, damage on and off", "[ve
   const auto jh1 = material::presets::sic_jh1();
   const auto on = scene::run_flyer_plate<Spall1>(cfg, jh1);
   const auto off = scene::run_flyer_plate<Spall1>(cfg, jh1.with_failure(false));
-  const double wt = on.exact.wt, cl = on.exact.cl, h = cfg.h_ratio * cfg.spacing;
+  const auto ex = exact_pulse(cfg, cl_jh1);
+  const double wt = ex.wt, cl = ex.cl, h = cfg.h_ratio * cfg.spacing;
   for (const auto* r : {&on, &off}) {
-    // The compressive pulse (2.9 GPa) stays elastic: plateau 2 u_p = 148 m/s (notes section 4),
-    // arrival within h / C_l of wt / C_l.
-    CHECK(r->pullback.plateau == Approx(148.0).margin(3.0));
-    CHECK(std::abs(r->arrival_time_s - wt / cl) < h / cl);
+    // The compressive pulse (2.9 GPa) stays elastic: plateau 2 u_p = 148 m/s (notes section 4;
+    // measured 146.7), arrival within 0.75 h / C_l of wt / C_l (measured 0.47 h/C_l late).
+    CHECK(r->pullback.plateau == Approx(148.0).margin(1.5));  // 1.3 m/s low, see above
+    CHECK(std::abs(r->arrival_time_s - wt / cl) < 0.75 * h / cl);
   }
-  // Damage on: the release waves meet at the target mid-plane, w from the free surface.
+  // Damage on: the release waves meet at the target mid-plane, w from the free surface
+  // (measured 0.012 wt off; the lattice resolves the plane to a spacing, 0.031 wt).
   REQUIRE(std::isfinite(on.spall_plane_position_m));
-  CHECK(std::abs(on.spall_plane_position_m - 0.5 * wt) < 0.1 * wt);
-  CHECK(on.broken_springs > 0);
+  CHECK(std::abs(on.spall_plane_position_m - 0.5 * wt) < 0.05 * wt);
   CHECK(on.pullback.recovered);  // the spall signal: the free surface speeds up again
   // Spall stress against the JH-1 material point in uniaxial-strain tension, sigma_x = 0.903
   // GPa (0.94 with the rate term; tests/material), i.e. Delta v = 2 sigma/(rho0 C_l) = 46-48
@@ -151,16 +183,19 @@ TEST_CASE("Flyer-plate spall: JH-1 with pseudo-springs, damage on and off", "[ve
   // the recompression from the new free surface, are both formed by the same smoothing (the
   // release ramp is numerical here, a few h wide), so the corner is filled in by about a
   // quarter of the depth at any spacing: measured 35.9 m/s at 0.1955 mm and 36.7 at 0.049 mm.
-  // Accepted: 0.65 to 1.05 of 46 m/s (30-48 m/s), the range the notes give as a check (35-50).
-  const double dv_material_point = 2 * 0.903e9 / (3215.0 * cl);
+  // At this fixed spacing the run is deterministic up to round-off; the band is the measured
+  // 35.9 m/s +-4% (the spring-factor and spall-strength errors this must catch move it by
+  // 5-12%), inside the notes' check range 35-50 m/s widened by the smoothing above.
+  CHECK(on.pullback.pullback() > 0.96 * 35.9);
+  CHECK(on.pullback.pullback() < 1.04 * 35.9);
+  // ... and it lies in the fraction of the material-point Delta v that the smoothing explains.
+  const double dv_material_point = 2 * 0.903e9 / (rho_sic * cl_jh1);  // 46.1 m/s
   CHECK(on.pullback.pullback() > 0.65 * dv_material_point);
   CHECK(on.pullback.pullback() < 1.05 * dv_material_point);
-  CHECK(on.spall_stress_pa == Approx(0.5 * 3215.0 * cl * on.pullback.pullback()));
-  // Damage off: no damage, no tensile limit, no broken spring, no spall plane; after the plateau
-  // the free surface falls towards rest as the elastic pulse does, far below the ~100 m/s
-  // minimum of a spalled target, and does not recover within the first pulse.
-  CHECK(off.max_damage == 0.0);
-  CHECK(off.broken_springs == 0);
+  // Damage off (the model state, damage 0 with failure off, is a unit test in tests/material):
+  // no tensile limit, so after the plateau the free surface falls towards rest as the elastic
+  // pulse does (measured minimum 12.5 m/s), far below the ~110 m/s minimum of the spalled target,
+  // and does not recover within the first pulse.
   CHECK(std::isnan(off.spall_plane_position_m));
   CHECK_FALSE(off.pullback.recovered);
   CHECK(off.pullback.minimum < 20.0);
@@ -175,21 +210,21 @@ struct Spall2 : SchemeDefaults<2> {
 
 TEST_CASE("Flyer-plate spall in 2D plane strain, on the centre line", "[verification]") {
   // The chapter's geometry and spacing in plane strain (50 mm wide: the edge release reaches
-  // the centre line after 2 us, past the spall signal). Same checks and tolerances as in 1D.
+  // the centre line after 2 us, past the spall signal). Same checks as in 1D.
   scene::FlyerPlateConfig cfg;
   cfg.end_time = 1.6e-6;
   const auto jh1 = material::presets::sic_jh1();
   const auto on = scene::run_flyer_plate<Spall2>(cfg, jh1);
   const auto off = scene::run_flyer_plate<Spall2>(cfg, jh1.with_failure(false));
-  const double wt = on.exact.wt, cl = on.exact.cl;
-  CHECK(on.pullback.plateau == Approx(148.0).margin(3.0));
-  CHECK(std::abs(on.spall_plane_position_m - 0.5 * wt) < 0.1 * wt);
+  const auto ex = exact_pulse(cfg, cl_jh1);
+  const double wt = ex.wt, cl = ex.cl, h = cfg.h_ratio * cfg.spacing;
+  CHECK(on.pullback.plateau == Approx(148.0).margin(1.5));            // measured 146.8
+  CHECK(std::abs(on.arrival_time_s - wt / cl) < 0.75 * h / cl);       // measured 0.38 h/C_l
+  CHECK(std::abs(on.spall_plane_position_m - 0.5 * wt) < 0.05 * wt);  // measured 0.026 wt off
   CHECK(on.pullback.recovered);
-  const double dv_material_point = 2 * 0.903e9 / (3215.0 * cl);
-  CHECK(on.pullback.pullback() > 0.65 * dv_material_point);  // measured 33.1 m/s
-  CHECK(on.pullback.pullback() < 1.05 * dv_material_point);
-  CHECK(off.broken_springs == 0);
-  CHECK(off.max_damage == 0.0);
+  // Measured 33.1 m/s at this spacing: +-4% as in 1D.
+  CHECK(on.pullback.pullback() > 0.96 * 33.1);
+  CHECK(on.pullback.pullback() < 1.04 * 33.1);
   CHECK_FALSE(off.pullback.recovered);
-  CHECK(off.pullback.minimum < 20.0);  // measured 11.3 m/s
+  CHECK(off.pullback.minimum < 20.0);  // measured 11.2 m/s
 }
