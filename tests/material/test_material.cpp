@@ -628,27 +628,40 @@ TEST_CASE("The driver and the solver's range update give the same stress history
 }
 
 TEST_CASE("Every preset runs every path; failure off keeps damage at zero", "[material][presets]") {
+  // "Failure off gives no damage" is vacuous on a path that does not damage the point with
+  // failure on (hydrostatic, or below the fracture strain): it is asserted only where the same
+  // path with failure on does damage the point (by plastic flow, or by hydrostatic tension as
+  // JHB's phase 2 on unloading), and the number of such cases is checked.
+  int damaging = 0;
   for (auto name : presets::preset_names()) {
     for (auto path : {StrainPath::uniaxial_strain, StrainPath::uniaxial_stress,
                       StrainPath::hydrostatic, StrainPath::shear}) {
+      double d_on = 0;
       presets::visit_preset(name, [&](const auto& m) {
-        const auto h = run_path(m, path, 0.05, 200, true);
+        const auto h = run_path(m, path, 0.08, 200, true);
         for (const auto& r : h) {
           REQUIRE(std::isfinite(r.pressure));
           REQUIRE(std::isfinite(r.von_mises));
           REQUIRE(r.damage >= 0);
           REQUIRE(r.damage <= 1);
+          d_on = std::max(d_on, r.damage);
         }
       });
+      if (d_on == 0) continue;
+      ++damaging;
       presets::visit_preset(
           name,
           [&](const auto& m) {
             const auto h = run_path(m, path, 0.08, 200, true);
-            CHECK(h.back().damage == 0.0);
+            INFO(name << " path " << int(path) << ": damage with failure on " << d_on);
+            for (const auto& r : h) REQUIRE(r.damage == 0.0);
           },
           false);
     }
   }
+  // 8 presets x 4 paths: measured 25 damaging cases (the JH models and JC under the deviatoric
+  // paths, JHB also hydrostatically); fewer than 20 would leave the check mostly vacuous.
+  CHECK(damaging >= 20);
   // Damage on: SiC sheared at zero pressure fails (eps_f(0) = 0.009, notes §2.1); uniaxial
   // strain to 20 % damages it only partly (eps_f grows to ~0.5 at 40 GPa); failure off: none.
   presets::visit_preset("sic-jh1", [](const auto& m) {
@@ -838,4 +851,55 @@ TEST_CASE("Jaumann rotation about z (1D/2D) takes the closed form of the same Ca
   CHECK((got - expected).norm() < 1e-13 * S.norm());
   CHECK(got.squaredNorm() == Approx(S.squaredNorm()).epsilon(1e-14));
   CHECK(got.determinant() == Approx(S.determinant()).epsilon(1e-12));
+}
+
+// ------------------------------------------------------------ independent elastic references
+
+TEST_CASE("make_elastic: K = E/(3(1 - 2 nu)), G = E/(2(1 + nu)), C_L = 12.195 km/s for SiC",
+          "[material][elastic]") {
+  // Isotropic linear elasticity (any text, e.g. Meyers 1994 ch. 2), the chapter's SiC (section
+  // 7.4): rho 3215 kg/m^3, E 449 GPa, nu 0.16. Written out here:
+  // K = 449 / (3 x 0.68) = 220.0980 GPa, G = 449 / 2.32 = 193.5345 GPa, and
+  // C_L = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)) = 12195.2 m/s (physics-notes §4: 12.20).
+  // Closed forms evaluated the same way: tolerance 1e-12 relative (round-off).
+  const auto m = make_elastic(3215.0, 449 * GPa, 0.16);
+  CHECK(rel(m.eos().bulk_modulus(), 449 * GPa / (3 * (1 - 2 * 0.16))) < 1e-12);
+  CHECK(rel(m.shear_modulus(), 449 * GPa / (2 * (1 + 0.16))) < 1e-12);
+  CHECK(std::abs(m.eos().bulk_modulus() / GPa - 220.0980) < 1e-4);  // 7 digits written out
+  CHECK(std::abs(m.shear_modulus() / GPa - 193.5345) < 1e-4);
+  const double cl = std::sqrt(449e9 * (1 - 0.16) / ((1 + 0.16) * (1 - 2 * 0.16) * 3215.0));
+  CHECK(std::abs(cl - 12195.2) < 0.1);
+  Point<double> pt;
+  pt.rho = 3215;
+  typename decltype(m)::State s{};
+  m.update(pt, s);  // dt = 0: p and c at rest
+  CHECK(rel(pt.c, cl) < 1e-12);
+  CHECK(pt.p == 0.0);
+}
+
+TEST_CASE("Elastic simple shear follows the Jaumann closed form S_xy = G sin g, S_xx = G(1-cos g)",
+          "[material][elastic][objective]") {
+  // Hypoelastic simple shear v_x = gamma_dot y: L_xy = gamma_dot, D_xy = W_xy = gamma_dot/2.
+  // The Jaumann rate dS/dt = 2G D' + W S - S W gives dS_xx/dt = gamma_dot S_xy = -dS_yy/dt and
+  // dS_xy/dt = gamma_dot (G - S_xx), so S_xy = G sin(gamma), S_xx = -S_yy = G (1 - cos gamma)
+  // (Dienes 1979, Acta Mech. 32, 217, eq. 4.4; the classic spurious-oscillation result of the
+  // Jaumann rate). At gamma = 0.5: S_xy/G = 0.47943, S_xx/G = +0.12242. A flipped spin sign
+  // gives S_xx/G = -0.12242.
+  const double G = 449 * GPa / 2.32;  // SiC, written out (make_elastic is checked above)
+  const auto h = run_path(make_elastic(3215.0, 449 * GPa, 0.16), StrainPath::shear, 0.5, 5000);
+  // Hughes-Winget rotation plus a forward elastic increment: first order in the step, measured
+  // error 2.4e-5 G over the path with d gamma = 1e-4; tolerance 1e-4 G (4x).
+  double worst = 0;
+  for (std::size_t i = 0; i < h.size(); i += 50) {
+    const double g = h[i].strain;
+    worst = std::max({worst, std::abs(h[i].S(0, 1) - G * std::sin(g)),
+                      std::abs(h[i].S(0, 0) - G * (1 - std::cos(g))),
+                      std::abs(h[i].S(1, 1) + G * (1 - std::cos(g))), std::abs(h[i].S(2, 2))});
+  }
+  INFO("worst deviation / G = " << worst / G);
+  CHECK(worst < 1e-4 * G);
+  REQUIRE(h.back().strain == Approx(0.5).epsilon(1e-12));
+  CHECK(h.back().S(0, 0) / G == Approx(1 - std::cos(0.5)).margin(1e-4));  // +0.12242
+  CHECK(h.back().S(0, 1) / G == Approx(std::sin(0.5)).margin(1e-4));      // 0.47943
+  CHECK(std::abs(h.back().pressure) < 1e-6 * G);  // isochoric: tr L = 0, no pressure
 }
