@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Unit tests of the pair passes: gradient reproduction, conservation of momentum and energy by
-// the semi-discrete equations, viscosity closed form, correction fallback.
+// the semi-discrete equations, viscosity closed form, correction fallback, and both passes with
+// pseudo-spring factors 0 < f < 1 against sums written out here from the formulation.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
 #include <random>
 
 #include "shatter/kernel/cubic_spline.hpp"
@@ -209,4 +212,232 @@ TEST_CASE("Correction falls back to the identity for a particle with collinear n
       sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
   CHECK(fallbacks == 3);
   for (const auto& c : C) CHECK(c.matrix() == Mat<2>::Identity());
+}
+
+// ------------------------------------------------------------------ hand-written pair sums
+
+namespace {
+// Wendland C2 W'(r), written out from its profile (Wendland 1995, Adv. Comput. Math. 4, 389;
+// tests/kernel checks the kernel itself): s = r/(2h),
+// 1D W = 5/(8h) (1-s)^3 (3s+1)           -> dW/dr = -15 s (1-s)^2 / (4 h^2),
+// 2D W = 7/(4 pi h^2) (1-s)^4 (4s+1)     -> dW/dr = -35 s (1-s)^3 / (2 pi h^3).
+template <int Dim>
+double dw_wendland_c2(double r, double h) {
+  const double s = r / (2 * h);
+  if (s >= 1) return 0;
+  if constexpr (Dim == 1) return -15 * s * (1 - s) * (1 - s) / (4 * h * h);
+  return -35 * s * std::pow(1 - s, 3) / (2 * std::numbers::pi * h * h * h);
+}
+
+// Monaghan (1992, ARAA 30, 543, eq. 4.1): for v_ij . x_ij < 0, mu = h_ij v_ij . x_ij /
+// (r^2 + 0.01 h_ij^2), Pi = (-alpha c_ij mu + beta mu^2) / rho_ij with pair means c_ij, rho_ij.
+double monaghan(double vx, double r2, double h, double c, double rho, double alpha, double beta) {
+  if (vx >= 0) return 0;
+  const double mu = h * vx / (r2 + 0.01 * h * h);
+  return (-alpha * c * mu + beta * mu * mu) / rho;
+}
+
+/// Pass 1 and pass 2 summed by hand from the formulation in sph/pair_rates.hpp:
+///   G_i = sum_j w_ij (v_j - v_i) (x) g_ij,  M_i = sum_j w_ij (x_j - x_i) (x) g_ij,
+///   w_ij = f_ij m_j / rho_i, g_ij = W'(r_ij, h_ij) x_ij / r_ij, C_i = M_i^-1, L_i = G_i C_i;
+///   a_i = sum_j f_ij m_j [(sigma_i C_i / rho_i^2 + sigma_j C_j / rho_j^2) g_ij
+///                         - Pi_ij (C_i + C_j)/2 g_ij],
+///   de_i = 1/2 sum_j f_ij m_j Pi_ij v_ij . (C_i + C_j)/2 g_ij,
+/// with every pair (i, j != i) of the cloud, C = I without correction.
+template <int Dim>
+struct HandSums {
+  std::vector<Mat<Dim>> C, L;
+  std::vector<Vec<Dim>> a;
+  std::vector<double> de;
+};
+
+template <int Dim, class F>
+HandSums<Dim> hand_sums(const Particles<Dim>& ps, F f, bool corrected, double alpha, double beta) {
+  const std::size_t n = ps.size();
+  HandSums<Dim> out;
+  out.C.assign(n, Mat<Dim>::Identity());
+  out.L.resize(n);
+  out.a.assign(n, Vec<Dim>::Zero());
+  out.de.assign(n, 0.0);
+  auto g = [&](std::size_t i, std::size_t j) -> Vec<Dim> {
+    const Vec<Dim> xij = ps.x[i] - ps.x[j];
+    const double r = xij.norm();
+    return dw_wendland_c2<Dim>(r, 0.5 * (ps.h[i] + ps.h[j])) / r * xij;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    Mat<Dim> G = Mat<Dim>::Zero(), M = Mat<Dim>::Zero();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double w = f(i, j) * ps.m[j] / ps.rho[i];
+      G += w * (ps.v[j] - ps.v[i]) * g(i, j).transpose();
+      M += w * (ps.x[j] - ps.x[i]) * g(i, j).transpose();
+    }
+    if (corrected) out.C[i] = M.inverse();
+    out.L[i] = G * out.C[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const Mat<Dim> Ai = ps.stress(i) * out.C[i] / (ps.rho[i] * ps.rho[i]);
+      const Mat<Dim> Aj = ps.stress(j) * out.C[j] / (ps.rho[j] * ps.rho[j]);
+      const Vec<Dim> gij = g(i, j), vij = ps.v[i] - ps.v[j], xij = ps.x[i] - ps.x[j];
+      const double pi =
+          monaghan(vij.dot(xij), xij.squaredNorm(), 0.5 * (ps.h[i] + ps.h[j]),
+                   0.5 * (ps.c[i] + ps.c[j]), 0.5 * (ps.rho[i] + ps.rho[j]), alpha, beta);
+      const Vec<Dim> gbar = 0.5 * (out.C[i] + out.C[j]) * gij;
+      const double fm = f(i, j) * ps.m[j];
+      out.a[i] += fm * ((Ai + Aj) * gij - pi * gbar);
+      out.de[i] += 0.5 * fm * pi * vij.dot(gbar);
+    }
+  }
+  return out;
+}
+
+/// Six particles of an irregular 2D cloud, all within one support of each other, with unequal
+/// masses, densities, smoothing lengths and sound speeds, random velocities (about half the
+/// pairs approach) and random stresses.
+Particles<2> cloud() {
+  Particles<2> ps;
+  const double mm = 1e-3;
+  const std::vector<Vec<2>> x = {Vec<2>(0, 0),
+                                 Vec<2>(0.9 * mm, 0.1 * mm),
+                                 Vec<2>(0.2 * mm, mm),
+                                 Vec<2>(-0.8 * mm, 0.3 * mm),
+                                 Vec<2>(-0.3 * mm, -0.9 * mm),
+                                 Vec<2>(0.6 * mm, -0.7 * mm)};
+  ps.resize(x.size());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ps.x[i] = x[i];
+    ps.m[i] = 2e-3 * (1 + 0.1 * double(i));
+    ps.rho[i] = 2000 * (1 + 0.03 * double(i));
+    ps.h[i] = 0.9e-3 * (1 + 0.04 * double(i));  // h_ij >= 0.9 mm: 2 h_ij covers the 1.96 mm
+    ps.c[i] = 3000 + 250 * double(i);
+    ps.v[i] = Vec<2>(40 * u(rng), 40 * u(rng));
+    Mat3<double> sg;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b <= a; ++b) sg(a, b) = sg(b, a) = 1e8 * u(rng);
+    ps.S[i] = Particles<2>::Stress::from(deviator(sg));
+    ps.p[i] = 5e7 * u(rng);
+    ps.id[i] = std::uint32_t(i);
+  }
+  return ps;
+}
+
+template <class V>
+double max_rel_diff(const V& got, const V& want) {
+  double diff = 0, scale = 0;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    if constexpr (std::is_same_v<typename V::value_type, double>) {
+      diff = std::max(diff, std::abs(got[i] - want[i]));
+      scale = std::max(scale, std::abs(want[i]));
+    } else {
+      diff = std::max(diff, (got[i] - want[i]).cwiseAbs().maxCoeff());
+      scale = std::max(scale, want[i].cwiseAbs().maxCoeff());
+    }
+  }
+  return diff / scale;
+}
+}  // namespace
+
+TEST_CASE("Two approaching particles: the force pass gives -m_j Pi_ij grad W, Pi by hand",
+          "[sph][viscosity]") {
+  // 1D, no stress, no correction: only the viscous term acts. x_0 = 0, x_1 = 0.8 mm, closing at
+  // 2 x 25 m/s; unequal c, rho and h so that the pair means matter. With h_01 = 0.7 mm,
+  // s = 0.8/1.4: mu = h v_01 x_01 / (r^2 + 0.01 h^2) = 0.7e-3 * 50 * -0.8e-3 / (0.64e-6 +
+  // 0.0049e-6) = -43.42 m/s, Pi_01 = (-1 * 4500 * mu + 2 mu^2) / 2100 = 94.83 m^5/(kg s^2)...
+  // all evaluated below from the written-out formula, not from sph::MonaghanViscosity.
+  Particles<1> ps;
+  ps.resize(2);
+  ps.x[0] = Vec<1>(0.0), ps.x[1] = Vec<1>(0.8e-3);
+  ps.v[0] = Vec<1>(25.0), ps.v[1] = Vec<1>(-25.0);
+  ps.m[0] = 2.0, ps.m[1] = 1.5;
+  ps.rho[0] = 2000, ps.rho[1] = 2200;
+  ps.h[0] = 0.6e-3, ps.h[1] = 0.8e-3;
+  ps.c[0] = 4000, ps.c[1] = 5000;
+  neighbour::PairList pl;
+  pl.offset = {0, 1, 2};
+  pl.index = {1, 0};
+  const double h = 0.7e-3, r = 0.8e-3, vx = 50.0 * -0.8e-3;
+  const double mu = h * vx / (r * r + 0.01 * h * h);
+  const double pi = (-1.0 * 4500 * mu + 2.0 * mu * mu) / 2100;
+  const double dw = dw_wendland_c2<1>(r, h);  // grad_0 W_01 = W'(r) x_01 / r, x_01 = -r
+  std::vector<SymMat<1>> C;
+  std::vector<Mat<1>> L, A;
+  std::vector<double> de(2);
+  sph::force_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C,
+                                      sph::MonaghanViscosity(1.0, 2.0), A,
+                                      sph::StoreHeating<double>{de.data()});
+  // a_0 = -m_1 Pi grad_0 W_01, a_1 = -m_0 Pi grad_1 W_10; de_i = m_j Pi v_ij . grad_i W_ij / 2.
+  // Same arithmetic in another order: 1e-13 relative.
+  const double g0 = -dw;  // W' < 0 and x_01 = -r: grad_0 W_01 = +|W'|, pointing towards +x
+  CHECK(pi > 0);
+  CHECK(ps.a[0][0] == Approx(-1.5 * pi * g0).epsilon(1e-13));  // decelerates particle 0
+  CHECK(ps.a[1][0] == Approx(2.0 * pi * g0).epsilon(1e-13));
+  CHECK(de[0] == Approx(0.5 * 1.5 * pi * 50.0 * g0).epsilon(1e-13));
+  CHECK(de[1] == Approx(0.5 * 2.0 * pi * 50.0 * g0).epsilon(1e-13));
+  CHECK(ps.a[0][0] < 0);
+  // Receding at the same speed: no viscous force at all.
+  ps.v[0] = Vec<1>(-25.0), ps.v[1] = Vec<1>(25.0);
+  sph::force_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C,
+                                      sph::MonaghanViscosity(1.0, 2.0), A,
+                                      sph::StoreHeating<double>{de.data()});
+  CHECK(ps.a[0][0] == 0.0);
+  CHECK(de[0] == 0.0);
+}
+
+TEST_CASE("Both pair passes with spring factors 0 < f < 1 equal the sums written out by hand",
+          "[sph][springs]") {
+  // Every existing pass test runs with f = 1 (or f in {0, 1}), where a factor f left out of a
+  // sum goes unseen; and with a linear velocity field f cancels between G_i and M_i. Here: an
+  // irregular cloud, random velocities and stresses, f_ij in [0.2, 0.8], symmetric.
+  auto ps = cloud();
+  const auto pl = pairs_within(ps, 2.5e-3);  // every pair of the cloud
+  REQUIRE(pl.entries() == 30);
+  auto fval = [](std::size_t i, std::size_t j) {
+    return double(sph::PairFactor::value(
+        sph::PairFactor::pack(float(0.2 + 0.075 * double((i + j) % 9) + 0.01 * ((i * j) % 5)))));
+  };
+  std::vector<sph::PairFactor::Stored> fq(pl.entries());
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (std::uint32_t k = pl.begin(i); k < pl.end(i); ++k)
+      fq[k] = sph::PairFactor::pack(float(fval(i, pl.index[k])));
+  const sph::EntryWeights wts{fq.data()};
+  const sph::MonaghanViscosity visc(1.0, 2.0);
+  for (bool corrected : {true, false}) {
+    INFO((corrected ? "Randles-Libersky" : "no correction"));
+    const auto want = hand_sums(ps, fval, corrected, 1.0, 2.0);
+    std::vector<SymMat<2>> C;
+    std::vector<Mat<2>> L, A;
+    std::vector<double> de(ps.size());
+    auto run = [&](const auto& corr) {
+      CHECK(sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, corr, C, L, wts) == 0);
+      sph::force_pass<kernel::WendlandC2>(ps, pl, corr, C, visc, A,
+                                          sph::StoreHeating<double>{de.data()}, wts);
+    };
+    if (corrected)
+      run(sph::RandlesLibersky{});
+    else
+      run(sph::NoCorrection{});
+    // The same sums in another order and with a 2x2 inverse instead of Eigen's: round-off,
+    // measured below 4e-16; tolerance 1e-12 relative to the largest entry.
+    std::vector<Mat<2>> Cm;
+    if (corrected)
+      for (const auto& c : C) Cm.push_back(c.matrix());
+    const double dC = corrected ? max_rel_diff(Cm, want.C) : 0.0;
+    const double dL = max_rel_diff(L, want.L), da = max_rel_diff(ps.a, want.a);
+    const double de_err = max_rel_diff(de, want.de);
+    INFO("relative differences: C " << dC << ", L " << dL << ", a " << da << ", de " << de_err);
+    CHECK(dC < 1e-12);
+    CHECK(dL < 1e-12);
+    CHECK(da < 1e-12);
+    CHECK(de_err < 1e-12);
+    // Non-vacuous: the viscosity acts (some pairs approach) and f matters (f = 1 differs).
+    CHECK(*std::max_element(want.de.begin(), want.de.end()) > 0);
+    const auto unit = hand_sums(
+        ps, [](std::size_t, std::size_t) { return 1.0; }, corrected, 1.0, 2.0);
+    CHECK(max_rel_diff(unit.L, want.L) > 0.05);
+    CHECK(max_rel_diff(unit.a, want.a) > 0.05);
+  }
 }
