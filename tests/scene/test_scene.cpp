@@ -91,8 +91,8 @@ TEST_CASE("Two blocks collide through contact, separate, and conserve momentum",
   scene::EnergyTally<2> tally(1);
   const double cl = scene::longitudinal_speed(sic);
   sim.run(6 * L / cl, left, right, tally);
-  CHECK(left.velocity().back() < -10.0);
-  CHECK(right.velocity().back() > 10.0);
+  // (The rebound speed of 2D blocks is not known in closed form, part of the energy stays in
+  // their vibration; the rebound is checked against the exact 1D solution below.)
   CHECK(sim.contact_energy() == 0.0);  // no contact spring is compressed any more
   const auto& ps = sim.particles();
   double left_face = -1, right_face = 1;
@@ -107,6 +107,87 @@ TEST_CASE("Two blocks collide through contact, separate, and conserve momentum",
   const double scale = 2 * sim.particles().size() / 2 * sim.particles().m[0] * 20.0;
   CHECK(p0 < 1e-12 * scale);
   CHECK(pmax < 1e-12 * scale);  // total momentum stays zero to round-off
+}
+
+TEST_CASE("Equal elastic bars meeting through penalty contact rebound at their impact speed",
+          "[scene][contact]") {
+  // 1D: two identical SiC bars of length L closing at 2 x 10 m/s. Exact (elastic, equal
+  // impedances; Meyers 1994, Dynamic Behavior of Materials, ch. 2): the compression waves run to
+  // the free ends and back; the contact force is rho C_l v throughout, so each bar's mean
+  // velocity falls linearly from v to -v and the bars part after 2L/C_l, each at exactly its
+  // impact speed, reversed. C_l = 12195.2 m/s from E, nu, rho (tests/material), written here.
+  struct Bars : SchemeDefaults<1> {};
+  const double L = 2e-3, v = 10.0, cl = 12195.2;
+  auto collide = [&](double dp) {
+    Simulation<Bars> sim;
+    sim.viscosity = sph::MonaghanViscosity(0.5, 0.5);  // the examples' elastic setting
+    sim.add_body(scene::box_body<1>("left", Vec<1>(-L), Vec<1>(0.0), dp, Vec<1>(v)), sic);
+    sim.add_body(scene::box_body<1>("right", Vec<1>(0.0), Vec<1>(L), dp, Vec<1>(-v)), sic);
+    scene::BodyMeanVelocity left(0), right(1);
+    sim.run(3 * L / cl, left, right);    // past the separation at 2L/C_l = 0.33 us
+    CHECK(sim.contact_energy() == 0.0);  // parted: no contact spring compressed
+    CHECK(right.velocity().back() == Approx(-left.velocity().back()).epsilon(1e-9));
+    // Mean velocity of the left bar at 1.5 L/C_l, in contact: exact v (1 - 1.5) = -0.5 v;
+    // measured -0.507 v and -0.505 v; tolerance 0.05 v.
+    const auto& ts = left.time();
+    const auto k = std::size_t(std::lower_bound(ts.begin(), ts.end(), 1.5 * L / cl) - ts.begin());
+    CHECK(left.velocity().at(k) == Approx(-0.5 * v).margin(0.05 * v));
+    return -left.velocity().back() / v;  // rebound coefficient
+  };
+  // The energy the viscosity takes from the fronts shrinks with the spacing: rebound measured
+  // 0.947 at 25 um and 0.963 at 12.5 um (160 particles per bar); within 5% at the finer.
+  const double coarse = collide(2.5e-5), fine = collide(1.25e-5);
+  CHECK(fine == Approx(1.0).epsilon(0.05));
+  CHECK(1 - fine < 0.8 * (1 - coarse));  // converging (0.037 against 0.053)
+}
+
+TEST_CASE("A pre-stressed block in rigid rotation: the stress co-rotates, S = R S0 R^T",
+          "[scene][objective]") {
+  // 2D plane strain, SiC block 4 mm square, uniform deviatoric pre-stress S0, velocity
+  // v = omega z x (x - centre): zero strain rate, spin omega. The Jaumann rate rotates the
+  // stress with the material, S(t) = R(theta) S0 R(theta)^T, theta = omega t (a flipped spin
+  // sign rotates it by -theta). The free faces are not in equilibrium with S0; their release
+  // waves travel at C_l with precursors a few h ahead, so the check uses particles more than
+  // C_l t + 8 spacings inside. Only the in-plane anisotropic part (S_xy, (S_xx - S_yy)/2) is
+  // compared: the particles start without centripetal acceleration, drift outwards by
+  // (omega t)^2 / 2 and the in-plane isotropic stretch that gives adds to S_xx and S_yy alike.
+  Simulation<Elastic2> sim;
+  const double dp = 1e-4, L = 2e-3, omega = 6e5;  // rad/s; corner speed 1.7 km/s < C_l / 7
+  sim.add_body(scene::box_body<2>("block", Vec<2>(-L, -L), Vec<2>(L, L), dp), sic);
+  sim.initialise();
+  auto& ps = sim.particles();
+  Mat3<double> S0;
+  S0 << 0.6e9, 0.3e9, 0, 0.3e9, -0.2e9, 0, 0, 0, -0.4e9;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.S[i] = Particles<2>::Stress::from(S0);
+    ps.v[i] = omega * Vec<2>(-ps.x[i][1], ps.x[i][0]);
+  }
+  for (int k = 0; k < 10; ++k) sim.step();
+  const double t = sim.time(), theta = omega * t;  // 0.0158 rad
+  const double cl = 12195.2;                       // from E, nu, rho (tests/material)
+  const double reach = L - cl * t - 8 * dp;        // 0.88 mm
+  Eigen::Matrix2d R;
+  R << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+  const Eigen::Matrix2d S0p = S0.topLeftCorner<2, 2>();
+  const Eigen::Matrix2d Se = R * S0p * R.transpose();
+  // Exact increments: Delta S_xy = 12.5 MPa, Delta (S_xx - S_yy)/2 = -9.7 MPa.
+  const double dxy = Se(0, 1) - S0p(0, 1);
+  const double dan = 0.5 * (Se(0, 0) - Se(1, 1) - S0p(0, 0) + S0p(1, 1));
+  std::size_t n = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.x[i].norm() > reach) continue;
+    ++n;
+    const Mat3<double> S = ps.S[i].matrix();
+    worst =
+        std::max({worst, std::abs(S(0, 1) - S0(0, 1) - dxy) / std::abs(dxy),
+                  std::abs(0.5 * (S(0, 0) - S(1, 1) - S0(0, 0) + S0(1, 1)) - dan) / std::abs(dan)});
+  }
+  INFO("theta " << theta << ", " << n << " interior particles, worst relative error of the "
+                << "rotation increment " << worst);
+  REQUIRE(n > 100);
+  // Measured 1.0e-4 of the increment; tolerance 1e-3 (a flipped spin is off by 200%).
+  CHECK(worst < 1e-3);
 }
 
 TEST_CASE("The fused step (pass 1 + material in one loop) equals the separate passes, bit for bit",
