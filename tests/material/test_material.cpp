@@ -563,8 +563,9 @@ TEST_CASE("dt = 0 evaluates p and c without changing the state", "[material]") {
   for (auto name : presets::preset_names()) {
     presets::visit_preset(name, [&](const auto& m) {
       using Mdl = std::decay_t<decltype(m)>;
-      // Reach a non-trivial state first (plastic, damaged where the model damages).
-      auto h = run_path(m, StrainPath::uniaxial_strain, 0.06, 600);
+      // Reach a non-trivial state first (plastic, damaged where the model damages): 600 steps
+      // of axial rate at a fixed density. (The driver run that stood here was never used, and
+      // its check of the sample count restated the driver's loop.)
       typename Mdl::State s{};
       Point<double> pt;
       pt.rho = m.reference_density() * 1.02;
@@ -574,15 +575,19 @@ TEST_CASE("dt = 0 evaluates p and c without changing the state", "[material]") {
       for (int k = 0; k < 600; ++k) m.update(pt, s);
       const auto before = s;
       const M3 S = pt.S;
+      const double p = pt.p, c = pt.c;
       pt.dt = 0;
       pt.D.setConstant(1e9);  // must be ignored
       m.update(pt, s);
       INFO(name);
+      const typename Mdl::State untouched{};
+      CHECK(std::memcmp(&before, &untouched, sizeof s) != 0);  // the steps did change the state
       CHECK(std::memcmp(&before, &s, sizeof s) == 0);
       CHECK(pt.S == S);
-      CHECK(std::isfinite(pt.p));
-      CHECK(pt.c > 1000);
-      CHECK(h.size() == 601u);
+      // Same density, energy and state as the end of the last step: the same p and c, bit for
+      // bit (the step's final p is the EOS, bulking and cut-off of its final state).
+      CHECK(pt.p == p);
+      CHECK(pt.c == c);
     });
   }
 }
