@@ -83,6 +83,18 @@ TEST_CASE("Polynomial EOS follows chapter eq. 7.2 in compression and tension", "
   CHECK(rel(eos.dp_drho(-0.01, 0), 220 * GPa / 3215) < 1e-14);
 }
 
+TEST_CASE("Linear EOS: p = K mu in compression and tension, dp/drho = K/rho0", "[material][eos]") {
+  // The EOS of make_elastic: p = K (rho/rho0 - 1), slope K/rho0 (the bulk sound speed squared).
+  const Linear<double> eos(2700, 70 * GPa);
+  for (double mu : {-0.02, -1e-4, 0.0, 1e-4, 0.01, 0.05}) {
+    INFO("mu = " << mu);
+    CHECK(std::abs(eos.pressure(mu, 1e5) - 70 * GPa * mu) <= 1e-15 * 70 * GPa);  // round-off
+    CHECK(rel(eos.dp_drho(mu, 1e5), 70 * GPa / 2700) < 1e-15);
+  }
+  CHECK(eos.bulk_modulus() == 70 * GPa);
+  CHECK(eos.reference_density() == 2700);
+}
+
 TEST_CASE("SiC elastic constants give C_L = 12.20 km/s (physics-notes §4)", "[material][eos]") {
   const auto m = presets::sic_jh1();
   Point<double> pt;
