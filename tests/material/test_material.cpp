@@ -286,6 +286,47 @@ TEST_CASE("SiC JH-1 uniaxial-strain tension yields at sigma_x = 0.90 GPa, then s
   CHECK(off.back().von_mises == 0.0);  // sigma_i = 0 below P = -T
 }
 
+TEST_CASE("SiC JH-1 in simple shear at P = 0 fails at gamma_y + sqrt(3) eps_f(0)",
+          "[material][jh1]") {
+  // Isochoric shear keeps mu = 0, so P = 0 (no bulking before failure): yield at
+  // sigma_eq = S1 T / (P1 + T) = 1.638 GPa (table 7.1), i.e. gamma_y = sigma_y / (sqrt(3) G);
+  // past it the whole equivalent strain increment d gamma / sqrt(3) is plastic (perfectly
+  // plastic at fixed P), and eq. 7.6 with eps_f(0) = 0.009 (notes §2.1) gives D = 1 at
+  // gamma_f = gamma_y + sqrt(3) 0.009 = 0.004887 + 0.015588 = 0.020475. 1 /s: no rate effect.
+  const double G = sic_G * GPa, sy = sic_intact(0) * GPa;
+  const double gy = sy / (std::sqrt(3.0) * G), gf = gy + std::sqrt(3.0) * 0.009;
+  const auto h = run_path(presets::sic_jh1(), StrainPath::shear, 0.03, 30000);  // d gamma 1e-6
+  const std::size_t iy = first_index(h, [](const auto& r) { return r.plastic_strain > 0; });
+  const std::size_t idf = first_index(h, [](const auto& r) { return r.damage >= 1; });
+  REQUIRE(idf < h.size());
+  // Yield: one step is 1e-6 of gamma (measured 1.6e-7 off). Failure: the Jaumann rotation
+  // turns S away from the shear direction by O(gamma) and the return then takes slightly more
+  // than d gamma / sqrt(3) as plastic strain: measured gamma_f 7.7e-5 (0.4%) early and D 0.5%
+  // high at mid-way; tolerances 3e-4 in gamma and 2% in D. (A 1.5x plastic increment or a
+  // halved damage increment moves gamma_f by 0.005 to 0.016.)
+  CHECK(std::abs(h[iy].strain - gy) < 2e-6);
+  CHECK(std::abs(h[idf].strain - gf) < 3e-4);
+  const auto& mid = h[(iy + idf) / 2];
+  CHECK(mid.damage == Approx((mid.strain - gy) / (std::sqrt(3.0) * 0.009)).epsilon(0.02));
+  CHECK(std::abs(mid.von_mises - sy) < 1e-3 * sy);  // on the intact envelope at P = 0
+}
+
+TEST_CASE("SiC JH-1 strain-rate term: yield at sigma_i (1 + C ln(eps_dot_eq)) at 1e5 /s",
+          "[material][jh1]") {
+  // Uniaxial strain at axial rate 1e5 /s: D' = rate (-2/3, 1/3, 1/3), eps_dot_eq =
+  // sqrt(2/3 D':D') = 2/3 rate (eq. 7.3 with eps_dot0 = 1 /s); C = 0.009 (HJ 2002 via the notes):
+  // factor 1 + 0.009 ln(66667) = 1.1000. The first plastic row lies on the rate-scaled envelope
+  // at its own pressure (radial return: exact to round-off).
+  const auto h =
+      run_path(presets::sic_jh1(), StrainPath::uniaxial_strain, 0.05, 5000, false, false, 1e5);
+  const std::size_t iy = first_index(h, [](const auto& r) { return r.plastic_strain > 0; });
+  REQUIRE(iy < h.size());
+  const double factor = 1 + 0.009 * std::log(2.0 / 3.0 * 1e5);
+  CHECK(std::abs(factor - 1.1000) < 1e-4);
+  CHECK(rel(h[iy].von_mises, sic_intact(h[iy].pressure / GPa) * GPa * factor) < 1e-9);
+  CHECK(rel(h[iy + 50].von_mises, sic_intact(h[iy + 50].pressure / GPa) * GPa * factor) < 1e-9);
+}
+
 TEST_CASE("JH-1 bulking jump at failure from P = 5 GPa is 2.39 GPa (eq. 7.8, beta = 1)",
           "[material][jh1]") {
   auto q = presets::sic_jh1().params();
