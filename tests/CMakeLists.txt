@@ -37,6 +37,17 @@ add_test(NAME headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target shatter_header_check)
 set_tests_properties(headers_self_contained PROPERTIES LABELS compile_only)
 
+# The mutation harness's CI subset (tests/mutants/run.py --subset ci: four mutants, each must be
+# caught). It builds its own scratch copy of the repository (a few minutes on 2 cores), so it is
+# opt-in: configure with -DSHATTER_MUTANT_TESTS=ON and run ctest -L mutants.
+option(SHATTER_MUTANT_TESTS "Add the mutation harness's CI subset as a CTest test (label mutants)"
+       OFF)
+if(SHATTER_MUTANT_TESTS)
+  add_test(NAME mutants_ci COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutants/run.py
+                                   --subset ci)
+  set_tests_properties(mutants_ci PROPERTIES LABELS mutants TIMEOUT 1200)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compile_only/CMakeLists.txt)
   add_subdirectory(compile_only)
 endif()

@@ -27,9 +27,10 @@ import xml.etree.ElementTree as ET
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA = os.path.join(ROOT, "tests", "mutants", "mutants.tsv")
 
-# Mutants whose catching targets are cheap to build and run (one test TU each, < 1 s to run):
-# the two the original suite missed, a pass-2 spring factor and a strength-model mutant.
-CI_SUBSET = ["spin-sign", "elastic-G", "pass2-spring", "jh1-intact"]
+# Mutants whose catching targets are cheap to build and run (test_material and test_sph only,
+# each under a second to run): two the original suite missed (the spin sign, the viscosity's
+# sound speed), a spring factor in the force pass and a strength envelope.
+CI_SUBSET = ["spin-sign", "visc-sound-speed", "pass2-spring", "jh1-intact"]
 
 
 def load(path):
