@@ -752,6 +752,16 @@ TEST_CASE("Von Mises linear hardening: return mapping exact, uniaxial stress fol
   CHECK(n > 1000);
   // Uniaxial stress: sigma_eq = |sigma_xx|.
   CHECK(rel(h.back().von_mises, -h.back().stress_xx) < 1e-6);
+  // Being on the surface at its own eps_p holds for any plastic increment (the return scales
+  // S to sigma_y(eps_p)); the increment itself shows in the split of the strain. Uniaxial
+  // stress, linear hardening: eps = sigma/E + eps_p, sigma = s_y + H eps_p, so
+  // eps_p = (eps - s_y/E) E/(E + H), with E = 9KG/(3K + G) = 69.407 GPa (K = 70, G = 26 GPa).
+  // The driver's strain is logarithmic and the EOS takes mu = rho/rho0 - 1: O(eps_e) = 0.5%
+  // of the elastic part, measured 1e-5 relative on eps_p at strain 0.05; tolerance 1e-3 (an
+  // increment (s - s_y)/(3G), without H, is 1.5% off).
+  const double E = 9 * 70.0 * 26.0 / (3 * 70.0 + 26.0) * GPa;
+  const double ep = (h.back().strain - 300 * MPa / E) * E / (E + 1 * GPa);
+  CHECK(rel(h.back().plastic_strain, ep) < 1e-3);
 }
 
 // ----------------------------------------------------------------------- parameter validation
