@@ -286,6 +286,26 @@ TEST_CASE("SiC JH-1 uniaxial-strain tension yields at sigma_x = 0.90 GPa, then s
   CHECK(off.back().von_mises == 0.0);  // sigma_i = 0 below P = -T
 }
 
+TEST_CASE("SiC JH-1 in hydrostatic tension fails where the EOS pressure reaches -T",
+          "[material][jh1]") {
+  // No deviator: only the hydrostatic tensile failure of JH-1 (Johnson & Holmquist 1992: the
+  // material fails when P reaches -T; chapter section 7.3.2.3) can damage the point. With
+  // p = K1 mu (table 7.1, K1 = 220 GPa) that is mu = -T/K1 = -0.0034091, volumetric log strain
+  // |ln(1 + mu)| = 0.0034149. Failed, it carries no tension: p = 0.
+  const auto h =
+      run_path(presets::sic_jh1(), StrainPath::hydrostatic, 0.006, 6000, false, true);  // 1e-6
+  const std::size_t idf = first_index(h, [](const auto& r) { return r.damage >= 1; });
+  REQUIRE(idf < h.size());
+  const double strain_f = -std::log1p(-0.75 / 220);
+  // The first failed row lies at most one step (1e-6) past the failure strain.
+  CHECK(-h[idf].strain >= strain_f - 1e-9);
+  CHECK(-h[idf].strain < strain_f + 1.0001e-6);
+  CHECK(h[idf - 1].damage == 0.0);
+  CHECK(h[idf - 1].pressure == Approx(220 * GPa * (h[idf - 1].rho / 3215 - 1)).epsilon(1e-12));
+  CHECK(h.back().pressure == 0.0);
+  CHECK(h.back().von_mises == 0.0);
+}
+
 TEST_CASE("SiC JH-1 in simple shear at P = 0 fails at gamma_y + sqrt(3) eps_f(0)",
           "[material][jh1]") {
   // Isochoric shear keeps mu = 0, so P = 0 (no bulking before failure): yield at
