@@ -83,6 +83,18 @@ TEST_CASE("Polynomial EOS follows chapter eq. 7.2 in compression and tension", "
   CHECK(rel(eos.dp_drho(-0.01, 0), 220 * GPa / 3215) < 1e-14);
 }
 
+TEST_CASE("Linear EOS: p = K mu in compression and tension, dp/drho = K/rho0", "[material][eos]") {
+  // The EOS of make_elastic: p = K (rho/rho0 - 1), slope K/rho0 (the bulk sound speed squared).
+  const Linear<double> eos(2700, 70 * GPa);
+  for (double mu : {-0.02, -1e-4, 0.0, 1e-4, 0.01, 0.05}) {
+    INFO("mu = " << mu);
+    CHECK(std::abs(eos.pressure(mu, 1e5) - 70 * GPa * mu) <= 1e-15 * 70 * GPa);  // round-off
+    CHECK(rel(eos.dp_drho(mu, 1e5), 70 * GPa / 2700) < 1e-15);
+  }
+  CHECK(eos.bulk_modulus() == 70 * GPa);
+  CHECK(eos.reference_density() == 2700);
+}
+
 TEST_CASE("SiC elastic constants give C_L = 12.20 km/s (physics-notes §4)", "[material][eos]") {
   const auto m = presets::sic_jh1();
   Point<double> pt;
@@ -272,6 +284,67 @@ TEST_CASE("SiC JH-1 uniaxial-strain tension yields at sigma_x = 0.90 GPa, then s
   CHECK(off.back().damage == 0.0);
   CHECK(off.back().pressure < -0.75 * GPa);
   CHECK(off.back().von_mises == 0.0);  // sigma_i = 0 below P = -T
+}
+
+TEST_CASE("SiC JH-1 in hydrostatic tension fails where the EOS pressure reaches -T",
+          "[material][jh1]") {
+  // No deviator: only the hydrostatic tensile failure of JH-1 (Johnson & Holmquist 1992: the
+  // material fails when P reaches -T; chapter section 7.3.2.3) can damage the point. With
+  // p = K1 mu (table 7.1, K1 = 220 GPa) that is mu = -T/K1 = -0.0034091, volumetric log strain
+  // |ln(1 + mu)| = 0.0034149. Failed, it carries no tension: p = 0.
+  const auto h =
+      run_path(presets::sic_jh1(), StrainPath::hydrostatic, 0.006, 6000, false, true);  // 1e-6
+  const std::size_t idf = first_index(h, [](const auto& r) { return r.damage >= 1; });
+  REQUIRE(idf < h.size());
+  const double strain_f = -std::log1p(-0.75 / 220);
+  // The first failed row lies at most one step (1e-6) past the failure strain.
+  CHECK(-h[idf].strain >= strain_f - 1e-9);
+  CHECK(-h[idf].strain < strain_f + 1.0001e-6);
+  CHECK(h[idf - 1].damage == 0.0);
+  CHECK(h[idf - 1].pressure == Approx(220 * GPa * (h[idf - 1].rho / 3215 - 1)).epsilon(1e-12));
+  CHECK(h.back().pressure == 0.0);
+  CHECK(h.back().von_mises == 0.0);
+}
+
+TEST_CASE("SiC JH-1 in simple shear at P = 0 fails at gamma_y + sqrt(3) eps_f(0)",
+          "[material][jh1]") {
+  // Isochoric shear keeps mu = 0, so P = 0 (no bulking before failure): yield at
+  // sigma_eq = S1 T / (P1 + T) = 1.638 GPa (table 7.1), i.e. gamma_y = sigma_y / (sqrt(3) G);
+  // past it the whole equivalent strain increment d gamma / sqrt(3) is plastic (perfectly
+  // plastic at fixed P), and eq. 7.6 with eps_f(0) = 0.009 (notes §2.1) gives D = 1 at
+  // gamma_f = gamma_y + sqrt(3) 0.009 = 0.004887 + 0.015588 = 0.020475. 1 /s: no rate effect.
+  const double G = sic_G * GPa, sy = sic_intact(0) * GPa;
+  const double gy = sy / (std::sqrt(3.0) * G), gf = gy + std::sqrt(3.0) * 0.009;
+  const auto h = run_path(presets::sic_jh1(), StrainPath::shear, 0.03, 30000);  // d gamma 1e-6
+  const std::size_t iy = first_index(h, [](const auto& r) { return r.plastic_strain > 0; });
+  const std::size_t idf = first_index(h, [](const auto& r) { return r.damage >= 1; });
+  REQUIRE(idf < h.size());
+  // Yield: one step is 1e-6 of gamma (measured 1.6e-7 off). Failure: the Jaumann rotation
+  // turns S away from the shear direction by O(gamma) and the return then takes slightly more
+  // than d gamma / sqrt(3) as plastic strain: measured gamma_f 7.7e-5 (0.4%) early and D 0.5%
+  // high at mid-way; tolerances 3e-4 in gamma and 2% in D. (A 1.5x plastic increment or a
+  // halved damage increment moves gamma_f by 0.005 to 0.016.)
+  CHECK(std::abs(h[iy].strain - gy) < 2e-6);
+  CHECK(std::abs(h[idf].strain - gf) < 3e-4);
+  const auto& mid = h[(iy + idf) / 2];
+  CHECK(mid.damage == Approx((mid.strain - gy) / (std::sqrt(3.0) * 0.009)).epsilon(0.02));
+  CHECK(std::abs(mid.von_mises - sy) < 1e-3 * sy);  // on the intact envelope at P = 0
+}
+
+TEST_CASE("SiC JH-1 strain-rate term: yield at sigma_i (1 + C ln(eps_dot_eq)) at 1e5 /s",
+          "[material][jh1]") {
+  // Uniaxial strain at axial rate 1e5 /s: D' = rate (-2/3, 1/3, 1/3), eps_dot_eq =
+  // sqrt(2/3 D':D') = 2/3 rate (eq. 7.3 with eps_dot0 = 1 /s); C = 0.009 (HJ 2002 via the notes):
+  // factor 1 + 0.009 ln(66667) = 1.1000. The first plastic row lies on the rate-scaled envelope
+  // at its own pressure (radial return: exact to round-off).
+  const auto h =
+      run_path(presets::sic_jh1(), StrainPath::uniaxial_strain, 0.05, 5000, false, false, 1e5);
+  const std::size_t iy = first_index(h, [](const auto& r) { return r.plastic_strain > 0; });
+  REQUIRE(iy < h.size());
+  const double factor = 1 + 0.009 * std::log(2.0 / 3.0 * 1e5);
+  CHECK(std::abs(factor - 1.1000) < 1e-4);
+  CHECK(rel(h[iy].von_mises, sic_intact(h[iy].pressure / GPa) * GPa * factor) < 1e-9);
+  CHECK(rel(h[iy + 50].von_mises, sic_intact(h[iy + 50].pressure / GPa) * GPa * factor) < 1e-9);
 }
 
 TEST_CASE("JH-1 bulking jump at failure from P = 5 GPa is 2.39 GPa (eq. 7.8, beta = 1)",
@@ -563,8 +636,9 @@ TEST_CASE("dt = 0 evaluates p and c without changing the state", "[material]") {
   for (auto name : presets::preset_names()) {
     presets::visit_preset(name, [&](const auto& m) {
       using Mdl = std::decay_t<decltype(m)>;
-      // Reach a non-trivial state first (plastic, damaged where the model damages).
-      auto h = run_path(m, StrainPath::uniaxial_strain, 0.06, 600);
+      // Reach a non-trivial state first (plastic, damaged where the model damages): 600 steps
+      // of axial rate at a fixed density. (The driver run that stood here was never used, and
+      // its check of the sample count restated the driver's loop.)
       typename Mdl::State s{};
       Point<double> pt;
       pt.rho = m.reference_density() * 1.02;
@@ -574,15 +648,19 @@ TEST_CASE("dt = 0 evaluates p and c without changing the state", "[material]") {
       for (int k = 0; k < 600; ++k) m.update(pt, s);
       const auto before = s;
       const M3 S = pt.S;
+      const double p = pt.p, c = pt.c;
       pt.dt = 0;
       pt.D.setConstant(1e9);  // must be ignored
       m.update(pt, s);
       INFO(name);
+      const typename Mdl::State untouched{};
+      CHECK(std::memcmp(&before, &untouched, sizeof s) != 0);  // the steps did change the state
       CHECK(std::memcmp(&before, &s, sizeof s) == 0);
       CHECK(pt.S == S);
-      CHECK(std::isfinite(pt.p));
-      CHECK(pt.c > 1000);
-      CHECK(h.size() == 601u);
+      // Same density, energy and state as the end of the last step: the same p and c, bit for
+      // bit (the step's final p is the EOS, bulking and cut-off of its final state).
+      CHECK(pt.p == p);
+      CHECK(pt.c == c);
     });
   }
 }
@@ -628,27 +706,40 @@ TEST_CASE("The driver and the solver's range update give the same stress history
 }
 
 TEST_CASE("Every preset runs every path; failure off keeps damage at zero", "[material][presets]") {
+  // "Failure off gives no damage" is vacuous on a path that does not damage the point with
+  // failure on (hydrostatic, or below the fracture strain): it is asserted only where the same
+  // path with failure on does damage the point (by plastic flow, or by hydrostatic tension as
+  // JHB's phase 2 on unloading), and the number of such cases is checked.
+  int damaging = 0;
   for (auto name : presets::preset_names()) {
     for (auto path : {StrainPath::uniaxial_strain, StrainPath::uniaxial_stress,
                       StrainPath::hydrostatic, StrainPath::shear}) {
+      double d_on = 0;
       presets::visit_preset(name, [&](const auto& m) {
-        const auto h = run_path(m, path, 0.05, 200, true);
+        const auto h = run_path(m, path, 0.08, 200, true);
         for (const auto& r : h) {
           REQUIRE(std::isfinite(r.pressure));
           REQUIRE(std::isfinite(r.von_mises));
           REQUIRE(r.damage >= 0);
           REQUIRE(r.damage <= 1);
+          d_on = std::max(d_on, r.damage);
         }
       });
+      if (d_on == 0) continue;
+      ++damaging;
       presets::visit_preset(
           name,
           [&](const auto& m) {
             const auto h = run_path(m, path, 0.08, 200, true);
-            CHECK(h.back().damage == 0.0);
+            INFO(name << " path " << int(path) << ": damage with failure on " << d_on);
+            for (const auto& r : h) REQUIRE(r.damage == 0.0);
           },
           false);
     }
   }
+  // 8 presets x 4 paths: measured 25 damaging cases (the JH models and JC under the deviatoric
+  // paths, JHB also hydrostatically); fewer than 20 would leave the check mostly vacuous.
+  CHECK(damaging >= 20);
   // Damage on: SiC sheared at zero pressure fails (eps_f(0) = 0.009, notes §2.1); uniaxial
   // strain to 20 % damages it only partly (eps_f grows to ~0.5 at 40 GPa); failure off: none.
   presets::visit_preset("sic-jh1", [](const auto& m) {
@@ -681,6 +772,16 @@ TEST_CASE("Von Mises linear hardening: return mapping exact, uniaxial stress fol
   CHECK(n > 1000);
   // Uniaxial stress: sigma_eq = |sigma_xx|.
   CHECK(rel(h.back().von_mises, -h.back().stress_xx) < 1e-6);
+  // Being on the surface at its own eps_p holds for any plastic increment (the return scales
+  // S to sigma_y(eps_p)); the increment itself shows in the split of the strain. Uniaxial
+  // stress, linear hardening: eps = sigma/E + eps_p, sigma = s_y + H eps_p, so
+  // eps_p = (eps - s_y/E) E/(E + H), with E = 9KG/(3K + G) = 69.407 GPa (K = 70, G = 26 GPa).
+  // The driver's strain is logarithmic and the EOS takes mu = rho/rho0 - 1: O(eps_e) = 0.5%
+  // of the elastic part, measured 1e-5 relative on eps_p at strain 0.05; tolerance 1e-3 (an
+  // increment (s - s_y)/(3G), without H, is 1.5% off).
+  const double E = 9 * 70.0 * 26.0 / (3 * 70.0 + 26.0) * GPa;
+  const double ep = (h.back().strain - 300 * MPa / E) * E / (E + 1 * GPa);
+  CHECK(rel(h.back().plastic_strain, ep) < 1e-3);
 }
 
 // ----------------------------------------------------------------------- parameter validation
@@ -838,4 +939,55 @@ TEST_CASE("Jaumann rotation about z (1D/2D) takes the closed form of the same Ca
   CHECK((got - expected).norm() < 1e-13 * S.norm());
   CHECK(got.squaredNorm() == Approx(S.squaredNorm()).epsilon(1e-14));
   CHECK(got.determinant() == Approx(S.determinant()).epsilon(1e-12));
+}
+
+// ------------------------------------------------------------ independent elastic references
+
+TEST_CASE("make_elastic: K = E/(3(1 - 2 nu)), G = E/(2(1 + nu)), C_L = 12.195 km/s for SiC",
+          "[material][elastic]") {
+  // Isotropic linear elasticity (any text, e.g. Meyers 1994 ch. 2), the chapter's SiC (section
+  // 7.4): rho 3215 kg/m^3, E 449 GPa, nu 0.16. Written out here:
+  // K = 449 / (3 x 0.68) = 220.0980 GPa, G = 449 / 2.32 = 193.5345 GPa, and
+  // C_L = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)) = 12195.2 m/s (physics-notes §4: 12.20).
+  // Closed forms evaluated the same way: tolerance 1e-12 relative (round-off).
+  const auto m = make_elastic(3215.0, 449 * GPa, 0.16);
+  CHECK(rel(m.eos().bulk_modulus(), 449 * GPa / (3 * (1 - 2 * 0.16))) < 1e-12);
+  CHECK(rel(m.shear_modulus(), 449 * GPa / (2 * (1 + 0.16))) < 1e-12);
+  CHECK(std::abs(m.eos().bulk_modulus() / GPa - 220.0980) < 1e-4);  // 7 digits written out
+  CHECK(std::abs(m.shear_modulus() / GPa - 193.5345) < 1e-4);
+  const double cl = std::sqrt(449e9 * (1 - 0.16) / ((1 + 0.16) * (1 - 2 * 0.16) * 3215.0));
+  CHECK(std::abs(cl - 12195.2) < 0.1);
+  Point<double> pt;
+  pt.rho = 3215;
+  typename decltype(m)::State s{};
+  m.update(pt, s);  // dt = 0: p and c at rest
+  CHECK(rel(pt.c, cl) < 1e-12);
+  CHECK(pt.p == 0.0);
+}
+
+TEST_CASE("Elastic simple shear follows the Jaumann closed form S_xy = G sin g, S_xx = G(1-cos g)",
+          "[material][elastic][objective]") {
+  // Hypoelastic simple shear v_x = gamma_dot y: L_xy = gamma_dot, D_xy = W_xy = gamma_dot/2.
+  // The Jaumann rate dS/dt = 2G D' + W S - S W gives dS_xx/dt = gamma_dot S_xy = -dS_yy/dt and
+  // dS_xy/dt = gamma_dot (G - S_xx), so S_xy = G sin(gamma), S_xx = -S_yy = G (1 - cos gamma)
+  // (Dienes 1979, Acta Mech. 32, 217, eq. 4.4; the classic spurious-oscillation result of the
+  // Jaumann rate). At gamma = 0.5: S_xy/G = 0.47943, S_xx/G = +0.12242. A flipped spin sign
+  // gives S_xx/G = -0.12242.
+  const double G = 449 * GPa / 2.32;  // SiC, written out (make_elastic is checked above)
+  const auto h = run_path(make_elastic(3215.0, 449 * GPa, 0.16), StrainPath::shear, 0.5, 5000);
+  // Hughes-Winget rotation plus a forward elastic increment: first order in the step, measured
+  // error 2.4e-5 G over the path with d gamma = 1e-4; tolerance 1e-4 G (4x).
+  double worst = 0;
+  for (std::size_t i = 0; i < h.size(); i += 50) {
+    const double g = h[i].strain;
+    worst = std::max({worst, std::abs(h[i].S(0, 1) - G * std::sin(g)),
+                      std::abs(h[i].S(0, 0) - G * (1 - std::cos(g))),
+                      std::abs(h[i].S(1, 1) + G * (1 - std::cos(g))), std::abs(h[i].S(2, 2))});
+  }
+  INFO("worst deviation / G = " << worst / G);
+  CHECK(worst < 1e-4 * G);
+  REQUIRE(h.back().strain == Approx(0.5).epsilon(1e-12));
+  CHECK(h.back().S(0, 0) / G == Approx(1 - std::cos(0.5)).margin(1e-4));  // +0.12242
+  CHECK(h.back().S(0, 1) / G == Approx(std::sin(0.5)).margin(1e-4));      // 0.47943
+  CHECK(std::abs(h.back().pressure) < 1e-6 * G);  // isochoric: tr L = 0, no pressure
 }
