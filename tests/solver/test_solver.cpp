@@ -462,10 +462,12 @@ Simulation<S> symmetric_impact(bool half, int steps) {
 }
 }  // namespace
 
-TEST_CASE("A half model on a symmetry plane equals the full model on its half",
-          "[solver][boundary]") {
-  auto full0 = symmetric_impact<Full2>(false, 0);
-  auto half0 = symmetric_impact<Half2>(true, 0);
+/// Runs the symmetric impact whole (scheme Full) and as its upper half on a symmetry plane
+/// (scheme Half) and compares the half's particles with the same particles of the whole.
+template <class Full, class Half>
+void compare_half_with_full() {
+  auto full0 = symmetric_impact<Full>(false, 0);
+  auto half0 = symmetric_impact<Half>(true, 0);
   // Which particle of the full model each half-model particle is: the same lattice point.
   auto key = [](const Vec<2>& x) {
     return std::pair{std::lround(x[0] * 2e4), std::lround(x[1] * 2e4)};
@@ -482,8 +484,8 @@ TEST_CASE("A half model on a symmetry plane equals the full model on its half",
   CHECK(half0.dt() == full0.dt());
 
   const int steps = 120;  // through the flyer's compression and into the plate's release
-  const auto full = symmetric_impact<Full2>(false, steps);
-  const auto half = symmetric_impact<Half2>(true, steps);
+  const auto full = symmetric_impact<Full>(false, steps);
+  const auto half = symmetric_impact<Half>(true, steps);
   CHECK(half.time() == Approx(full.time()).epsilon(1e-12));
   std::map<std::uint32_t, std::size_t> full_index;
   for (std::size_t i = 0; i < full.particles().size(); ++i) full_index[full.particles().id[i]] = i;
@@ -498,12 +500,31 @@ TEST_CASE("A half model on a symmetry plane equals the full model on its half",
   }
   INFO("max |dx| " << dx << " m, |dv| " << dv << " m/s, |dsigma| " << ds << " Pa of " << smax);
   // Sums run in another order (the ghosts sit at the end of the particle set): round-off only.
-  // Measured after 120 steps: |dx| 5e-19 m, |dv| 2e-12 m/s, |dsigma| 1.8e-4 Pa of 3.7 GPa. (A
-  // ghost density left at the previous step's value, read by the viscosity, gave 1e-3 m/s.)
+  // Measured after 120 steps with fixed lists: |dx| 5e-19 m, |dv| 2e-12 m/s, |dsigma| 1.8e-4 Pa
+  // of 3.7 GPa. (A ghost density left at the previous step's value, read by the viscosity, gave
+  // 1e-3 m/s.) Rebuilt lists stay within the same bounds.
   CHECK(dx < 1e-15);
   CHECK(dv < 1e-10 * 300.0);
   CHECK(ds < 1e-12 * smax);
   CHECK(smax > 1e9);  // the impact loaded the plate (GPa)
+}
+
+struct HalfOrdinary2 : SchemeDefaults<2> {
+  using Interaction = sph::AllNeighbours;
+  using Boundaries = boundary::SymmetryPlanes<2>;
+};
+struct FullOrdinary2 : SchemeDefaults<2> {
+  using Interaction = sph::AllNeighbours;
+};
+
+TEST_CASE("A half model on a symmetry plane equals the full model on its half: fixed lists",
+          "[solver][boundary]") {
+  compare_half_with_full<Full2, Half2>();
+}
+
+TEST_CASE("... and lists rebuilt every step, whose ghosts are made again after every drift",
+          "[solver][boundary]") {
+  compare_half_with_full<FullOrdinary2, HalfOrdinary2>();
 }
 
 TEST_CASE("A particle on or behind a symmetry plane is rejected", "[solver][boundary]") {

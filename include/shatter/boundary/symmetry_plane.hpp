@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Symmetry planes by mirror ghosts, for half (and quarter) models.
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -30,9 +31,9 @@ struct Plane {
 /// particles the same way for their boundaries). Several planes (a quarter model) mirror the
 /// ghosts of earlier planes too, so corners are filled.
 ///
-/// The ghosts are made once, at t = 0 (solver: after the first re-sort, before the fixed
-/// connectivity), which suits bodies on fixed connectivity; a body that rebuilds its list every
-/// step is refused near a plane (its neighbours across the plane would change).
+/// The ghosts of bodies on fixed connectivity are made once, at t = 0 (solver: after the first
+/// re-sort, before the fixed connectivity), and join that list; the ghosts of bodies that
+/// rebuild their list every step are made again after every drift, before the list is rebuilt.
 template <int Dim, class Real = double>
 class SymmetryPlanes {
  public:
@@ -50,51 +51,66 @@ class SymmetryPlanes {
     planes_.push_back(u);
   }
   const std::vector<Plane<Dim, Real>>& planes() const { return planes_; }
-  /// Ghosts made: particle owned + k is the mirror of source(k) across plane plane_of(k).
+  /// Ghosts now: particle owned + k is the mirror of source(k).
   std::size_t ghosts() const { return source_.size(); }
   std::uint32_t source(std::size_t k) const { return source_[k]; }
+  /// Whether the last mirror_kinematics() changed the set of ghosts (their indices).
+  bool ghosts_changed() const { return changed_; }
 
   /// \brief Appends the mirror ghosts of every particle closer than reach[body] [m] to a plane
-  /// (and of earlier ghosts, for the next planes). `rebuilt[body]`: that body rebuilds its list
-  /// every step (refused near a plane). Returns the number of ghosts.
+  /// (and of earlier ghosts, for the next planes). The ghosts of bodies on fixed connectivity
+  /// come first and stay for the run; those of bodies that rebuild their list every step
+  /// (`rebuilt[body]`) follow and are made again after every drift. Returns the ghosts made.
   template <class Flags>
   std::size_t make_ghosts(Particles<Dim, Real>& ps, std::span<const Real> reach,
                           const Flags& rebuilt) {
     owned_ = ps.size();
+    reach_.assign(reach.begin(), reach.end());
+    rebuilt_.assign(reach.size(), 0);
+    for (std::size_t b = 0; b < reach.size(); ++b) rebuilt_[b] = rebuilt[b] ? 1 : 0;
     source_.clear();
     plane_.clear();
-    std::uint32_t next_id = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) next_id = std::max(next_id, ps.id[i] + 1);
-    for (std::size_t q = 0; q < planes_.size(); ++q) {
-      const auto& pl = planes_[q];
-      const std::size_t n = ps.size();  // owned and the ghosts of earlier planes
-      for (std::size_t i = 0; i < n; ++i) {
+    next_id_ = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) next_id_ = std::max(next_id_, ps.id[i] + 1);
+    for (std::size_t i = 0; i < owned_; ++i)
+      for (const auto& pl : planes_) {
         const Real d = (ps.x[i] - pl.point).dot(pl.normal);
         require(d > Real(0), "SymmetryPlanes",
                 "signed distance of a particle from a plane (on the plane or the mirrored side)",
                 double(d), "(0, inf) m");
-        if (d >= reach[ps.body[i]]) continue;
-        require(!rebuilt[ps.body[i]], "SymmetryPlanes",
-                "bodies near a plane that rebuild their list every step", 1,
-                "(none: give the body fixed connectivity)");
-        source_.push_back(std::uint32_t(i));
-        plane_.push_back(std::uint16_t(q));
       }
-      const std::size_t first = ps.size(), added = source_.size() - (first - owned_);
-      ps.resize(first + added);
-      for (std::size_t k = first - owned_; k < source_.size(); ++k) {
-        const std::size_t g = owned_ + k, i = source_[k];
-        ps.body[g] = ps.body[i];
-        ps.id[g] = next_id++;
-      }
-    }
+    append(ps, false);
+    fixed_ = source_.size();
+    append(ps, true);
     mirror_kinematics(ps);
     mirror_stress(ps);
+    changed_ = true;
     return source_.size();
   }
 
-  /// \brief Ghost x, v, m, h, rho from their sources (after the drift).
-  void mirror_kinematics(Particles<Dim, Real>& ps) const {
+  /// \brief After the drift: ghost x, v, m, h, rho from their sources. The ghosts of bodies that
+  /// rebuild their list are made again first (particles move towards and away from the planes);
+  /// a particle of such a body that crossed a plane is reflected back across it (position and
+  /// normal velocity), as a plane of symmetry requires.
+  void mirror_kinematics(Particles<Dim, Real>& ps) {
+    changed_ = false;
+    if (std::any_of(rebuilt_.begin(), rebuilt_.end(), [](char r) { return r != 0; })) {
+      for (std::size_t i = 0; i < owned_; ++i) {
+        if (!rebuilt_[ps.body[i]]) continue;
+        for (const auto& pl : planes_) {
+          const Real d = (ps.x[i] - pl.point).dot(pl.normal);
+          if (d > Real(0)) continue;
+          ps.x[i] -= Real(2) * d * pl.normal;
+          ps.v[i] = reflect(pl.normal, ps.v[i]);
+        }
+      }
+      const auto old_source = source_;
+      source_.resize(fixed_);
+      plane_.resize(fixed_);
+      ps.resize(owned_ + fixed_);
+      append(ps, true);
+      changed_ = source_ != old_source;
+    }
     for (std::size_t k = 0; k < source_.size(); ++k) {
       const std::size_t g = owned_ + k, i = source_[k];
       const auto& pl = planes_[plane_[k]];
@@ -144,10 +160,38 @@ class SymmetryPlanes {
  private:
   static VecD reflect(const VecD& n, const VecD& v) { return v - Real(2) * v.dot(n) * n; }
 
+  /// Ghosts, plane by plane, of the particles (owned, or ghosts of earlier planes) of bodies that
+  /// rebuild their list (`rebuilt`) or keep it (!rebuilt) within reach of the plane.
+  void append(Particles<Dim, Real>& ps, bool rebuilt) {
+    for (std::size_t q = 0; q < planes_.size(); ++q) {
+      const auto& pl = planes_[q];
+      const std::size_t first = ps.size(), before = source_.size();
+      for (std::size_t i = 0; i < first; ++i) {
+        if (bool(rebuilt_[ps.body[i]]) != rebuilt) continue;
+        if (i >= owned_ && plane_[i - owned_] == q) continue;  // its own mirror
+        const Real d = (ps.x[i] - pl.point).dot(pl.normal);
+        if (d <= Real(0) || d >= reach_[ps.body[i]]) continue;
+        source_.push_back(std::uint32_t(i));
+        plane_.push_back(std::uint16_t(q));
+      }
+      ps.resize(first + (source_.size() - before));
+      for (std::size_t k = before; k < source_.size(); ++k) {
+        const std::size_t g = owned_ + k, i = source_[k];
+        ps.body[g] = ps.body[i];
+        ps.id[g] = next_id_ + std::uint32_t(k);
+        ps.x[g] = ps.x[i] - Real(2) * (ps.x[i] - pl.point).dot(pl.normal) * pl.normal;
+      }
+    }
+  }
+
   std::vector<Plane<Dim, Real>> planes_;
   std::vector<std::uint32_t> source_;
   std::vector<std::uint16_t> plane_;
-  std::size_t owned_ = 0;
+  std::vector<Real> reach_;
+  std::vector<char> rebuilt_;
+  std::size_t owned_ = 0, fixed_ = 0;
+  std::uint32_t next_id_ = 0;
+  bool changed_ = false;
 };
 
 }  // namespace shatter::boundary

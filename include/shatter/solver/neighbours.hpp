@@ -89,7 +89,8 @@ void build_fixed_connectivity(State<S>& st, const typename S::Interaction& inter
   search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
     if (i >= owned) return false;  // ghosts have no rows of their own
     const auto bi = ps.body[i], bj = ps.body[j];
-    if (bi == bj) return !st.bodies[bi].rebuilt && d2 < rb2[bi];
+    if (st.bodies[bi].rebuilt || st.bodies[bj].rebuilt) return false;
+    if (bi == bj) return d2 < rb2[bi];
     return bond::find_interface(st.interfaces, bi, bj) != nullptr &&
            d2 < std::min(rb2[bi], rb2[bj]);
   });
@@ -134,12 +135,13 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
   const Real r = search_radius(st, inter);
   bool built = false;
   const Real sup = Real(S::Kernel::support);
+  const std::size_t owned = st.owned();
   if constexpr (!S::Interaction::fixed) {
     search.build(x, r);
     built = true;
     search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
       const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
-      return ps.body[i] == ps.body[j] && d2 < rr * rr;
+      return i < owned && ps.body[i] == ps.body[j] && d2 < rr * rr;  // no rows for ghosts
     });
   } else if constexpr (S::Interaction::per_body) {
     if (any_rebuilt(st)) {
@@ -147,7 +149,8 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
       built = true;
       search.find(x, r, st.rebuilt_pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
         const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
-        return ps.body[i] == ps.body[j] && st.bodies[ps.body[i]].rebuilt && d2 < rr * rr;
+        return i < owned && ps.body[i] == ps.body[j] && st.bodies[ps.body[i]].rebuilt &&
+               d2 < rr * rr;
       });
     } else if (st.rebuilt_pairs.particles() != ps.size()) {
       st.rebuilt_pairs.offset.assign(ps.size() + 1, 0);

@@ -119,7 +119,7 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
   auto& A = st.template get<field::StressFactor>();
   auto& wp = st.template get<field::PlasticWork>();
   A.resize(n);
-  if (wp.size() != n) wp.assign(n, Real(0));
+  if (wp.size() != n) wp.resize(n, Real(0));
   std::size_t fallbacks = 0;
   auto update = [&](auto& g, const neighbour::PairList& pairs, auto w) {
     return parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
@@ -191,7 +191,7 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
   auto pass = [&](std::size_t begin, std::size_t end, const neighbour::PairList& pairs, auto w) {
     if constexpr (State<S>::template has<field::ViscousHeat>) {
       auto& heat = st.template get<field::ViscousHeat>();
-      if (heat.size() != ps.size()) heat.assign(ps.size(), Real(0));
+      if (heat.size() != ps.size()) heat.resize(ps.size(), Real(0));
       sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
           begin, end, ps, pairs, C, pol.viscosity, A,
           detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, w);
@@ -216,10 +216,26 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
 }
 
 /// \brief Ghosts of boundaries that keep them (symmetry planes): kinematics after the drift.
+/// Ghosts made again (bodies that rebuild their list) change the particle count: every
+/// per-particle array of the registry follows (values of the particles that stay are kept), the
+/// fixed list gets empty rows for new ghosts, and the contact candidates are searched again.
 template <Scheme S>
 void boundary_exchange_kinematics(State<S>& st, Policies<S>& pol) {
-  if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); })
+  if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); }) {
     pol.boundaries.mirror_kinematics(st.particles);
+    if (!pol.boundaries.ghosts_changed()) return;
+    st.ghosts = pol.boundaries.ghosts();
+    const std::size_t n = st.size();
+    for_each_array(st, [&](auto tag, auto& a) {
+      if constexpr (decltype(tag)::extent == field::Extent::particle)
+        if (!a.empty() && a.size() != n) a.resize(n);
+    });
+    if (st.pairs.particles() < n)
+      st.pairs.offset.resize(n + 1, st.pairs.offset.back());
+    else if (st.pairs.particles() > n)
+      st.pairs.offset.resize(n + 1);
+    st.contact.invalidate();
+  }
 }
 
 /// \brief ... and stress, correction, stress factors and damage after the material update.
