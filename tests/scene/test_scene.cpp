@@ -201,8 +201,8 @@ TEST_CASE("The fused step (pass 1 + material in one loop) equals the separate pa
                sic);
   sim.initialise();
   auto& ps = sim.particles();
-  for (std::size_t i = 0; i < ps.size(); ++i)  // shear, stretch and rotation, tens of m/s
-    ps.v[i] = Vec<2>(3e4 * ps.x[i][1] + 1e4 * ps.x[i][0], -2e4 * ps.x[i][0] + 5e3 * ps.x[i][1]);
+  for (std::size_t i = 0; i < ps.size(); ++i)  // shear, compression and rotation, tens of m/s
+    ps.v[i] = Vec<2>(3e4 * ps.x[i][1] - 1e4 * ps.x[i][0], -2e4 * ps.x[i][0] - 5e3 * ps.x[i][1]);
   sim.step();                  // forces and rates of the new velocity field
   auto ref = sim.particles();  // state at the start of the compared step
   const auto heat_before = sim.viscous_heat();
