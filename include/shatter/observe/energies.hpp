@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Energy and momentum tallies: totals and per body, by mechanism.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -52,13 +53,14 @@ class EnergyTally {
   /// not split by body: 0 there).
   const std::vector<std::vector<EnergyRecord>>& body_rows() const { return body_rows_; }
   const std::vector<Vec<Dim, double>>& momentum() const { return momentum_; }
-  /// Largest |total - boundary work - first total| / |first total| over the rows.
+  /// Largest |total - boundary work - first total| / |first total| over the rows (0 for a scene
+  /// that starts and stays without energy).
   double closure_error() const {
     double worst = 0;
     for (const auto& r : rows_)
-      worst = std::max(worst, std::abs(r.total() - r.boundary_work - rows_.front().total()) /
-                                  std::abs(rows_.front().total()));
-    return worst;
+      worst = std::max(worst, std::abs(r.total() - r.boundary_work - rows_.front().total()));
+    const double e0 = rows_.empty() ? 0.0 : std::abs(rows_.front().total());
+    return worst == 0 ? 0.0 : worst / e0;
   }
 
  private:
