@@ -10,9 +10,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "flyer_plate/case.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/material/presets.hpp"
-#include "flyer_plate/case.hpp"
 
 using namespace shatter;
 
