@@ -15,6 +15,7 @@
 #include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/material/wave_speed.hpp"
 #include "shatter/observe/energies.hpp"
+#include "shatter/observe/gauge.hpp"
 #include "shatter/observe/probes.hpp"
 #include "shatter/scene/body.hpp"
 #include "shatter/solver/simulation.hpp"
@@ -507,6 +508,15 @@ void compare_half_with_full() {
   CHECK(dv < 1e-10 * 300.0);
   CHECK(ds < 1e-12 * smax);
   CHECK(smax > 1e9);  // the impact loaded the plate (GPa)
+  // An Eulerian gauge next to the plane sums over the ghosts too: it reads the full model's
+  // stress only if the ghosts carry the mirror image of their sources' stress (shear flipped).
+  observe::Gauge<2> gh(Vec<2>(2.5e-4, 0.7e-4)), gf(Vec<2>(2.5e-4, 0.7e-4));
+  gh.on_start(half);
+  gf.on_start(full);
+  for (int a = 0; a < 2; ++a)
+    for (int b = a; b < 2; ++b)
+      CHECK(std::abs(gh.stress(a, b).back() - gf.stress(a, b).back()) < 1e-9 * smax);
+  CHECK(std::abs(gf.stress(0, 1).back()) > 1e-3 * smax);  // a shear the mirror must flip
 }
 
 struct HalfOrdinary2 : SchemeDefaults<2> {

@@ -2,6 +2,7 @@
 #pragma once
 // Scene assembly into a state: bodies become particles and material groups, symmetry planes
 // their mirror ghosts, pre-cracks broken springs.
+#include <algorithm>
 #include <concepts>
 #include <cstdint>
 #include <span>
@@ -82,7 +83,8 @@ requires BodyDescription<B, S::dim, typename S::Real> std::size_t add_body(State
 }
 
 /// \brief Mirror ghosts of a boundary that keeps them (boundary::SymmetryPlanes), made once
-/// after the first re-sort: reach is each body's connectivity radius (or kernel support).
+/// after the first re-sort: reach is each body's kernel support (at least its connectivity
+/// radius).
 template <Scheme S>
 void make_ghosts(State<S>& st, Policies<S>& pol) {
   using Real = typename S::Real;
@@ -90,9 +92,11 @@ void make_ghosts(State<S>& st, Policies<S>& pol) {
     std::vector<Real> reach;
     std::vector<char> rebuilt;
     for (const auto& b : st.bodies) {
+      // The kernel support, and at least the fixed list's radius: pairs and interpolations
+      // (gauges) near the plane then see the whole mirror image.
       Real r = Real(S::Kernel::support) * b.h_ratio * b.spacing;
       if constexpr (S::Interaction::fixed)
-        if (!b.rebuilt) r = Real(pol.interaction.radius(S::dim, b.spacing));
+        if (!b.rebuilt) r = std::max(r, Real(pol.interaction.radius(S::dim, b.spacing)));
       reach.push_back(r);
       rebuilt.push_back(b.rebuilt);
     }
