@@ -543,3 +543,48 @@ TEST_CASE("A particle on or behind a symmetry plane is rejected", "[solver][boun
   sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
   CHECK_THROWS_WITH(sim.initialise(), Catch::Contains("signed distance of a particle"));
 }
+
+TEST_CASE(
+    "Ghosts made again after every drift keep every per-particle array at the particle "
+    "count",
+    "[solver][boundary]") {
+  // A fixed, bonded plate and a flyer whose list is rebuilt, on a symmetry plane: the flyer's
+  // ghosts are made again every step; the plate's stay. Every per-particle array of the
+  // registry (damage copy and spring counts included) must follow the particle count.
+  struct Mixed : SchemeDefaults<2> {
+    using Interaction = sph::PerBody;
+    using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+    using Boundaries = boundary::SymmetryPlanes<2>;
+  };
+  Simulation<Mixed> sim;
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  auto plate = scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4);
+  auto flyer = scene::box_body<2>("flyer", Vec<2>(-6e-4, 2.4e-4), Vec<2>(0, 8.4e-4), 1e-4,
+                                  Vec<2>(300.0, -300.0));
+  flyer.interaction = sph::ListKind::all;
+  sim.add_body(plate, sic);
+  sim.add_body(flyer, sic);
+  sim.initialise();
+  const std::size_t ghosts0 = sim.particles().size() - sim.owned();
+  for (int k = 0; k < 100; ++k) sim.step();
+  const std::size_t n = sim.particles().size();
+  std::size_t arrays = 0;
+  solver::for_each_array(sim.state(), [&](auto tag, auto& a) {
+    if constexpr (decltype(tag)::extent == field::Extent::particle) {
+      CHECK(a.size() == n);
+      ++arrays;
+    }
+  });
+  CHECK(arrays == 12 + 6);
+  CHECK(sim.state().pairs.particles() == n);
+  CHECK(sim.intact_fraction().size() == n);
+  // The flyer starts out of the ghosts' reach (its lowest row 2.9 spacings from the plane, the
+  // reach 2.4) and moves towards the plane at 300 m/s: 100 steps take it 87 um (measured: the
+  // lowest row at 2.15 spacings), so it gains ghosts during the run.
+  double ymin = 1;
+  for (std::size_t i = sim.bodies()[1].begin; i < sim.bodies()[1].end; ++i)
+    ymin = std::min(ymin, sim.particles().x[i][1]);
+  INFO("ghosts at the start " << ghosts0 << ", now " << n - sim.owned() << "; flyer's lowest "
+                              << ymin << " m at t = " << sim.time() << " s");
+  CHECK(n - sim.owned() > ghosts0);
+}
