@@ -139,10 +139,17 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
   if constexpr (!S::Interaction::fixed) {
     search.build(x, r);
     built = true;
-    search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    auto within = [&](std::uint32_t i, std::uint32_t j, Real d2) {
       const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
-      return i < owned && ps.body[i] == ps.body[j] && d2 < rr * rr;  // no rows for ghosts
-    });
+      return ps.body[i] == ps.body[j] && d2 < rr * rr;
+    };
+    // Ghosts have no rows; the test costs ~4% of the search, so it is made only when there are.
+    if (st.ghosts == 0)
+      search.find(x, r, st.pairs, within);
+    else
+      search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+        return i < owned && within(i, j, d2);
+      });
   } else if constexpr (S::Interaction::per_body) {
     if (any_rebuilt(st)) {
       search.build(x, r);
