@@ -84,6 +84,8 @@ class Simulation : public Policies<S> {
   /// the run, observers' on_end still runs (the failing state is written), then it rethrows.
   template <class... Obs>
   void run(Real t_end, Obs&... obs) {
+    static_assert((is_observer<Obs> && ...),
+                  "Simulation::run: every observer needs on_step(sim) (observe::Observer)");
     if (!initialised_) initialise();
     require(t_end >= clock_.t, "Simulation::run", "end time", t_end, "[current time, inf)", "s");
     (notify_start(obs), ...);
@@ -191,6 +193,10 @@ class Simulation : public Policies<S> {
   static constexpr bool stores_springs = !std::is_empty_v<typename StateT::Springs>;
 
  private:
+  template <class O>
+  static constexpr bool is_observer = requires(O& o, const Simulation& s) {
+    o.on_step(s);
+  };
   template <class O>
   void notify_start(O& o) {
     if constexpr (requires { o.on_start(*this); }) o.on_start(*this);
