@@ -2,8 +2,10 @@
 // Unit tests of the pair passes: gradient reproduction, conservation of momentum and energy by
 // the semi-discrete equations, viscosity closed form, correction fallback, and both passes with
 // pseudo-spring factors 0 < f < 1 against sums written out here from the formulation.
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -194,9 +196,10 @@ TEST_CASE("Monaghan viscosity: closed form for approaching pairs, zero for reced
   CHECK_THROWS_AS(sph::MonaghanViscosity(-1.0, 1.0), ParameterError);
 }
 
-TEST_CASE("Correction falls back to the identity for a particle with collinear neighbours",
-          "[sph]") {
-  // Three particles on a line in 2D: M_i has rank 1, so no correction exists.
+TEST_CASE("Collinear neighbours: the ends fall back to the identity, the middle is floored",
+          "[sph][correction]") {
+  // Three particles on a line in 2D. The ends have one neighbour each (C = I, min_neighbours);
+  // the middle one has two, M = diag(k, 0): the floor keeps d/dx exact and measures no d/dy.
   Particles<2> ps;
   ps.resize(3);
   for (int i = 0; i < 3; ++i) {
@@ -205,13 +208,200 @@ TEST_CASE("Correction falls back to the identity for a particle with collinear n
     ps.rho[i] = 1000;
     ps.h[i] = 1.2e-3;
   }
+  const Mat<2> A = test_matrix<2>();
+  for (int i = 0; i < 3; ++i) ps.v[i] = A * ps.x[i];
   const auto pl = pairs_within(ps, 1.5e-3);
   std::vector<SymMat<2>> C;
   std::vector<Mat<2>> L;
   const auto fallbacks =
       sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
   CHECK(fallbacks == 3);
+  CHECK(C[0].matrix() == Mat<2>::Identity());
+  CHECK(C[2].matrix() == Mat<2>::Identity());
+  CHECK((L[1].col(0) - A.col(0)).norm() < 1e-12 * A.norm());
+  CHECK(L[1].col(1).norm() < 1e-12 * A.norm());
+}
+
+namespace {
+/// Particle 0 at the origin with exactly two springs of length r: to (r, 0) and to
+/// r (cos theta, sin theta); rows 1 and 2 of the list are empty. SiC-like, h = 1.5 r.
+struct TwoSprings {
+  Particles<2> ps;
+  neighbour::PairList pl;
+  double r = 1e-3;
+  explicit TwoSprings(double theta) {
+    ps.resize(3);
+    ps.x[0] = Vec<2>::Zero();
+    ps.x[1] = Vec<2>(r, 0);
+    ps.x[2] = r * Vec<2>(std::cos(theta), std::sin(theta));
+    for (int i = 0; i < 3; ++i) {
+      ps.m[i] = 3215 * r * r;
+      ps.rho[i] = 3215;
+      ps.h[i] = 1.5 * r;
+      ps.c[i] = 12e3;
+    }
+    pl.offset = {0, 2, 2, 2};
+    pl.index = {1, 2};
+  }
+  /// g_0j = grad_0 W_0j = W'(r) x_0j / r
+  Vec<2> g(int j) const {
+    const Vec<2> x0j = ps.x[0] - ps.x[j];
+    return kernel::WendlandC2::dW<2>(x0j.norm(), 1.5 * r) / x0j.norm() * x0j;
+  }
+  /// M_0 = sum_j w_0j (x_j - x_0) (x) g_0j, w = m / rho
+  Mat<2> M() const {
+    Mat<2> m = Mat<2>::Zero();
+    for (int j : {1, 2}) m += ps.m[j] / ps.rho[0] * (ps.x[j] - ps.x[0]) * g(j).transpose();
+    return m;
+  }
+};
+}  // namespace
+
+TEST_CASE("Two springs at a closing angle: corrected gradients bounded and continuous",
+          "[sph][correction]") {
+  // M = k (e1 e1^T + e2 e2^T) has eigenvalues k (1 +- cos theta): condition (1 + cos) /
+  // (1 - cos), so the exact inverse applies from theta* = acos((kappa - 1) / (kappa + 1))
+  // (0.199 rad for kappa = 100). Below, the floor bounds |C g| <= kappa |g| / lambda_max, where
+  // the exact inverse would give |C g| = 1 / (w r sin theta) (the dual basis), 1e8 times more at
+  // theta = 1e-8. Sweep: 1e-8 to 1e-3 in log steps, then to pi/2 in steps of 1e-4.
+  const sph::RandlesLibersky corr;
+  const double kappa = corr.max_condition;
+  const double theta_star = std::acos((kappa - 1) / (kappa + 1));
+  std::vector<double> thetas;
+  for (double t = 1e-8; t < 1e-3; t *= 1.2) thetas.push_back(t);
+  for (double t = 1e-3; t <= std::numbers::pi / 2; t += 1e-4) thetas.push_back(t);
+  const TwoSprings ref(1.0);
+  const double w = ref.ps.m[1] / ref.ps.rho[0];
+  // Lipschitz bound, in units of 1/(w r) per radian: on the floored side C g_1 =
+  // (|g| / lambda_1) [cos(theta/2) u1 - kappa sin(theta/2) u2] with lambda_1 = 2 k cos^2(theta/2)
+  // and unit eigenvectors u1, u2 turning at 1/2 rad per rad: |d(C g)/d theta| <~ kappa / 4 +
+  // 1; on the exact side the dual vectors turn at most at 1 / sin^2 theta* = 25.5. Bound:
+  // kappa / 2 (measured 26.0). A jump at theta* (e.g. to C = I) or no floor fails it.
+  const double lip_bound = 0.5 * kappa / (w * ref.r);
+  double max_lip = 0, max_ratio = 0, max_exact_err = 0;
+  std::array<Vec<2>, 2> prev{Vec<2>::Zero(), Vec<2>::Zero()};
+  double prev_theta = -1;
+  int exact = 0, floored = 0, wrong_path = 0;
+  for (double theta : thetas) {
+    const TwoSprings t(theta);
+    Mat<2> L;
+    SymMat<2> C;
+    const bool ok = sph::velocity_gradient_at<kernel::WendlandC2>(t.ps, t.pl, corr,
+                                                                  sph::UnitWeights{}, 0, L, C);
+    const Mat<2> M = t.M();
+    const double lmax = Eigen::SelfAdjointEigenSolver<Mat<2>>(M).eigenvalues()[1];
+    std::array<Vec<2>, 2> cg;
+    for (int j : {1, 2}) {
+      cg[j - 1] = C.matrix() * t.g(j);
+      max_ratio = std::max(max_ratio, cg[j - 1].norm() / (kappa * t.g(j).norm() / lmax));
+    }
+    if (prev_theta >= 0)
+      for (int j : {0, 1})
+        max_lip = std::max(max_lip, (cg[j] - prev[j]).norm() / (theta - prev_theta));
+    prev = cg;
+    prev_theta = theta;
+    if (theta > theta_star * (1 + 1e-9)) {
+      wrong_path += !ok;
+      ++exact;
+      max_exact_err =
+          std::max(max_exact_err, (C.matrix() * M - Mat<2>::Identity()).cwiseAbs().maxCoeff());
+    } else if (theta < theta_star * (1 - 1e-9)) {
+      wrong_path += ok;
+      ++floored;
+    }
+  }
+  INFO("max |C g| / (kappa |g| / lambda_max) "
+       << max_ratio << ", max |d(C g)/d theta| w r " << max_lip * w * ref.r << ", max |C M - I| "
+       << max_exact_err << ", " << exact << " exact, " << floored << " floored");
+  CHECK(wrong_path == 0);  // exact above theta*, floored (and counted) below
+  CHECK(exact > 1000);
+  CHECK(floored > 1000);
+  CHECK(max_ratio <= 1 + 1e-12);  // measured 0.10: the largest |C g| is the exact one at theta*
+  CHECK(max_lip <= lip_bound);
+  CHECK(max_exact_err < 1e-12);
+}
+
+namespace {
+/// Pass 1's M_i accumulated here with the same operations in the same order (upper triangle),
+/// and the exact correction SymMat::from(M^-T) from it.
+template <int Dim>
+SymMat<Dim> exact_correction(const Particles<Dim>& ps, const neighbour::PairList& pl, std::size_t i,
+                             double& condition) {
+  SymMat<Dim> Mi;
+  const double inv_rho = 1.0 / ps.rho[i];
+  sph::detail::for_each_pair<kernel::WendlandC2>(
+      ps, pl, sph::UnitWeights{}, i,
+      [&](std::uint32_t j, double f, const Vec<Dim>& xij, double, double, double s) {
+        const double w = f * ps.m[j] * inv_rho;
+        const Vec<Dim> wx = (w * s) * xij;
+        for (int b = 0; b < Dim; ++b)
+          for (int a = 0; a <= b; ++a) Mi.c[SymMat<Dim>::index(a, b)] -= wx[a] * xij[b];
+      });
+  const Mat<Dim> M = Mi.matrix();
+  const auto lam = Eigen::SelfAdjointEigenSolver<Mat<Dim>>(M).eigenvalues();
+  condition = lam[Dim - 1] / lam[0];
+  return SymMat<Dim>::from(M.inverse().transpose());
+}
+
+template <int Dim>
+void check_lattice_exact(double radius_spacings) {
+  const double dp = 1e-3;
+  auto ps = block<Dim>(Dim == 3 ? 5 : 10, dp, 1.2, 0.0);
+  const auto pl = pairs_within(ps, radius_spacings * dp);
+  double max_condition = 0;
+  int differ = 0, fallbacks = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    Mat<Dim> L;
+    SymMat<Dim> C;
+    fallbacks += !sph::velocity_gradient_at<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{},
+                                                                sph::UnitWeights{}, i, L, C);
+    double cond = 0;
+    const SymMat<Dim> want = exact_correction(ps, pl, i, cond);
+    max_condition = std::max(max_condition, cond);
+    differ += C.c != want.c;  // bit for bit
+  }
+  INFO("Dim " << Dim << ", radius " << radius_spacings << " spacings: max condition "
+              << max_condition);
+  CHECK(fallbacks == 0);
+  CHECK(differ == 0);
+  CHECK(max_condition < 3);  // measured 1.7 (2D), 2.1 (3D): far below max_condition = 100
+}
+}  // namespace
+
+TEST_CASE("A whole lattice, surfaces and corners included, keeps the exact inverse bit for bit",
+          "[sph][correction]") {
+  for (double r : {std::sqrt(2.0) + 0.05, 2.4}) check_lattice_exact<2>(r);
+  for (double r : {std::sqrt(3.0) + 0.05, 2.4}) check_lattice_exact<3>(r);
+}
+
+TEST_CASE("One interacting neighbour in 2D: identity, counted", "[sph][correction]") {
+  TwoSprings t(0.7);
+  t.pl.offset = {0, 1, 1, 1};  // only the spring to (r, 0)
+  t.pl.index = {1};
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  CHECK(sph::velocity_gradient_pass<kernel::WendlandC2>(t.ps, t.pl, sph::RandlesLibersky{}, C,
+                                                        L) == 3);  // particles 1, 2: none
   for (const auto& c : C) CHECK(c.matrix() == Mat<2>::Identity());
+  // With min_neighbours = 1 the same particle is floored instead (not the identity).
+  sph::RandlesLibersky one;
+  one.min_neighbours = 1;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(t.ps, t.pl, one, C, L);
+  CHECK(C[0].matrix() != Mat<2>::Identity());
+}
+
+TEST_CASE("Correction of a zero or non-finite M is the identity, counted", "[sph][correction]") {
+  const sph::RandlesLibersky corr;
+  Mat<3> C;
+  CHECK(!corr.invert(Mat<3>::Zero().eval(), 8, C));
+  CHECK(C == Mat<3>::Identity());
+  Mat<3> M = Mat<3>::Identity();
+  M(1, 2) = M(2, 1) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(!corr.invert(M, 8, C));
+  CHECK(C == Mat<3>::Identity());
+  Mat<2> C2;  // no positive eigenvalue
+  CHECK(!corr.invert((-Mat<2>::Identity()).eval(), 8, C2));
+  CHECK(C2 == Mat<2>::Identity());
 }
 
 // ------------------------------------------------------------------ hand-written pair sums

@@ -92,7 +92,8 @@ inline void for_each_pair(const Particles<Dim, Real>& ps, const neighbour::PairL
 /// \brief Pass 1 at one particle i: the velocity gradient L_i [1/s] and, with correction, the
 /// correction matrix C_i (identity without). Reads x, v, m, h of the neighbours and rho_i only,
 /// so a caller may update particle i's material right after (the driver fuses the two).
-/// Returns false if the correction fell back to the identity.
+/// Returns false if the correction was regularised or fell back to the identity (see
+/// RandlesLibersky).
 ///
 /// M_i = sum_j w_ij (x_j - x_i) (x) grad_i W_ij is symmetric because grad_i W_ij = (W'/r) x_ij
 /// is parallel to x_ij; it is accumulated as such (upper triangle), so C_i = M_i^-1 is stored
@@ -107,11 +108,14 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
   const Real inv_rho = Real(1) / ps.rho[i];
   SymMat<Dim, Real> Mi;
   M G = M::Zero();
+  // Pairs with w_ij W'_ij != 0, for the correction's neighbour minimum.
+  [[maybe_unused]] int interacting = 0;
   detail::for_each_pair<K>(
       ps, pairs, weights, i, [&](std::uint32_t j, Real f, const V& xij, Real, Real, Real s) {
         const V g = s * xij;
         const Real w = f * ps.m[j] * inv_rho;
         if constexpr (Corr::enabled) {
+          interacting += s != Real(0);
           const V wx = (w * s) * xij;  // M_i -= w x_ij (x) g = (w W'/r) x_ij (x) x_ij
           if constexpr (Dim == 1) {
             Mi.c[0] -= wx[0] * xij[0];
@@ -132,7 +136,7 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
       });
   if constexpr (Corr::enabled) {
     M Ci;
-    const bool ok = corr.invert(Mi.matrix(), Ci);
+    const bool ok = corr.invert(Mi.matrix(), interacting, Ci);
     C = SymMat<Dim, Real>::from(Ci);
     L = G * C.matrix();  // C^T = C
     return ok;
@@ -144,8 +148,8 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
 }
 
 /// \brief Pass 1: correction matrices C_i (when enabled; C is left alone otherwise) and
-/// velocity gradients L_i [1/s]. Returns the number of particles whose correction fell back
-/// to the identity.
+/// velocity gradients L_i [1/s]. Returns the number of particles whose correction was regularised
+/// or fell back to the identity.
 template <class K, class Corr, int Dim, class Real, class Weights = UnitWeights>
 std::size_t velocity_gradient_pass(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                                    const Corr& corr, std::vector<SymMat<Dim, Real>>& C,
