@@ -15,6 +15,7 @@
 #include "shatter/neighbour/concepts.hpp"
 #include "shatter/scene/body.hpp"
 #include "shatter/sph/correction.hpp"
+#include "shatter/sph/hourglass.hpp"
 #include "shatter/sph/pair_rates.hpp"
 #include "shatter/sph/viscosity.hpp"
 
@@ -630,4 +631,219 @@ TEST_CASE("Both pair passes with spring factors 0 < f < 1 equal the sums written
     CHECK(max_rel_diff(unit.L, want.L) > 0.05);
     CHECK(max_rel_diff(unit.a, want.a) > 0.05);
   }
+}
+
+// ------------------------------------------------------------------ hourglass control
+
+namespace {
+/// A 2D square lattice, n x n, spacing dx = 1 mm, SiC-like (rho 3215 kg/m^3, c 12 km/s),
+/// Wendland C2 with h = 1.5 dx, fixed connectivity (immediate neighbours: sqrt(2) + 0.05 dx),
+/// and each particle's lattice indices.
+struct SicLattice {
+  static constexpr double dx = 1e-3, rho = 3215, c = 12e3, h = 1.5 * dx;
+  Particles<2> ps;
+  neighbour::PairList pl;
+  std::vector<int> ix, iy;
+  explicit SicLattice(int n) : ps(block<2>(n, dx, h / dx, 0.0)) {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ps.rho[i] = rho;
+      ps.m[i] = rho * dx * dx;
+      ps.c[i] = c;
+    }
+    pl = pairs_within(ps, (std::sqrt(2.0) + 0.05) * dx);
+    Vec<2> lo = ps.x[0];
+    for (const auto& x : ps.x) lo = lo.cwiseMin(x);
+    for (const auto& x : ps.x) {
+      ix.push_back(int(std::lround((x[0] - lo[0]) / dx)));
+      iy.push_back(int(std::lround((x[1] - lo[1]) / dx)));
+    }
+  }
+  bool interior(std::size_t i, int n, int layers) const {
+    return ix[i] >= layers && iy[i] >= layers && ix[i] < n - layers && iy[i] < n - layers;
+  }
+};
+
+double kinetic_energy(const Particles<2>& ps) {
+  double k = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) k += 0.5 * ps.m[i] * ps.v[i].squaredNorm();
+  return k;
+}
+
+/// Hourglass acceleration alone, positions fixed: each step L from pass 1 (corrected), then
+/// v += dt a (forward Euler on the velocities). Returns KE(T) / KE(0).
+double hourglass_decay(SicLattice& lat, const sph::RateHourglass& hg, double dt, int steps) {
+  auto& ps = lat.ps;
+  const double k0 = kinetic_energy(ps);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  std::vector<double> de(ps.size());
+  for (int s = 0; s < steps; ++s) {
+    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, lat.pl, sph::RandlesLibersky{}, C, L);
+    for (auto& a : ps.a) a.setZero();
+    sph::hourglass_pass<kernel::WendlandC2>(0, ps.size(), ps, lat.pl, L, hg,
+                                            sph::StoreHeating<double>{de.data()});
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.v[i] += dt * ps.a[i];
+  }
+  return kinetic_energy(ps) / k0;
+}
+}  // namespace
+
+TEST_CASE("Hourglass control damps the checkerboard mode of the fixed stencil",
+          "[sph][hourglass]") {
+  const int n = 20;
+  const double eps = 1.0;  // m/s
+  const double t_h = SicLattice::h / SicLattice::c;
+  const double dt = 0.1 * t_h;
+  const int steps = 40;  // 4 h/c
+  auto checkerboard = [&](SicLattice& lat) {
+    for (std::size_t i = 0; i < lat.ps.size(); ++i)
+      lat.ps.v[i] = Vec<2>(0, (lat.ix[i] + lat.iy[i]) % 2 == 0 ? eps : -eps);
+  };
+  SicLattice lat(n);
+  REQUIRE(lat.ps.size() == std::size_t(n * n));
+  checkerboard(lat);
+  // The mode is zero-energy: the (corrected) velocity gradient vanishes inside.
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(lat.ps, lat.pl, sph::RandlesLibersky{}, C, L);
+  double l_inside = 0;
+  for (std::size_t i = 0; i < lat.ps.size(); ++i)
+    if (lat.interior(i, n, 1)) l_inside = std::max(l_inside, L[i].cwiseAbs().maxCoeff());
+  CHECK(l_inside < 1e-12 * eps / SicLattice::dx);
+  // Closed form inside (two layers from the surface, so that L_j = 0 too): only the two pairs
+  // along y see the mode (x_ij . e_y = 0 along x; v_ij = 0 on the diagonals), v_ij = 2 v_i,
+  // gamma . x = 2 v_i dx, so a_i = -lambda v_i with lambda = 4 (m/rho) alpha c h |W'(dx)| dx /
+  // (dx^2 + 0.01 h^2).
+  {
+    const double alpha = 1.0, dx = SicLattice::dx, h = SicLattice::h;
+    const double dw = std::abs(dw_wendland_c2<2>(dx, h));
+    const double lambda =
+        4 * dx * dx * alpha * SicLattice::c * h * dw * dx / (dx * dx + 0.01 * h * h);
+    for (auto& a : lat.ps.a) a.setZero();
+    std::vector<double> de(lat.ps.size());
+    sph::hourglass_pass<kernel::WendlandC2>(0, lat.ps.size(), lat.ps, lat.pl, L,
+                                            sph::RateHourglass{alpha},
+                                            sph::StoreHeating<double>{de.data()});
+    double err = 0;
+    for (std::size_t i = 0; i < lat.ps.size(); ++i)
+      if (lat.interior(i, n, 2))
+        err = std::max(err, (lat.ps.a[i] + lambda * lat.ps.v[i]).norm() / (lambda * eps));
+    INFO("lambda = " << lambda << " 1/s = " << lambda * dx / SicLattice::c << " c/dx");
+    CHECK(err < 1e-12);
+  }
+  // Time history with alpha = 1 (the default) over 4 h/c: the interior (3 layers from the
+  // surface) decays as (1 - lambda dt)^(2 steps) = 4.1e-6 (measured 4.0e-6); the top and bottom
+  // rows, where the correction reads half the zig-zag across the surface as a real dv_y/dy, about
+  // 4x slower (measured total 9.2e-3). With alpha = 0 KE stays. A smooth shear wave, v_y =
+  // sin(2 pi x / 20 dx), loses 0.3% over the same time: alpha = 1 separates the two by orders
+  // (alpha only scales both rates).
+  auto interior_ke = [&](const SicLattice& l) {
+    double k = 0;
+    for (std::size_t i = 0; i < l.ps.size(); ++i)
+      if (l.interior(i, n, 3)) k += 0.5 * l.ps.m[i] * l.ps.v[i].squaredNorm();
+    return k;
+  };
+  const double k_in0 = interior_ke(lat);
+  const double ratio_on = hourglass_decay(lat, sph::RateHourglass{}, dt, steps);
+  const double ratio_in = interior_ke(lat) / k_in0;
+  SicLattice off(n);
+  checkerboard(off);
+  const double ratio_off = hourglass_decay(off, sph::RateHourglass{0.0}, dt, steps);
+  SicLattice wave(n);
+  for (std::size_t i = 0; i < wave.ps.size(); ++i)
+    wave.ps.v[i] = Vec<2>(0, eps * std::sin(2 * std::numbers::pi * wave.ix[i] / 20.0));
+  const double ratio_wave = hourglass_decay(wave, sph::RateHourglass{}, dt, steps);
+  INFO("KE(4 h/c) / KE(0): alpha = 1: " << ratio_on << " (interior " << ratio_in << "), alpha = 0: "
+                                        << ratio_off << ", smooth wave " << ratio_wave);
+  CHECK(ratio_on < 2e-2);
+  CHECK(ratio_in < 1e-5);
+  CHECK(std::abs(ratio_off - 1) < 0.01);
+  CHECK(ratio_wave > 0.99);
+}
+
+TEST_CASE("Hourglass control leaves a linear velocity field untouched, edges and corners too",
+          "[sph][hourglass]") {
+  // v = A x + b with stretch, shear and rotation; the list is built on the regular lattice and
+  // the particles then moved by up to 20% of a spacing, with unequal densities and sound speeds.
+  const int n = 12;
+  SicLattice lat(n);
+  auto& ps = lat.ps;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.x[i] += 0.2 * SicLattice::dx * Vec<2>(u(rng), u(rng));
+    ps.rho[i] *= 1 + 0.05 * u(rng);
+    ps.c[i] *= 1 + 0.05 * u(rng);
+  }
+  Mat<2> A;
+  A << 400.0, 900.0, -300.0, -250.0;  // 1/s
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.v[i] = A * ps.x[i] + Vec<2>(3.0, -2.0);
+  const sph::RateHourglass hg{};
+  // Scale: alpha c |A|, the acceleration of a pair error |gamma| ~ |A| h (a ~ alpha c |gamma| /
+  // h; the checkerboard's lambda above is 0.96 alpha c / dx).
+  const double scale = hg.alpha * SicLattice::c * A.norm();
+  auto max_accel = [&](const auto& corr) {
+    std::vector<SymMat<2>> C;
+    std::vector<Mat<2>> L;
+    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, lat.pl, corr, C, L);
+    for (auto& a : ps.a) a.setZero();
+    std::vector<double> de(ps.size());
+    sph::hourglass_pass<kernel::WendlandC2>(0, ps.size(), ps, lat.pl, L, hg,
+                                            sph::StoreHeating<double>{de.data()});
+    double m = 0;
+    for (const auto& a : ps.a) m = std::max(m, a.norm());
+    return m / scale;
+  };
+  const double corrected = max_accel(sph::RandlesLibersky{});
+  const double uncorrected = max_accel(sph::NoCorrection{});
+  INFO("max |a| / (alpha c |A|): corrected L " << corrected << ", uncorrected L " << uncorrected);
+  CHECK(corrected < 1e-10);
+  CHECK(uncorrected > 1e-2);  // non-vacuous: a wrong L at the surface is seen
+}
+
+TEST_CASE("Hourglass control conserves momentum, and its heating balances its work",
+          "[sph][hourglass]") {
+  // Random velocities, unequal masses, densities, sound speeds and smoothing lengths, spring
+  // factors 0 < f < 1: sum_i m_i a_i = 0 and sum_i m_i (v_i . a_i + de_i) = 0 to round-off. The
+  // accelerations are added to what ps.a holds.
+  const int n = 10;
+  SicLattice lat(n);
+  auto& ps = lat.ps;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.x[i] += 0.15 * SicLattice::dx * Vec<2>(u(rng), u(rng));
+    ps.m[i] *= 1 + 0.1 * u(rng);
+    ps.rho[i] *= 1 + 0.05 * u(rng);
+    ps.c[i] *= 1 + 0.1 * u(rng);
+    ps.h[i] *= 1 + 0.05 * u(rng);
+    ps.v[i] = 20.0 * Vec<2>(u(rng), u(rng));
+  }
+  std::vector<sph::PairFactor::Stored> fq(lat.pl.entries());
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (std::uint32_t k = lat.pl.begin(i); k < lat.pl.end(i); ++k)
+      fq[k] = sph::PairFactor::pack(float(0.2 + 0.07 * double((i + lat.pl.index[k]) % 10)));
+  const sph::EntryWeights wts{fq.data()};
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, lat.pl, sph::RandlesLibersky{}, C, L, wts);
+  std::vector<Vec<2>> a0(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.a[i] = a0[i] = 1e6 * Vec<2>(u(rng), u(rng));
+  std::vector<double> de(ps.size());
+  sph::hourglass_pass<kernel::WendlandC2>(0, ps.size(), ps, lat.pl, L, sph::RateHourglass{},
+                                          sph::StoreHeating<double>{de.data()}, wts);
+  Vec<2> mom = Vec<2>::Zero(), mom_scale = Vec<2>::Zero();
+  double power = 0, power_scale = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Vec<2> a = ps.a[i] - a0[i];
+    mom += ps.m[i] * a;
+    mom_scale += (ps.m[i] * a).cwiseAbs();
+    power += ps.m[i] * (ps.v[i].dot(a) + de[i]);
+    power_scale += ps.m[i] * (std::abs(ps.v[i].dot(a)) + std::abs(de[i]));
+  }
+  INFO("momentum " << mom.cwiseAbs().maxCoeff() / mom_scale.maxCoeff() << ", power "
+                   << std::abs(power) / power_scale);
+  CHECK(mom_scale.maxCoeff() > 0);
+  CHECK(mom.cwiseAbs().maxCoeff() / mom_scale.maxCoeff() < 1e-13);
+  CHECK(std::abs(power) / power_scale < 1e-13);
 }

@@ -93,6 +93,7 @@ SHATTER_FIELD(Correction, "correction_matrix", "", particle, SymMat<Dim, Real>);
 SHATTER_FIELD(StressFactor, "stress_factor", "m^5/(kg s^2)", particle, Mat<Dim, Real>);
 SHATTER_FIELD(PlasticWork, "plastic_work", "J/kg", particle, Real);
 SHATTER_FIELD(ViscousHeat, "viscous_heat", "J/kg", particle, Real);
+SHATTER_FIELD(VelocityGradient, "velocity_gradient", "1/s", particle, Mat<Dim, Real>);
 SHATTER_FIELD(Damage, "damage", "", particle, float);
 // Pseudo-spring state (bond/pseudo_spring.hpp).
 SHATTER_FIELD(SpringFactor, "spring_factor", "", entry, std::uint16_t);

@@ -25,6 +25,14 @@ concept Viscosity = requires(const V& v, double d) {
   { v.pi(d, d, d, d, d) } -> std::convertible_to<double>;
 };
 
+/// \brief Hourglass (zero-energy mode) control for the fixed stencil (see sph/hourglass.hpp).
+/// `enabled` = false for NoHourglass, which the driver skips at compile time; `name` labels it.
+template <class H>
+concept Hourglass = requires {
+  { H::enabled } -> std::convertible_to<bool>;
+  { H::name } -> std::convertible_to<const char*>;
+};
+
 /// \brief Interaction list: which pairs enter the SPH sums. `fixed` = true means built once at
 /// t = 0 from initial immediate neighbours and kept (pseudo-springs attach to it); false means
 /// all neighbours within the kernel support, rebuilt every step. `per_body` = true means each

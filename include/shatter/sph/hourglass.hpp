@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Hourglass control for the fixed stencil. With fixed connectivity each particle sees only its
+// initial immediate neighbours (8 in 2D); an alternating (checkerboard, zig-zag) velocity then
+// has zero velocity gradient at every interior particle, so the stress never responds to it:
+// a zero-energy mode. Ganzenmueller (2015, CMAME 286, 87-106, arXiv:1410.7221) damps it with
+// the error between the neighbour position the mean deformation gradient predicts and the
+// actual one; here the same idea in updated-Lagrangian rate form (cf. arXiv:2409.11474): the
+// velocity of i relative to j minus what the pair's mean velocity gradient predicts,
+//   gamma_ij = v_ij - (L_i + L_j)/2 x_ij,  v_ij = v_i - v_j, x_ij = x_i - x_j,
+// fed to a Monaghan-viscosity-shaped pair term (Monaghan 1992, ARAA 30, 543) for either sign
+// of gamma_ij . x_ij,
+//   mu_ij = h_ij gamma_ij . x_ij / (r^2 + 0.01 h_ij^2),  Pi_ij = -alpha c_ij mu_ij / rho_ij,
+//   dv_i/dt -= sum_j f_ij m_j Pi_ij grad_i W_ij,
+//   de_i/dt += 1/2 sum_j f_ij m_j Pi_ij v_ij . grad_i W_ij   [W/kg],
+// c_ij, rho_ij, h_ij pair means. gamma_ji = -gamma_ij, so Pi_ij is symmetric and the pair force
+// antisymmetric: momentum is conserved to round-off, and the heating is exactly the work the
+// force takes from the kinetic energy (total energy conserved by the semi-discrete equations,
+// as with the artificial viscosity in pair_rates.hpp). For a linear velocity field with the
+// corrected (exact) L, gamma_ij = 0: smooth fields are untouched to second order.
+#include <cstddef>
+#include <vector>
+
+#include "shatter/core/fields.hpp"
+#include "shatter/core/parallel.hpp"
+#include "shatter/core/particles.hpp"
+#include "shatter/core/types.hpp"
+#include "shatter/neighbour/pair_list.hpp"
+#include "shatter/sph/concepts.hpp"
+#include "shatter/sph/pair_rates.hpp"
+
+namespace shatter::sph {
+
+/// \brief No hourglass control: nothing stored, no pass.
+struct NoHourglass {
+  static constexpr bool enabled = false;
+  static constexpr const char* name = "none";
+};
+
+/// \brief Rate-form hourglass control (see the top of this file): a viscous pair force on the
+/// part of the relative velocity that the mean velocity gradient does not explain.
+///
+/// `alpha` = 1 (dimensionless, the scale of Monaghan's linear coefficient). On a 2D lattice
+/// (Wendland C2, h = 1.5 spacings) a checkerboard mode's velocity decays at lambda = 0.96 alpha
+/// c / spacing inside, so its kinetic energy falls by 17x per h/c there (tests/sph: x 4e-6 in
+/// 4 h/c inside, x 9e-3 overall, the rows on a free surface decaying about 4x slower), while a
+/// linear field is untouched to round-off whatever alpha and a smooth shear wave of 20 spacings
+/// loses 0.3% of its kinetic energy in the same 4 h/c. Both rates scale with alpha. The
+/// explicit limit lambda dt < 2 means alpha < about 4.6 at the default Courant number 0.3.
+struct RateHourglass {
+  static constexpr bool enabled = true;
+  static constexpr const char* name = "rate-hourglass";
+  using particle_fields = field::List<field::VelocityGradient>;  ///< L_i, stored by pass 1
+  double alpha = 1.0;
+};
+
+static_assert(Hourglass<NoHourglass> && Hourglass<RateHourglass>);
+
+/// \brief Adds the hourglass acceleration [m/s^2] of particles [begin, end) to ps.a (call it
+/// after force_pair_pass, which overwrites ps.a) and hands each particle's heating rate de_i
+/// [W/kg] to `heat(i, de_i)` (StoreHeating or AddHeating, as the force pass does). L holds the
+/// velocity gradients of pass 1 for every particle a row of the list reaches. Gather form: each
+/// particle writes only its own entries.
+template <class K, int Dim, class Real, class Heat, class Weights = UnitWeights>
+void hourglass_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps,
+                    const neighbour::PairList& pairs, const std::vector<Mat<Dim, Real>>& L,
+                    const RateHourglass& hg, Heat heat, Weights weights = {}) {
+  using V = Vec<Dim, Real>;
+  using M = Mat<Dim, Real>;
+  const Real alpha = Real(hg.alpha);
+  parallel_for(begin, end, [&](std::size_t i) {
+    const V vi = ps.v[i];
+    const M& Li = L[i];
+    V acc = V::Zero();
+    Real q = 0;
+    detail::for_each_pair<K>(ps, pairs, weights, i,
+                             [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
+                               const V vij = vi - ps.v[j];
+                               const V gamma = vij - Real(0.5) * (Li * xij + L[j] * xij);
+                               const Real mu =
+                                   hij * gamma.dot(xij) / (r * r + Real(0.01) * hij * hij);
+                               const Real pij = -alpha * Real(0.5) * (ps.c[i] + ps.c[j]) * mu /
+                                                (Real(0.5) * (ps.rho[i] + ps.rho[j]));
+                               const Real fmp = f * ps.m[j] * pij;
+                               const V g = s * xij;
+                               acc.noalias() -= fmp * g;
+                               q += Real(0.5) * fmp * vij.dot(g);
+                             });
+    ps.a[i] += acc;
+    heat(i, q);
+  });
+}
+
+}  // namespace shatter::sph
