@@ -234,3 +234,72 @@ TEST_CASE(
     CHECK(-w.probe == Approx(sigma_p).epsilon(0.10));
   }
 }
+
+TEST_CASE("Failed springs carry the pair while closed, open on stretch, separate for good",
+          "[bond]") {
+  // Two failed particles (D = 1) joined by a spring of rest length s (bond::PseudoSpring):
+  // closed (r <= r0) -> f = 1, open -> f = 0, closed again -> f = 1, and past
+  // r0 (1 + separation_strain) separated for good (then contact is their only interaction).
+  const double s = 1e-3;
+  Particles<2> ps;
+  ps.resize(2);
+  ps.x[0] = Vec<2>(0, 0);
+  ps.x[1] = Vec<2>(s, 0);
+  neighbour::PairList pl;
+  pl.offset = {0, 1, 2};
+  pl.index = {1, 0};
+  bond::SpringState<double> sp;
+  std::vector<std::uint32_t> rows;
+  bond::init_springs(ps, pl, {}, sp, rows);
+  REQUIRE(sp.r0[0] == Approx(s));
+  const std::vector<float> failed{1.0f, 1.0f};
+  bond::PseudoSpring<bond::MeanDamage> bonds;
+  using F = sph::PairFactor;
+  auto at = [&](double r) {
+    ps.x[1] = Vec<2>(r, 0);
+    return bond::update_springs(bonds, ps, pl, failed, sp);
+  };
+  CHECK(at(0.98 * s) == 0);  // compressed: the rule broke it, but it carries the pair in full
+  CHECK(sp.status[0] == bond::SpringStatus::failed);
+  CHECK(sp.f[0] == F::one);
+  CHECK(sp.f[1] == F::one);  // both rows agree
+  CHECK(at(1.01 * s) == 0);  // opening: no interaction, not yet separated
+  CHECK(sp.f[0] == 0);
+  CHECK(sp.broken() == 0);
+  CHECK(sp.failed() == 1);
+  CHECK(at(0.99 * s) == 0);  // closed again: restored
+  CHECK(sp.f[0] == F::one);
+  CHECK(at(1.6 * s) == 2);  // past r0 (1 + 0.5): separated, from both rows
+  CHECK(sp.status[0] == bond::SpringStatus::separated);
+  CHECK(sp.broken() == 1);
+  CHECK(at(0.9 * s) == 0);  // for good
+  CHECK(sp.f[0] == 0);
+  // Without failed pairs the same spring ends the interaction on D = 1, closed or not.
+  bond::init_springs(ps, pl, {}, sp, rows);
+  bonds.failed_pairs = false;
+  CHECK(at(0.98 * s) == 2);
+  CHECK(sp.f[0] == 0);
+  CHECK(sp.status[0] == bond::SpringStatus::intact);
+  CHECK(sp.broken() == 1);
+  // A spring of one failed and one intact particle keeps the mean-damage factor 1/2.
+  bond::init_springs(ps, pl, {}, sp, rows);
+  bonds.failed_pairs = true;
+  bond::update_springs(bonds, ps, pl, std::vector<float>{1.0f, 0.0f}, sp);
+  CHECK(F::value(sp.f[0]) == Approx(0.5).margin(1e-4));
+  CHECK(sp.status[0] == bond::SpringStatus::intact);
+}
+
+TEST_CASE("A failed spring is no contact pair until it separates", "[bond]") {
+  // Contact candidates are the pairs the SPH sums do not carry: a failed spring still carries
+  // its pair whenever it closes, so the penalty must not act on it as well.
+  Simulation<Springs2> sim;
+  sim.add_body(scene::box_body<2>("a", Vec<2>(0, 0), Vec<2>(2e-3, 1e-3), 5e-4, Vec<2>(0, 0)), sic);
+  sim.initialise();
+  auto& st = sim.state();
+  st.springs.status.assign(st.springs.status.size(), bond::SpringStatus::failed);
+  std::fill(st.springs.f.begin(), st.springs.f.end(), std::uint16_t(0));  // all open
+  const std::uint32_t j = st.pairs.index[st.pairs.begin(0)];
+  CHECK(solver::connected(st, 0, j));
+  st.springs.status[st.pairs.begin(0)] = bond::SpringStatus::separated;
+  CHECK_FALSE(solver::connected(st, 0, j));
+}

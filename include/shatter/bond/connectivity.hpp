@@ -30,11 +30,15 @@ void init_springs(const Particles<Dim, Real>& ps, const neighbour::PairList& pai
                   std::vector<std::uint32_t>& entry_row) {
   s = SpringState<Real>{};
   s.f.assign(pairs.entries(), sph::PairFactor::one);
+  s.status.assign(pairs.entries(), SpringStatus::intact);
+  s.r0.resize(pairs.entries());
   s.initial_count.resize(ps.size());
   entry_row.clear();
   if (!faces.empty()) entry_row.resize(pairs.entries());
   for (std::size_t i = 0; i < ps.size(); ++i) {
     s.initial_count[i] = std::uint8_t(std::min<std::uint32_t>(255, pairs.end(i) - pairs.begin(i)));
+    for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k)
+      s.r0[k] = float((ps.x[i] - ps.x[pairs.index[k]]).norm());
     if (faces.empty()) continue;
     for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
       const std::uint32_t j = pairs.index[k];

@@ -90,6 +90,7 @@ SHATTER_FIELD(BodyIndex, "body", "", particle, std::uint16_t);
 SHATTER_FIELD(CreationId, "id", "", particle, std::uint32_t);
 // Declared by the solver and by policies.
 SHATTER_FIELD(Correction, "correction_matrix", "", particle, SymMat<Dim, Real>);
+SHATTER_FIELD(CorrectionFloor, "correction_floor", "", particle, Real);
 SHATTER_FIELD(StressFactor, "stress_factor", "m^5/(kg s^2)", particle, Mat<Dim, Real>);
 SHATTER_FIELD(PlasticWork, "plastic_work", "J/kg", particle, Real);
 SHATTER_FIELD(ViscousHeat, "viscous_heat", "J/kg", particle, Real);
@@ -97,6 +98,8 @@ SHATTER_FIELD(VelocityGradient, "velocity_gradient", "1/s", particle, Mat<Dim, R
 SHATTER_FIELD(Damage, "damage", "", particle, float);
 // Pseudo-spring state (bond/pseudo_spring.hpp).
 SHATTER_FIELD(SpringFactor, "spring_factor", "", entry, std::uint16_t);
+SHATTER_FIELD(SpringLength, "spring_rest_length", "m", entry, float);
+SHATTER_FIELD(SpringStatusTag, "spring_status", "", entry, std::uint8_t);
 SHATTER_FIELD(EntryRow, "entry_row", "", entry, std::uint32_t);
 SHATTER_FIELD(InitialSprings, "initial_springs", "", particle, std::uint8_t);
 SHATTER_FIELD(InterfaceEntry, "interface_entry", "", interface, std::uint32_t);

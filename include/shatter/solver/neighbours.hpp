@@ -106,17 +106,18 @@ bool any_rebuilt(const State<S>& st) {
   return std::any_of(st.bodies.begin(), st.bodies.end(), [](const auto& b) { return b.rebuilt; });
 }
 
-/// \brief True if i and j share a spring that still carries interaction (binary search in
-/// row i; rows are sorted).
+/// \brief True if i and j share a spring that still carries interaction, or a failed spring
+/// that carries it whenever the pair closes (binary search in row i; rows are sorted).
 template <Scheme S>
 bool connected(const State<S>& st, std::uint32_t i, std::uint32_t j) {
   const auto* b = st.pairs.index.data() + st.pairs.begin(i);
   const auto* e = st.pairs.index.data() + st.pairs.end(i);
   const auto* it = std::lower_bound(b, e, j);
   if (it == e || *it != j) return false;
-  if constexpr (S::Bonds::enabled)
-    return st.springs.f[std::size_t(it - st.pairs.index.data())] > 0;
-  else
+  if constexpr (S::Bonds::enabled) {
+    const std::size_t k = std::size_t(it - st.pairs.index.data());
+    return st.springs.f[k] > 0 || st.springs.status[k] == bond::SpringStatus::failed;
+  } else
     return true;
 }
 
@@ -172,6 +173,9 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
     for (const auto& b : st.bodies) smax = std::max(smax, b.spacing);
     st.contact.update(search, built, r, ps, smax, Real(contact.skin), dt,
                       [&](std::uint32_t i, std::uint32_t j) {
+                        // Ghosts have no rows (their accelerations are their sources' mirrored),
+                        // so each real-ghost pair is seen once, from the real particle.
+                        if (i >= owned) return false;
                         if (ps.body[i] != ps.body[j]) return true;
                         if (st.bodies[ps.body[i]].rebuilt) return false;  // all interact
                         // Within a body, fragments (broken springs) meet through contact.

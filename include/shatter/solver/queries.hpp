@@ -33,7 +33,8 @@ std::vector<typename S::Real> intact_fraction(const State<S>& st) {
     for (std::size_t i = 0; i < st.size(); ++i) {
       Real sum = 0;
       for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k)
-        sum += Real(sph::PairFactor::value(st.springs.f[k]));
+        if (st.springs.status[k] == bond::SpringStatus::intact)  // failed springs are not
+          sum += Real(sph::PairFactor::value(st.springs.f[k]));
       const auto n0 = st.springs.initial_count[i];
       out[i] = n0 ? sum / Real(n0) : Real(0);
     }
