@@ -9,7 +9,7 @@ struct HalfContact {
   double skin = 0.5;
   template <int Dim, class Real>
   Real add_forces(shatter::Particles<Dim, Real>&, const shatter::neighbour::PairList&,
-                  std::span<const Real>) const {
+                  std::span<const Real>, Real) {
     return Real(1);
   }
 #ifdef SHATTER_COMPILE_CONTROL

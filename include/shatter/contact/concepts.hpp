@@ -20,8 +20,9 @@ struct NoContact {
 /// \brief What the driver calls on a contact policy. Every policy has `enabled` and `name`; an
 /// enabled one also has
 /// - `skin`: the Verlet skin of its candidate list in spacings (contact/candidates.hpp);
-/// - `add_forces(ps, candidates, body_spacing)`: adds contact accelerations to ps.a and returns
-///   the shortest time scale of a pair in contact [s] (+inf when none), which bounds the step;
+/// - `add_forces(ps, candidates, body_spacing, dt)`: adds contact accelerations to ps.a (and
+///   the heat of non-conservative forces over a step dt [s] to ps.e) and returns the shortest
+///   time scale of a pair in contact [s] (+inf when none), which bounds the step;
 /// - `energy(ps, candidates, body_spacing)`: the energy stored in contact [J] (per unit depth in
 ///   2D, per unit area in 1D).
 // Kept by hand: clang-format 14 mangles a conjunction of requires-expressions.
@@ -30,10 +31,10 @@ template <class C, int Dim = 2, class Real = double>
 concept Contact = requires {
   { C::enabled } -> std::convertible_to<bool>;
   { C::name } -> std::convertible_to<const char*>;
-} && (!C::enabled || requires(const C& c, Particles<Dim, Real>& ps, const neighbour::PairList& pl,
-                              std::span<const Real> s) {
+} && (!C::enabled || requires(C& c, Particles<Dim, Real>& ps, const neighbour::PairList& pl,
+                              std::span<const Real> s, Real dt) {
   { c.skin } -> std::convertible_to<double>;
-  { c.add_forces(ps, pl, s) } -> std::convertible_to<Real>;
+  { c.add_forces(ps, pl, s, dt) } -> std::convertible_to<Real>;
   { c.energy(ps, pl, s) } -> std::convertible_to<Real>;
 });
 // clang-format on

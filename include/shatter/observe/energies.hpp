@@ -12,19 +12,20 @@ namespace shatter::observe {
 /// \brief One row of the energy tally [J] (per unit depth in 2D, per unit area in 1D).
 ///
 /// `internal` is the whole specific internal energy times mass: elastic strain energy, the
-/// EOS's compression energy, plastic work and artificial-viscosity heat. The last two are also
-/// tallied on their own (cumulative), so internal - plastic_work - viscous_heat is the
-/// recoverable (elastic and compression) part. `contact` is the energy stored in contact springs
-/// (penalty contact is conservative), `boundary` the energy stored in walls' penalty springs;
-/// `boundary_work` the work friction at walls has done on the particles (<= 0).
+/// EOS's compression energy, plastic work, artificial-viscosity heat (with the hourglass
+/// control's, when the scheme has it) and contact friction heat. The last three are also
+/// tallied on their own (cumulative), so internal - plastic_work - viscous_heat - friction_heat
+/// is the recoverable (elastic and compression) part. `contact` is the energy stored in contact
+/// springs (penalty contact is conservative), `boundary` the energy stored in walls' penalty
+/// springs; `boundary_work` the work friction at walls has done on the particles (<= 0).
 /// Pseudo-springs store no energy (they carry no stiffness of their own), so breaking them
 /// releases none; the energy of cracking is in the material's plastic work and internal energy.
 struct EnergyRecord {
   double time = 0, kinetic = 0, internal = 0, contact = 0, plastic_work = 0, viscous_heat = 0;
-  double boundary = 0, boundary_work = 0;
+  double boundary = 0, boundary_work = 0, friction_heat = 0;
   double total() const { return kinetic + internal + contact + boundary; }
-  /// Recoverable internal energy: internal - plastic work - viscous heat.
-  double elastic() const { return internal - plastic_work - viscous_heat; }
+  /// Recoverable internal energy: internal - plastic work - viscous heat - friction heat.
+  double elastic() const { return internal - plastic_work - viscous_heat - friction_heat; }
 };
 
 /// \brief Kinetic, internal, contact energy, plastic work and viscous heat, in total and per
@@ -94,6 +95,7 @@ class EnergyTally {
     r.contact = double(sim.contact_energy());
     r.boundary = double(sim.boundary_energy());
     r.boundary_work = double(sim.boundary_work());
+    if constexpr (requires { sim.friction_heat(); }) r.friction_heat = double(sim.friction_heat());
     rows_.push_back(r);
     momentum_.push_back(mom);
   }
