@@ -74,7 +74,7 @@ requires BodyDescription<B, S::dim, typename S::Real> std::size_t add_body(State
                           S::Interaction::fixed ? 1 : 2, S::Interaction::name));
     }
   }
-  st.bodies.push_back({body.name, body.spacing, body.h_ratio, n0, ps.size(), rebuilt});
+  st.bodies.push_back({body.name, body.spacing, body.h_ratio, n0, ps.size(), rebuilt, rho0});
   st.spacing.push_back(body.spacing);
   auto& vec = std::get<std::vector<Group<M>>>(st.groups);
   vec.push_back({model, n0, ps.size(), {}});

@@ -28,6 +28,7 @@ struct BodyInfo {
   Real spacing = 0, h_ratio = 0;
   std::size_t begin = 0, end = 0;  ///< particle range
   bool rebuilt = false;            ///< all-neighbour list rebuilt every step (sph::PerBody)
+  Real rho0 = 0;                   ///< reference density of its material [kg/m^3]
 };
 
 namespace detail {
@@ -40,7 +41,8 @@ struct NoSprings {
 /// \brief Every array of a scheme S, grouped as the step uses them.
 ///
 /// Per-particle fields beyond the particle set are declared by the policies that need them
-/// (`particle_fields` of the correction, viscosity and bond policies, core/fields.hpp) plus the
+/// (`particle_fields` of the correction, viscosity, hourglass and bond policies,
+/// core/fields.hpp) plus the
 /// solver's own stress factors and plastic work; spring arrays exist only with bonds.
 template <Scheme S>
 struct State {
@@ -51,7 +53,7 @@ struct State {
   using Fields =
       field::Join<field::List<field::StressFactor, field::PlasticWork>,
                   field::FieldsOf<typename S::Correction>, field::FieldsOf<typename S::Viscosity>,
-                  field::FieldsOf<typename S::Bonds>>;
+                  field::FieldsOf<typename S::Hourglass>, field::FieldsOf<typename S::Bonds>>;
   using Springs = std::conditional_t<S::Bonds::enabled, bond::SpringState<Real>, detail::NoSprings>;
   using Groups = typename GroupTuple<typename S::Materials>::type;
 
