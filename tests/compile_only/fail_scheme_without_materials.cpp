@@ -12,6 +12,7 @@ struct NoMaterials {
   using Interaction = Base::Interaction;
   using Correction = Base::Correction;
   using Viscosity = Base::Viscosity;
+  using Hourglass = Base::Hourglass;
   using Contact = Base::Contact;
   using Bonds = Base::Bonds;
   using Boundaries = Base::Boundaries;

@@ -79,6 +79,91 @@ TEST_CASE("Penalty contact pushes when closer than a spacing and never pulls", "
   CHECK(ps.a[1][0] == 0.0);
 }
 
+TEST_CASE("Contact friction: Coulomb force, momentum exact, dissipated power becomes heat",
+          "[scene]") {
+  // Two discs of different bodies overlapping by 1% of a spacing, sliding past each other at
+  // 10 m/s: F_t = mu F_n against the relative tangential velocity, equal and opposite; the
+  // heat put into e is exactly the kinetic energy the force takes, -F_t . v_ij dt.
+  Particles<2> ps;
+  ps.resize(2);
+  const double dp = 1e-4, mu = 0.4, dt = 1e-10;
+  for (int i = 0; i < 2; ++i) {
+    ps.m[i] = 3215 * dp * dp;
+    ps.rho[i] = 3215;
+    ps.c[i] = 12000;
+    ps.body[i] = std::uint16_t(i);
+  }
+  ps.x[0] = Vec<2>(0.0, 0.0);
+  ps.x[1] = Vec<2>(0.99 * dp, 0.0);
+  ps.v[0] = Vec<2>(0.0, 5.0);
+  ps.v[1] = Vec<2>(0.0, -5.0);
+  neighbour::PairList pl;
+  pl.offset = {0, 1, 2};
+  pl.index = {1, 0};
+  const std::vector<double> spacing{dp, dp};
+  contact::PenaltyContact contact(1.0, 0.0);
+  contact.set_friction(0, 1, mu);
+  CHECK(contact.friction_between(1, 0) == mu);
+  CHECK(contact.friction_between(1, 1) == 0.0);  // fragments of one body: the default
+  contact.add_forces(ps, pl, std::span<const double>(spacing), dt);
+  const double k = 3215 * 12000.0 * 12000.0, fn = k * 0.01 * dp;  // kappa M s^0, 2D
+  CHECK(ps.a[0][0] == Approx(-fn / ps.m[0]));
+  CHECK(ps.a[0][1] == Approx(-mu * fn / ps.m[0]));  // opposes v_0 - v_1 = (0, 10)
+  CHECK(ps.m[0] * ps.a[0][1] + ps.m[1] * ps.a[1][1] == 0.0);
+  CHECK(ps.m[0] * ps.a[0][0] + ps.m[1] * ps.a[1][0] == 0.0);
+  const double power = mu * fn * 10.0;  // -F_t . v_ij
+  CHECK(ps.m[0] * ps.e[0] + ps.m[1] * ps.e[1] == Approx(power * dt));
+  CHECK(ps.e[0] == Approx(ps.e[1]));  // half each
+  CHECK(contact.friction_heat() == Approx(power * dt));
+  // The cap: one step never reverses the relative tangential velocity.
+  ps.a[0].setZero();
+  ps.a[1].setZero();
+  ps.v[0] = Vec<2>(0.0, 1e-6);
+  ps.v[1] = Vec<2>(0.0, -1e-6);
+  contact.add_forces(ps, pl, std::span<const double>(spacing), dt);
+  const double mred = 0.5 * ps.m[0];
+  CHECK(std::abs(ps.a[0][1]) * ps.m[0] == Approx(mred * 2e-6 / dt));
+  CHECK_THROWS_WITH(contact.set_friction(0, 1, -1.0), Catch::Contains("friction coefficient"));
+}
+
+TEST_CASE("Health check: density ratio bounds and a runaway speed relative to the impact",
+          "[scene]") {
+  // The runaway speed defaults to 4 x the largest initial speed (here 100 m/s): a particle at
+  // 300 m/s passes, one at 500 m/s stops the run naming body and cause; a density below
+  // 0.2 rho0 stops it too.
+  auto make = [] {
+    Simulation<Elastic1> sim;
+    sim.add_body(scene::box_body<1>("flyer", Vec<1>(-1e-3), Vec<1>(0.0), 1e-4, Vec<1>(100.0)), sic);
+    sim.add_body(scene::box_body<1>("bar", Vec<1>(0.0), Vec<1>(2e-3), 1e-4, Vec<1>(0.0)), sic);
+    sim.initialise();
+    return sim;
+  };
+  {
+    auto sim = make();
+    CHECK(sim.health.max_velocity == Approx(400.0));
+    sim.particles().v[25][0] = 300.0;
+    CHECK_NOTHROW(sim.step());
+  }
+  {
+    auto sim = make();
+    sim.particles().v[25][0] = 500.0;
+    CHECK_THROWS_WITH(sim.step(), Catch::Contains("runaway velocity") && Catch::Contains("'bar'") &&
+                                      Catch::Contains("400"));
+  }
+  {
+    auto sim = make();
+    sim.health.max_velocity = 1e9;  // the neighbours' accelerations are not the point here
+    sim.particles().rho[25] = 0.1 * 3215;
+    CHECK_THROWS_WITH(sim.step(), Catch::Contains("density ratio") && Catch::Contains("below"));
+  }
+  {
+    auto sim = make();
+    sim.health.max_velocity = 1e9;
+    sim.particles().rho[25] = 3.5 * 3215;
+    CHECK_THROWS_WITH(sim.step(), Catch::Contains("density ratio") && Catch::Contains("above"));
+  }
+}
+
 TEST_CASE("Two blocks collide through contact, separate, and conserve momentum", "[scene]") {
   // Identical elastic blocks closing at 2 x 20 m/s: the symmetric impact reverses both
   // velocities once the waves have reflected (elastic rebound), no tension holds them.
@@ -207,9 +292,19 @@ TEST_CASE("The fused step (pass 1 + material in one loop) equals the separate pa
   auto ref = sim.particles();  // state at the start of the compared step
   const auto heat_before = sim.viscous_heat();
   const double dt = sim.dt();
+  const auto C_old = sim.correction_matrices();  // of the force pass that gave the state
   sim.step();
 
   sim.integrator.kick(ref, 0.5 * dt);
+  // The old stress's half of the stress power, with the configuration of the forces that gave
+  // the kick (positions before the drift, the corrections of that force pass).
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const Mat<2> Lo = sph::velocity_gradient_with<Elastic2::Kernel>(ref, sim.pairs(), &C_old[i],
+                                                                    sph::UnitWeights{}, i);
+    const Mat3<double> L3 = embed3<2>(Lo);
+    const Mat3<double> sigma = ref.S[i].matrix() - ref.p[i] * Mat3<double>::Identity();
+    ref.e[i] += 0.5 * dt * sigma.cwiseProduct(0.5 * (L3 + L3.transpose())).sum() / ref.rho[i];
+  }
   sim.integrator.drift(ref, dt);
   std::vector<SymMat<2>> C;
   std::vector<Mat<2>> L, A;
@@ -218,7 +313,9 @@ TEST_CASE("The fused step (pass 1 + material in one loop) equals the separate pa
     material::Point<double> pt;
     pt.rho = ref.rho[i], pt.e = ref.e[i], pt.S = ref.S[i].matrix(), pt.p = ref.p[i];
     std::decay_t<decltype(sic)>::State st{};
-    material::step_point(sic, embed3<2>(L[i]), dt, pt, st);
+    material::step_point(sic, embed3<2>(L[i]), dt, pt, st, /*stress_power=*/false);
+    // The new stress's half: pass 1 has 1/rho of the step's start, pass 2 1/rho^2 of its end.
+    pt.e += 0.5 * dt * pt.stress().cwiseProduct(pt.D).sum() * ref.rho[i] / (pt.rho * pt.rho);
     ref.rho[i] = pt.rho, ref.e[i] = pt.e, ref.p[i] = pt.p, ref.c[i] = pt.c;
     ref.S[i] = Particles<2>::Stress::from(pt.S);
   }

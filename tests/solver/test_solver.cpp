@@ -131,7 +131,8 @@ TEST_CASE("The state registry lists every array of the scheme and only those", "
       ++particle_arrays;
     }
   });
-  CHECK(particle_arrays == 12 + 6);  // the particle set + C, A, wp, heat, damage, spring count
+  // the particle set + C, its floor, A, wp, heat, damage, spring count
+  CHECK(particle_arrays == 12 + 7);
   // The memory report is the registry's sum plus the search grid the driver keeps.
   CHECK(on.bytes() == solver::state_bytes(on.state()) + on.search_bytes());
 
@@ -519,6 +520,55 @@ void compare_half_with_full() {
   CHECK(std::abs(gf.stress(0, 1).back()) > 1e-3 * smax);  // a shear the mirror must flip
 }
 
+struct HalfHourglass2 : SchemeDefaults<2> {
+  using Boundaries = boundary::SymmetryPlanes<2>;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Hourglass = sph::RateHourglass;
+};
+struct FullHourglass2 : SchemeDefaults<2> {
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Hourglass = sph::RateHourglass;
+};
+
+TEST_CASE("Half model with hourglass control equals the full model (ghosts carry mirrored L)",
+          "[solver]") {
+  // The hourglass pair term reads the neighbours' velocity gradients: next to the plane those
+  // are ghosts', which must be R L R of their sources'.
+  compare_half_with_full<FullHourglass2, HalfHourglass2>();
+}
+
+TEST_CASE("Correction floors: no particle's gain grows beyond 2 times its intact value",
+          "[solver]") {
+  // sph::RandlesLibersky with the floors the driver sets at t = 0: weaken every spring of one
+  // interior particle to f = 0.1 and its gain (largest eigenvalue of C_i) stops at 2 times
+  // the intact one instead of growing tenfold, and the particle is counted.
+  Simulation<Springs2> sim;
+  sim.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(2e-3, 2e-3), 1e-4), sic);
+  sim.initialise();
+  auto& st = sim.state();
+  const auto& ps = sim.particles();
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < ps.size(); ++k)
+    if ((ps.x[k] - Vec<2>(1.05e-3, 1.05e-3)).norm() < 1e-5) i = k;
+  auto gain = [&](std::size_t k) {
+    Eigen::SelfAdjointEigenSolver<Mat<2>> es(sim.correction_matrices()[k].matrix());
+    return es.eigenvalues().maxCoeff();
+  };
+  const double g0 = gain(i);
+  CHECK(g0 == Approx(1.10).margin(0.03));  // fixed connectivity, h = 1.2 spacings: 1.104
+  CHECK(st.get<field::CorrectionFloor>()[i] * g0 * 2.0 == Approx(1.0));
+  CHECK(sim.correction_fallbacks() == 0);
+  for (auto k = st.pairs.begin(i); k < st.pairs.end(i); ++k) {
+    st.springs.f[k] = sph::PairFactor::pack(0.1f);
+    const auto j = st.pairs.index[k];  // the same spring seen from j
+    for (auto q = st.pairs.begin(j); q < st.pairs.end(j); ++q)
+      if (st.pairs.index[q] == i) st.springs.f[q] = st.springs.f[k];
+  }
+  sim.step();
+  CHECK(gain(i) == Approx(2.0 * g0).epsilon(1e-6));
+  CHECK(sim.correction_fallbacks() == 1);
+}
+
 struct HalfOrdinary2 : SchemeDefaults<2> {
   using Interaction = sph::AllNeighbours;
   using Boundaries = boundary::SymmetryPlanes<2>;
@@ -575,7 +625,7 @@ TEST_CASE(
       ++arrays;
     }
   });
-  CHECK(arrays == 12 + 6);
+  CHECK(arrays == 12 + 7);
   CHECK(sim.state().pairs.particles() == n);
   CHECK(sim.intact_fraction().size() == n);
   // The flyer starts out of the ghosts' reach (its lowest row 2.9 spacings from the plane, the

@@ -265,7 +265,8 @@ TEST_CASE("Two springs at a closing angle: corrected gradients bounded and conti
   // (0.199 rad for kappa = 100). Below, the floor bounds |C g| <= kappa |g| / lambda_max, where
   // the exact inverse would give |C g| = 1 / (w r sin theta) (the dual basis), 1e8 times more at
   // theta = 1e-8. Sweep: 1e-8 to 1e-3 in log steps, then to pi/2 in steps of 1e-4.
-  const sph::RandlesLibersky corr;
+  sph::RandlesLibersky corr;
+  corr.max_gain = std::numeric_limits<double>::infinity();  // the condition floor alone here
   const double kappa = corr.max_condition;
   const double theta_star = std::acos((kappa - 1) / (kappa + 1));
   std::vector<double> thetas;
@@ -794,7 +795,11 @@ TEST_CASE("Hourglass control leaves a linear velocity field untouched, edges and
     for (const auto& a : ps.a) m = std::max(m, a.norm());
     return m / scale;
   };
-  const double corrected = max_accel(sph::RandlesLibersky{});
+  // The exact inverse everywhere (a jittered corner can have a gain above the default cap of
+  // 10; the cap is tested on its own).
+  sph::RandlesLibersky exact;
+  exact.max_gain = std::numeric_limits<double>::infinity();
+  const double corrected = max_accel(exact);
   const double uncorrected = max_accel(sph::NoCorrection{});
   INFO("max |a| / (alpha c |A|): corrected L " << corrected << ", uncorrected L " << uncorrected);
   CHECK(corrected < 1e-10);
@@ -846,4 +851,28 @@ TEST_CASE("Hourglass control conserves momentum, and its heating balances its wo
   CHECK(mom_scale.maxCoeff() > 0);
   CHECK(mom.cwiseAbs().maxCoeff() / mom_scale.maxCoeff() < 1e-13);
   CHECK(std::abs(power) / power_scale < 1e-13);
+}
+
+TEST_CASE("A particle's own floor bounds its correction gain, continuously", "[sph]") {
+  // invert(M, n, C, floor): eigenvalues of M below `floor` are raised to it, so the gain
+  // (largest eigenvalue of C) is at most 1 / floor; at the floor C is still the exact inverse.
+  const sph::RandlesLibersky corr;
+  const Mat<2> M0 = Vec<2>(0.65, 0.8).asDiagonal();
+  const double floor = 0.65 / 2.0;
+  Mat<2> C;
+  CHECK(corr.invert(M0, 8, C, floor));  // intact: exact
+  CHECK((C * M0 - Mat<2>::Identity()).norm() < 1e-14);
+  CHECK_FALSE(corr.invert(Mat<2>(0.1 * M0), 8, C, floor));  // weakened tenfold: floored
+  CHECK(C(0, 0) == Approx(1.0 / floor));
+  CHECK(C(1, 1) == Approx(1.0 / floor));
+  Mat<2> Ca, Cb;
+  corr.invert(Mat<2>(Vec<2>(floor * (1 + 1e-9), 1.0).asDiagonal()), 8, Ca, floor);
+  corr.invert(Mat<2>(Vec<2>(floor * (1 - 1e-9), 1.0).asDiagonal()), 8, Cb, floor);
+  CHECK((Ca - Cb).norm() < 1e-6);  // no jump at the floor
+  // No floor of its own: the absolute cap, gain max_gain = 10.
+  CHECK_FALSE(corr.invert(Mat<2>(0.1 * M0), 8, C));
+  CHECK(C(0, 0) == Approx(10.0));
+  CHECK(C(1, 1) == Approx(10.0));
+  CHECK(corr.invert(Mat<2>(0.2 * M0), 8, C));  // 0.13 and 0.16: above the cap, exact
+  CHECK(C(0, 0) == Approx(1.0 / 0.13));
 }

@@ -29,9 +29,11 @@ void split_velocity_gradient(const Mat3<Real>& L, Mat3<Real>& D, Mat3<Real>& W) 
 /// (exact for a constant rate); `model.update` with D, W split from L (it sees the energy of
 /// the start of the step); then the stress power e <- e + dt (sigma_old + sigma_new)/2 : D / rho
 /// with rho the mean over the step (trapezoidal in sigma: second order, as the leapfrog).
+/// With `stress_power = false` the energy is left alone: the SPH driver adds the stress power
+/// itself, each half with the configuration whose forces it matches (solver/step.hpp).
 template <StrengthModel M>
 void step_point(const M& model, const Mat3<typename M::Real>& L, typename M::Real dt,
-                Point<typename M::Real>& pt, typename M::State& state) {
+                Point<typename M::Real>& pt, typename M::State& state, bool stress_power = true) {
   using Real = typename M::Real;
   split_velocity_gradient(L, pt.D, pt.W);
   const Mat3<Real> sigma_old = pt.stress();
@@ -39,6 +41,7 @@ void step_point(const M& model, const Mat3<typename M::Real>& L, typename M::Rea
   pt.rho = rho_old * std::exp(-dt * L.trace());
   pt.dt = dt;
   model.update(pt, state);
+  if (!stress_power) return;
   const Real rho_mid = Real(0.5) * (rho_old + pt.rho);
   pt.e += dt * (Real(0.5) * (sigma_old + pt.stress())).cwiseProduct(pt.D).sum() / rho_mid;
 }

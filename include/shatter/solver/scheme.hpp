@@ -30,6 +30,7 @@
 #include "shatter/solver/communication.hpp"
 #include "shatter/sph/concepts.hpp"
 #include "shatter/sph/correction.hpp"
+#include "shatter/sph/hourglass.hpp"
 #include "shatter/sph/interaction.hpp"
 #include "shatter/sph/viscosity.hpp"
 #include "shatter/time/concepts.hpp"
@@ -38,8 +39,9 @@
 namespace shatter {
 
 /// \brief Defaults for every scheme policy: elastic material, Wendland C2, cell list, fixed
-/// connectivity, Randles-Libersky correction, Monaghan viscosity, penalty contact, no bonds,
-/// no boundaries, leapfrog, Cartesian particles (uniaxial / plane strain / 3D), one process.
+/// connectivity, Randles-Libersky correction, Monaghan viscosity, no hourglass control, penalty
+/// contact, no bonds, no boundaries, leapfrog, Cartesian particles (uniaxial / plane strain /
+/// 3D), one process.
 /// Dimension and precision are template parameters.
 template <int Dim, class Real_ = double>
 struct SchemeDefaults {
@@ -50,6 +52,7 @@ struct SchemeDefaults {
   using Interaction = sph::FixedConnectivity;
   using Correction = sph::RandlesLibersky;
   using Viscosity = sph::MonaghanViscosity;
+  using Hourglass = sph::NoHourglass;
   using Contact = contact::PenaltyContact;
   using Bonds = bond::NoBonds;
   using Boundaries = boundary::None;
@@ -69,6 +72,7 @@ concept Scheme = requires {
   typename S::Interaction;
   typename S::Correction;
   typename S::Viscosity;
+  typename S::Hourglass;
   typename S::Contact;
   typename S::Bonds;
   typename S::Boundaries;
@@ -82,6 +86,7 @@ concept Scheme = requires {
   requires sph::InteractionList<typename S::Interaction>;
   requires sph::Correction<typename S::Correction>;
   requires sph::Viscosity<typename S::Viscosity>;
+  requires sph::Hourglass<typename S::Hourglass>;
   requires contact::Contact<typename S::Contact, S::dim, typename S::Real>;
   requires bond::Bonds<typename S::Bonds>;
   requires boundary::Boundary<typename S::Boundaries, S::dim, typename S::Real>;
@@ -99,6 +104,9 @@ constexpr bool check_scheme() {
   static_assert(!S::Bonds::enabled || S::Contact::enabled,
                 "scheme: pseudo-spring bonds need a contact policy: broken pairs and fragments "
                 "meet only through contact");
+  static_assert(!S::Hourglass::enabled || S::Interaction::fixed,
+                "scheme: hourglass control acts on the fixed stencil (Interaction = "
+                "sph::FixedConnectivity or sph::PerBody)");
   static_assert(std::is_same_v<typename S::Real, double> || std::is_same_v<typename S::Real, float>,
                 "scheme: Real must be double or float");
   return true;
@@ -107,7 +115,7 @@ constexpr bool check_scheme() {
 /// \brief The resolved policy names of a scheme, {slot, name} (for summaries: a mistyped
 /// override shows there).
 template <Scheme S>
-std::array<std::pair<std::string_view, std::string_view>, 12> policy_names() {
+std::array<std::pair<std::string_view, std::string_view>, 13> policy_names() {
   return {{{"dimension", S::dim == 1   ? "1"
                          : S::dim == 2 ? "2"
                                        : "3"},
@@ -116,6 +124,7 @@ std::array<std::pair<std::string_view, std::string_view>, 12> policy_names() {
            {"interaction", S::Interaction::name},
            {"correction", S::Correction::name},
            {"viscosity", S::Viscosity::name},
+           {"hourglass", S::Hourglass::name},
            {"contact", S::Contact::name},
            {"bonds", S::Bonds::name},
            {"boundaries", S::Boundaries::name},

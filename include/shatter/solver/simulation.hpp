@@ -69,8 +69,10 @@ class Simulation : public Policies<S> {
     make_ghosts(st_, *this);
     if constexpr (S::Interaction::fixed) build_fixed_connectivity(st_, this->interaction);
     evaluate(st_, clock_, *this, search_);
+    set_correction_floors(st_, *this);
     clock_.dt = time_step(st_, clock_, *this);
     clock_.dt_initial = clock_.dt;
+    resolve_health_limits(st_.particles, st_.owned(), this->health, this->communication);
     initialised_ = true;
   }
 
@@ -111,7 +113,7 @@ class Simulation : public Policies<S> {
     if (n > 0) st_.contact.invalidate();
     // The accelerations of the next half kick see the cut.
     forces(st_, *this, Real(0));
-    clock_.contact_time = contact_forces(st_, *this);
+    clock_.contact_time = contact_forces(st_, *this, Real(0));
     return n;
   }
 
@@ -188,6 +190,13 @@ class Simulation : public Policies<S> {
   std::vector<Real> intact_fraction() const { return solver::intact_fraction(st_); }
   std::vector<Real> damage_field() const { return solver::damage_field(st_); }
   Real contact_energy() const { return solver::contact_energy(st_, this->contact); }
+  /// Heat contact friction has put into the particles so far [J] (0 without contact).
+  double friction_heat() const {
+    if constexpr (requires { this->contact.friction_heat(); })
+      return this->contact.friction_heat();
+    else
+      return 0.0;
+  }
 
   /// True when the scheme stores spring arrays (compile-time; for the zero-cost check).
   static constexpr bool stores_springs = !std::is_empty_v<typename StateT::Springs>;

@@ -20,6 +20,7 @@
 //                               goes into the energy); formulation source terms
 //   contact, boundaries         penalty contact between bodies and fragments; walls
 //   kick, time step, health     v += dt/2 a; the global CFL / contact / wall step; the check
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,7 @@ struct Policies {
   [[no_unique_address]] typename S::Interaction interaction{};
   [[no_unique_address]] typename S::Correction correction{};
   [[no_unique_address]] typename S::Viscosity viscosity{};
+  [[no_unique_address]] typename S::Hourglass hourglass{};
   [[no_unique_address]] typename S::Contact contact{};
   [[no_unique_address]] typename S::Bonds bonds{};
   [[no_unique_address]] typename S::Boundaries boundaries{};
@@ -120,21 +122,42 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
   auto& wp = st.template get<field::PlasticWork>();
   A.resize(n);
   if (wp.size() != n) wp.resize(n, Real(0));
+  if constexpr (State<S>::template has<field::VelocityGradient>)
+    st.template get<field::VelocityGradient>().resize(n);
   std::size_t fallbacks = 0;
   auto update = [&](auto& g, const neighbour::PairList& pairs, auto w) {
     return parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
       Mat<dim, Real> L;
       SymMat<dim, Real> Ci;
-      const bool ok =
-          sph::velocity_gradient_at<typename S::Kernel>(ps, pairs, pol.correction, w, i, L, Ci);
+      Real floor = 0;
+      if constexpr (S::Correction::enabled)
+        if (!st.template get<field::CorrectionFloor>().empty())
+          floor = st.template get<field::CorrectionFloor>()[i];
+      const bool ok = sph::velocity_gradient_at<typename S::Kernel>(ps, pairs, pol.correction, w, i,
+                                                                    L, Ci, floor);
       material::Point<Real> pt;
       pt.rho = ps.rho[i];
       pt.e = ps.e[i];
       pt.S = ps.S[i].matrix();
       pt.p = ps.p[i];
       auto& state = g.state[i - g.begin];
-      material::step_point(g.model, S::Formulation::velocity_gradient(L, ps.x[i], ps.v[i]), dt, pt,
-                           state);
+      const Mat3<Real> L3 = S::Formulation::velocity_gradient(L, ps.x[i], ps.v[i]);
+      material::step_point(g.model, L3, dt, pt, state, /*stress_power=*/false);
+      if constexpr (std::decay_t<decltype(g.model)>::has_damage) {
+        // Failed material dilates by opening between particles (its springs open), not inside
+        // them: a failed particle carries no hydrostatic tension, so below the reference density
+        // its pressure is 0 either way, and its density stays at the reference (compare
+        // Spheral's relaxation of damaged density to rho0, failed-material-notes.md §1.2).
+        // Without the floor a fragment at a free surface, pulled apart by the few pairs it
+        // keeps, lowered its density without limit.
+        if (g.model.damage(state) >= 1 && pt.rho < g.model.reference_density())
+          pt.rho = g.model.reference_density();
+      }
+      // The new stress's half of the step's stress power (old_stress_power has the other),
+      // with the densities the forces of this configuration use: pass 1's G_i has 1/rho_i of
+      // the step's start, pass 2's stress factor 1/rho_i^2 of its end, so
+      // sum m v . a = -sum m sigma : L rho_start / rho_end^2 exactly.
+      pt.e += Real(0.5) * dt * pt.stress().cwiseProduct(pt.D).sum() * ps.rho[i] / (pt.rho * pt.rho);
       ps.rho[i] = pt.rho;
       ps.e[i] = pt.e;
       ps.S[i] = Particles<dim, Real>::Stress::from(pt.S);
@@ -144,6 +167,8 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
       if constexpr (S::Bonds::enabled)
         st.template get<field::Damage>()[i] = float(g.model.damage(state));
       if constexpr (S::Correction::enabled) st.template get<field::Correction>()[i] = Ci;
+      if constexpr (State<S>::template has<field::VelocityGradient>)
+        st.template get<field::VelocityGradient>()[i] = L;  // the hourglass control reads it
       A[i] = sph::stress_factor<typename S::Correction>(ps, i, Ci);
       return ok ? 0 : 1;
     });
@@ -158,6 +183,41 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
   return fallbacks;
 }
 
+/// \brief Phase "old stress power", after the first half kick and before the drift: each
+/// particle's internal energy takes the first half of the step's stress power,
+/// e += dt/2 sigma^n : L / rho, with L from the velocities after the kick and everything else
+/// (positions, lists, pair factors, corrections, density) of the configuration whose forces
+/// gave that kick; the material update adds the new stress's half. The kick-drift-kick
+/// leapfrog's kinetic energy changes by dt/2 sum m v^(n+1/2) . (a^n + a^(n+1)) (up to terms
+/// that telescope), and sum m v . a = -sum m sigma : L / rho holds for one configuration, so the
+/// energy closes to second order even where pair factors and corrections change from step to
+/// step (springs that fail, open and close); taking both halves with the new configuration's L
+/// created energy at every failure (18% of the impact energy by 10 us in the deep target).
+template <Scheme S>
+void old_stress_power(State<S>& st, const Policies<S>& pol, typename S::Real dt) {
+  using Real = typename S::Real;
+  auto& ps = st.particles;
+  const SymMat<S::dim, Real>* C = nullptr;
+  if constexpr (S::Correction::enabled) C = st.template get<field::Correction>().data();
+  auto half = [&](std::size_t begin, std::size_t end, const neighbour::PairList& pairs, auto w) {
+    parallel_for(begin, end, [&](std::size_t i) {
+      const Mat<S::dim, Real> L =
+          sph::velocity_gradient_with<typename S::Kernel>(ps, pairs, C ? C + i : nullptr, w, i);
+      const Mat3<Real> L3 = S::Formulation::velocity_gradient(L, ps.x[i], ps.v[i]);
+      const Mat3<Real> sigma = ps.S[i].matrix() - ps.p[i] * Mat3<Real>::Identity();
+      ps.e[i] +=
+          Real(0.5) * dt * sigma.cwiseProduct(Real(0.5) * (L3 + L3.transpose())).sum() / ps.rho[i];
+    });
+  };
+  (void)pol;
+  for (const auto& b : st.bodies) {
+    if (S::Interaction::per_body && b.rebuilt)
+      half(b.begin, b.end, st.rebuilt_pairs, sph::UnitWeights{});
+    else
+      half(b.begin, b.end, st.pairs, detail::weights(st));
+  }
+}
+
 /// \brief Phase "bonds": spring factors from the new damage (bond rule), then the interface
 /// springs. Broken springs make new fragment pairs, so the contact candidates are searched
 /// again.
@@ -165,7 +225,7 @@ template <Scheme S>
 void update_bonds(State<S>& st, const Policies<S>& pol) {
   if constexpr (S::Bonds::enabled) {
     const auto& damage = st.template get<field::Damage>();
-    if (bond::update_springs(pol.bonds.rule, st.pairs, damage, st.springs) > 0)
+    if (bond::update_springs(pol.bonds, st.particles, st.pairs, damage, st.springs) > 0)
       st.contact.invalidate();
     if (!st.springs.iface_entry.empty())
       bond::update_interfaces(st.particles, st.pairs, st.entry_row, damage, st.springs);
@@ -211,6 +271,25 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
   } else {
     pass(std::size_t(0), ps.size(), st.pairs, detail::weights(st));
   }
+  if constexpr (S::Hourglass::enabled) {
+    // After every row's pass 2 (which sets ps.a), on the fixed stencil only; its heat is
+    // tallied with the viscosity's (artificial dissipation).
+    const auto& L = st.template get<field::VelocityGradient>();
+    auto hg = [&](std::size_t begin, std::size_t end) {
+      if constexpr (State<S>::template has<field::ViscousHeat>)
+        sph::hourglass_pass<typename S::Kernel>(
+            begin, end, ps, st.pairs, L, pol.hourglass,
+            detail::AddAndTallyHeating<Real>{ps.e.data(),
+                                             st.template get<field::ViscousHeat>().data(), dt_heat},
+            detail::weights(st));
+      else
+        sph::hourglass_pass<typename S::Kernel>(begin, end, ps, st.pairs, L, pol.hourglass,
+                                                sph::AddHeating<Real>{ps.e.data(), dt_heat},
+                                                detail::weights(st));
+    };
+    for (const auto& b : st.bodies)
+      if (!b.rebuilt) hg(b.begin, b.end);
+  }
   if constexpr (S::Formulation::has_source)
     parallel_for(0, ps.size(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
 }
@@ -254,18 +333,26 @@ void boundary_refresh(State<S>& st, Policies<S>& pol) {
       else
         return static_cast<std::vector<float>*>(nullptr);
     }();
-    pol.boundaries.mirror_stress(st.particles, &st.template get<field::StressFactor>(), C, damage);
+    auto* L = [&] {
+      if constexpr (State<S>::template has<field::VelocityGradient>)
+        return &st.template get<field::VelocityGradient>();
+      else
+        return static_cast<std::vector<Mat<S::dim, typename S::Real>>*>(nullptr);
+    }();
+    pol.boundaries.mirror_stress(st.particles, &st.template get<field::StressFactor>(), C, damage,
+                                 L);
   }
 }
 
-/// \brief Phase "contact": penalty forces between candidates; returns the pair time scale.
+/// \brief Phase "contact": penalty forces between candidates (and the heat of their friction
+/// over a step dt [s]); returns the pair time scale.
 template <Scheme S>
-typename S::Real contact_forces(State<S>& st, const Policies<S>& pol) {
+typename S::Real contact_forces(State<S>& st, Policies<S>& pol, typename S::Real dt) {
   using Real = typename S::Real;
   if constexpr (S::Contact::enabled) {
     if (st.contact.pairs.entries() == 0) return std::numeric_limits<Real>::infinity();
-    return pol.contact.add_forces(st.particles, st.contact.pairs,
-                                  std::span<const Real>(st.spacing));
+    return pol.contact.add_forces(st.particles, st.contact.pairs, std::span<const Real>(st.spacing),
+                                  dt);
   } else {
     return std::numeric_limits<Real>::infinity();
   }
@@ -306,8 +393,32 @@ void evaluate(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   pol.communication.refresh(st);
   boundary_refresh(st, pol);
   forces(st, pol, Real(0));
-  clock.contact_time = contact_forces(st, pol);
+  clock.contact_time = contact_forces(st, pol, Real(0));
   clock.boundary_time = boundary_forces(st, pol, Real(0));
+}
+
+/// \brief Each particle's floor on the eigenvalues of its correction's M_i (see
+/// sph::RandlesLibersky): lambda_min(M_i) of the intact state, from the corrections just
+/// evaluated, over the gain growth allowed; 0 (no floor of its own) for bodies that rebuild
+/// their list and for particles whose correction fell back already at t = 0.
+template <Scheme S>
+void set_correction_floors(State<S>& st, const Policies<S>& pol) {
+  if constexpr (S::Correction::enabled) {
+    using Real = typename S::Real;
+    const auto& C = st.template get<field::Correction>();
+    auto& floor = st.template get<field::CorrectionFloor>();
+    floor.assign(st.size(), Real(0));
+    for (const auto& b : st.bodies) {
+      if (b.rebuilt) continue;
+      for (std::size_t i = b.begin; i < b.end; ++i) {
+        Eigen::SelfAdjointEigenSolver<Mat<S::dim, Real>> es;
+        es.computeDirect(C[i].matrix(), Eigen::EigenvaluesOnly);
+        const Real gain = es.eigenvalues()[S::dim - 1];  // 1 / lambda_min(M_i)
+        if (gain > Real(0) && std::isfinite(gain))
+          floor[i] = Real(1) / (gain * Real(pol.correction.max_gain_growth));
+      }
+    }
+  }
 }
 
 /// \brief One step of at most max_dt [s]: the whole sequence of phases.
@@ -317,23 +428,24 @@ void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   using Real = typename S::Real;
   const Real dt = std::min(clock.dt, max_dt);
   pol.integrator.kick(st.particles, Real(0.5) * dt);
+  old_stress_power(st, pol, dt);
   pol.integrator.drift(st.particles, dt);
   pol.communication.exchange_kinematics(st);
   boundary_exchange_kinematics(st, pol);
   neighbours(st, clock, pol, search, dt);
+  update_bonds(st, pol);
   clock.correction_fallbacks = velocity_gradient_and_material(st, pol, dt);
   pol.communication.refresh(st);
   boundary_refresh(st, pol);
-  update_bonds(st, pol);
   forces(st, pol, dt);
-  clock.contact_time = contact_forces(st, pol);
+  clock.contact_time = contact_forces(st, pol, dt);
   clock.boundary_time = boundary_forces(st, pol, dt);
   pol.integrator.kick(st.particles, Real(0.5) * dt);
   clock.t += dt;
   ++clock.steps;
   clock.dt = time_step(st, clock, pol);
-  health_check(st.particles, pol.health, clock.steps, clock.t, clock.dt, clock.dt_initial,
-               pol.communication);
+  health_check(st.particles, st.owned(), st.bodies, pol.health, clock.steps, clock.t, clock.dt,
+               clock.dt_initial, pol.communication);
 }
 
 }  // namespace shatter::solver

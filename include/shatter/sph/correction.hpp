@@ -47,44 +47,75 @@ struct NoCorrection {
 /// spans the line (the end of a chain), so the rule does not apply there. M_i = 0, a
 /// non-positive lambda_max or a non-finite entry also give C_i = I.
 ///
-/// `invert` returns false (counted by the driver as a correction fallback) for both the floored
+/// The gain itself is bounded too, as the pseudo-springs weaken. M_i is dimensionless (near I
+/// for a full kernel support; on fixed connectivity, immediate neighbours only, an interior
+/// particle has C_i = 1.54 I at h = 1.5 spacings and a corner 6.1). A particle whose springs
+/// weaken (factors f_ij < 1) has M_i ~ f M_i(0) and, with the exact inverse, C_i ~ C_i(0) / f:
+/// its own stress then acts at full strength through pairs that carry a fraction f of the
+/// interaction, and its stiffness grows like its gain. In an impact that made surface and
+/// failed particles beside the projectile unstable at the usual Courant number (density
+/// jumps of 25% in two steps, 84 GPa, a runaway; with a cap of 10 on the gain the energy still
+/// grew by 14% of the impact energy in 10 us, with a cap of 3 by 3%). So each particle may
+/// carry its own floor (`floor` in invert): the driver sets it to lambda_min(M_i(0)) /
+/// `max_gain_growth` from the intact state at t = 0, so that no particle's gain grows beyond
+/// max_gain_growth = 2 times its own intact value (energy error of the deep target at 10 us,
+/// 0.5 mm, Courant number 0.3: 5.0% with 2, 2.7% with 1.5, 13.8% with the cap of 10 alone; at
+/// Courant number 0.2 and 2: 1.3%. In the 1D flyer plate 1.5 floors the particles beside the
+/// spall plane, whose two springs are at f = 1/2, and lowers the pullback by 11%; 2 leaves it
+/// within 2.4% of the run without any cap) (corners keep their larger intact gain, and
+/// an intact body keeps its exact inverse everywhere). `max_gain` = 10 is an absolute cap for
+/// particles without a floor (bodies that rebuild their list). Where a floor applies, the
+/// velocity gradient of a weakened particle is underestimated: it sees its weakened pairs
+/// weakened, as the pseudo-spring model means them to be.
+///
+/// `invert` returns false (counted by the driver as a correction fallback) for the floored
 /// and the identity cases.
 struct RandlesLibersky {
   static constexpr bool enabled = true;
   static constexpr const char* name = "randles-libersky";
-  using particle_fields = field::List<field::Correction>;  ///< C_i, symmetric
+  /// C_i (symmetric) and each particle's floor on the eigenvalues of M_i.
+  using particle_fields = field::List<field::Correction, field::CorrectionFloor>;
   double max_condition = 100.0;
+  double max_gain = 10.0;
+  double max_gain_growth = 2.0;
   int min_neighbours = 2;
 
   /// \brief C = M^-T when M is well conditioned (returns true); else the floored inverse or the
   /// identity (returns false). \param neighbours the number of pairs with w_ij > 0 in M.
   template <int Dim, class Real>
-  bool invert(const Mat<Dim, Real>& M, int neighbours, Mat<Dim, Real>& C) const {
+  bool invert(const Mat<Dim, Real>& M, int neighbours, Mat<Dim, Real>& C,
+              Real own_floor = Real(0)) const {
     if ((Dim > 1 && neighbours < min_neighbours) || !M.allFinite()) {
       C.setIdentity();
       return false;
     }
     const Real kappa = Real(max_condition);
+    const Real lo = std::max(Real(1) / Real(max_gain), own_floor);  // smallest eigenvalue kept
     if constexpr (Dim == 1) {
       if (!(M(0, 0) > Real(0))) {
         C.setIdentity();
+        return false;
+      }
+      if (M(0, 0) < lo) {
+        C(0, 0) = Real(1) / lo;
         return false;
       }
       C = M.inverse().transpose();
       return true;
     } else {
       // Cheap sufficient test first (every interior and surface particle takes it): all
-      // eigenvalues positive and lambda_min / lambda_max >= det / tr^2 (2D), >= 4 det / tr^3
-      // (3D, from lambda_max <= tr and lambda_mid lambda_max <= tr^2 / 4).
+      // eigenvalues positive, lambda_min / lambda_max >= det / tr^2 (2D), >= 4 det / tr^3
+      // (3D, from lambda_max <= tr and lambda_mid lambda_max <= tr^2 / 4), and
+      // lambda_min >= det / tr (2D), >= 4 det / tr^2 (3D) at least the floor `lo`.
       const Real tr = M.trace(), det = M.determinant();
       bool well = false;
       if constexpr (Dim == 2) {
-        well = tr > Real(0) && det > Real(0) && kappa * det >= tr * tr;
+        well = tr > Real(0) && det > Real(0) && kappa * det >= tr * tr && det >= lo * tr;
       } else {
         const Real i2 = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) + M(0, 0) * M(2, 2) -
                         M(0, 2) * M(2, 0) + M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
-        well =
-            tr > Real(0) && i2 > Real(0) && det > Real(0) && Real(4) * kappa * det >= tr * tr * tr;
+        well = tr > Real(0) && i2 > Real(0) && det > Real(0) &&
+               Real(4) * kappa * det >= tr * tr * tr && Real(4) * det >= lo * tr * tr;
       }
       Eigen::SelfAdjointEigenSolver<Mat<Dim, Real>> es;
       if (!well) {
@@ -95,7 +126,7 @@ struct RandlesLibersky {
           C.setIdentity();
           return false;
         }
-        well = lam[0] >= lmax / kappa;
+        well = lam[0] >= std::max(lmax / kappa, lo);
       }
       if (well) {
         const Mat<Dim, Real> inv = M.inverse();
@@ -111,7 +142,7 @@ struct RandlesLibersky {
         C.setIdentity();
         return false;
       }
-      const Real floor = lmax / kappa;
+      const Real floor = std::max(lmax / kappa, lo);
       Vec<Dim, Real> inv_lam;
       for (int k = 0; k < Dim; ++k) inv_lam[k] = Real(1) / std::max(lam[k], floor);
       const auto& V = es.eigenvectors();

@@ -97,11 +97,12 @@ inline void for_each_pair(const Particles<Dim, Real>& ps, const neighbour::PairL
 ///
 /// M_i = sum_j w_ij (x_j - x_i) (x) grad_i W_ij is symmetric because grad_i W_ij = (W'/r) x_ij
 /// is parallel to x_ij; it is accumulated as such (upper triangle), so C_i = M_i^-1 is stored
-/// symmetric and L_i = G_i C_i uses exactly the stored C_i that pass 2 uses.
+/// symmetric and L_i = G_i C_i uses exactly the stored C_i that pass 2 uses. `floor` is the
+/// particle's own lower bound on the eigenvalues of M_i (RandlesLibersky::invert; 0: none).
 template <class K, class Corr, int Dim, class Real, class Weights = UnitWeights>
 inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                                  const Corr& corr, Weights weights, std::size_t i,
-                                 Mat<Dim, Real>& L, SymMat<Dim, Real>& C) {
+                                 Mat<Dim, Real>& L, SymMat<Dim, Real>& C, Real floor = Real(0)) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
   const V vi = ps.v[i];
@@ -136,7 +137,7 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
       });
   if constexpr (Corr::enabled) {
     M Ci;
-    const bool ok = corr.invert(Mi.matrix(), interacting, Ci);
+    const bool ok = corr.invert(Mi.matrix(), interacting, Ci, floor);
     C = SymMat<Dim, Real>::from(Ci);
     L = G * C.matrix();  // C^T = C
     return ok;
@@ -145,6 +146,27 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
     L = G;
     return true;
   }
+}
+
+/// \brief The velocity gradient L_i [1/s] at particle i with its correction C_i already known
+/// (C = nullptr: none): pass 1 without M_i. The driver uses it for the configuration of the last
+/// force pass (positions, pair factors, corrections of that pass) with the velocities after the
+/// half kick, so the old stress's power matches the work of the forces it made.
+template <class K, int Dim, class Real, class Weights = UnitWeights>
+inline Mat<Dim, Real> velocity_gradient_with(const Particles<Dim, Real>& ps,
+                                             const neighbour::PairList& pairs,
+                                             const SymMat<Dim, Real>* C, Weights weights,
+                                             std::size_t i) {
+  using V = Vec<Dim, Real>;
+  const V vi = ps.v[i];
+  const Real inv_rho = Real(1) / ps.rho[i];
+  Mat<Dim, Real> G = Mat<Dim, Real>::Zero();
+  detail::for_each_pair<K>(
+      ps, pairs, weights, i, [&](std::uint32_t j, Real f, const V& xij, Real, Real, Real s) {
+        G.noalias() += (f * ps.m[j] * inv_rho * s) * (ps.v[j] - vi) * xij.transpose();
+      });
+  if (C) return G * C->matrix();
+  return G;
 }
 
 /// \brief Pass 1: correction matrices C_i (when enabled; C is left alone otherwise) and
