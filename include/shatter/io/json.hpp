@@ -27,6 +27,20 @@ class JsonObject {
   JsonObject& set(const std::string& key, const std::string& v) { return raw(key, quote(v)); }
   JsonObject& set(const std::string& key, const JsonObject& o) { return raw(key, o.str(1)); }
   JsonObject& set_null(const std::string& key) { return raw(key, "null"); }
+  /// An array of numbers (non-finite ones as null).
+  JsonObject& set(const std::string& key, const std::vector<double>& v) {
+    std::string a = "[";
+    for (std::size_t k = 0; k < v.size(); ++k)
+      a += fmt::format("{}{}", k ? ", " : "",
+                       std::isfinite(v[k]) ? fmt::format("{:.10g}", v[k]) : "null");
+    return raw(key, a + "]");
+  }
+  /// An array of objects.
+  JsonObject& set(const std::string& key, const std::vector<JsonObject>& v) {
+    std::string a = "[";
+    for (std::size_t k = 0; k < v.size(); ++k) a += (k ? ", " : "") + v[k].str(2);
+    return raw(key, a + "]");
+  }
 
   std::string str(int indent = 0) const {
     const std::string pad(2 * (indent + 1), ' '), end_pad(2 * indent, ' ');

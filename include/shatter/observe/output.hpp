@@ -4,12 +4,15 @@
 // may include io/.)
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "shatter/core/error.hpp"
 #include "shatter/core/fields.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/io/vtk.hpp"
@@ -28,7 +31,15 @@ namespace shatter::observe {
 class VtkSnapshots {
  public:
   VtkSnapshots(std::string dir, std::string prefix, double interval)
-      : dir_(std::move(dir)), prefix_(std::move(prefix)), interval_(interval) {}
+      : dir_(std::move(dir)), prefix_(std::move(prefix)), interval_(interval) {
+    require_positive("VtkSnapshots", "interval", interval, "s");
+  }
+  /// \brief ... or at the first step at or after each of `times` [s] (and at the start and end).
+  VtkSnapshots(std::string dir, std::string prefix, std::vector<double> times)
+      : dir_(std::move(dir)), prefix_(std::move(prefix)), interval_(0), times_(std::move(times)) {
+    std::sort(times_.begin(), times_.end());
+    next_ = times_.empty() ? std::numeric_limits<double>::infinity() : times_.front();
+  }
 
   template <class Sim>
   void on_start(const Sim& sim) {
@@ -93,11 +104,19 @@ class VtkSnapshots {
     io::write_vtp(dir_ + "/" + name, xyz, fields);
     series_.add(double(sim.time()), name);
     last_ = double(sim.time());
-    while (next_ <= last_ * (1 + 1e-12)) next_ += interval_;
+    if (times_.empty()) {
+      while (next_ <= last_ * (1 + 1e-12)) next_ += interval_;
+    } else {
+      while (next_time_ < times_.size() && times_[next_time_] <= last_ * (1 + 1e-12)) ++next_time_;
+      next_ =
+          next_time_ < times_.size() ? times_[next_time_] : std::numeric_limits<double>::infinity();
+    }
   }
 
   std::string dir_, prefix_;
   double interval_, next_ = 0, last_ = -1;
+  std::vector<double> times_;
+  std::size_t next_time_ = 0;
   io::PvdSeries series_;
 };
 

@@ -1,0 +1,530 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The deep-target case (chapter section 7.5, fig. 7.13: "distal boundary effect"): a deformable
+// steel projectile strikes a deep SiC block; the compressive wave reflects from the rear face as
+// tension and spalls it. The chapter gives no geometry; the set-up and the checks are those of
+// shared/reference/impact-cases.md §6(A): 2D plane strain (energies per metre of depth), a 4340
+// strip 10 x 20 mm with a flat nose at 715 m/s (KE0 = 4.00e5 J/m) on a SiC block 150 x 50 mm,
+// spacing 0.25 mm, a half model with a symmetry plane on the axis.
+//
+// Coordinates: x across (the axis of symmetry is x = 0), y along the shot; the target fills
+// -H <= y <= 0 and the projectile 0 <= y <= L, moving towards -y. Scene builder and case
+// analysis, used by examples/deep_target and the tests (CMake target shatter::cases).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include <shatter/bond/pseudo_spring.hpp>
+#include <shatter/bond/rules.hpp>
+#include <shatter/boundary/symmetry_plane.hpp>
+#include <shatter/contact/penalty.hpp>
+#include <shatter/core/error.hpp>
+#include <shatter/material/presets.hpp>
+#include <shatter/material/set.hpp>
+#include <shatter/material/wave_speed.hpp>
+#include <shatter/observe/energies.hpp>
+#include <shatter/scene/body.hpp>
+#include <shatter/solver/simulation.hpp>
+#include <shatter/sph/hourglass.hpp>
+#include <shatter/sph/interaction.hpp>
+
+namespace cases {
+
+using namespace shatter;
+
+/// \brief The deep-target scheme: plane strain, fixed connectivity with pseudo-springs for the
+/// ceramic and all neighbours for the projectile (sph::PerBody), failed pairs, contact with
+/// friction, hourglass control of the fixed stencil, a symmetry plane on the axis; every
+/// material type a preset can have.
+template <class K = kernel::WendlandC2>
+struct DeepTargetScheme : SchemeDefaults<2> {
+  using Kernel = K;
+  using Interaction = sph::PerBody;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Boundaries = boundary::SymmetryPlanes<2>;
+  using Hourglass = sph::RateHourglass;
+  using Materials = material::Set<
+      material::Elastic<material::Linear<double>>, material::JH1<material::Polynomial<double>>,
+      material::JH2<material::Polynomial<double>>, material::JHB<material::Polynomial<double>>,
+      material::JohnsonCook<material::MieGruneisen<double>>>;
+};
+
+/// \brief Geometry, materials and numerics of the deep-target case, SI units.
+struct DeepTargetConfig {
+  double projectile_width = 10e-3;   ///< [m]
+  double projectile_length = 20e-3;  ///< [m]
+  double target_width = 150e-3;      ///< [m]
+  double target_depth = 50e-3;       ///< H [m]
+  double velocity = 715.0;           ///< impact velocity [m/s]
+  double spacing = 0.25e-3;          ///< lattice spacing of both bodies [m]
+  double h_ratio = 1.5;              ///< smoothing length / spacing
+  double end_time = 20e-6;           ///< [s]
+  /// Courant number: 0.2, below the examples' 0.3. With failed particles the energy closes to
+  /// 1.7% of the impact energy by 20 us at 0.2 and to 5% by 10 us at 0.3 (0.5 mm spacing; the
+  /// closing note of the deep-target work has the table).
+  double cfl = 0.2;
+  double alpha = 1.0, beta = 1.0;  ///< Monaghan viscosity (the examples' brittle default)
+  double hourglass = 1.0;          ///< hourglass-control coefficient of the ceramic's stencil
+  double contact_kappa = 1.0;      ///< penalty contact stiffness factor
+  /// Coulomb coefficient between projectile and target: 0, frictionless, as impact-cases.md §6
+  /// proposes (the chapter does not say).
+  double friction = 0.0;
+  /// Coulomb coefficient between fragments of the target (separated springs): the failed
+  /// slope alpha = 0.40 of SiC's JH-1 (table 7.1), the friction of the comminuted material.
+  double fragment_friction = 0.4;
+  bool half = true;    ///< half model with a symmetry plane on the axis
+  bool damage = true;  ///< false: the failure algorithm off in both materials
+  /// Failed springs keep carrying compression (bond::PseudoSpring::failed_pairs); false: a
+  /// broken spring ends the interaction, as before the failed-pair rule.
+  bool failed_pairs = true;
+  std::string projectile_material = "steel4340-jc";
+  std::string target_material = "sic-jh1";
+  std::vector<double> snapshots{5e-6, 8e-6, 10e-6, 20e-6};  ///< [s]
+
+  void validate() const {
+    const char* w = "deep target";
+    require_positive(w, "--spacing", spacing, "m");
+    require_positive(w, "--velocity", velocity, "m/s");
+    for (auto [name, v] : {std::pair{"--projectile-width", projectile_width},
+                           {"--projectile-length", projectile_length},
+                           {"--target-width", target_width},
+                           {"--target-depth", target_depth}})
+      require(v >= 4 * spacing, w, name, v, fmt::format("[4 spacings = {:g}, inf)", 4 * spacing),
+              "m");
+    require(target_width > projectile_width, w, "--target-width", target_width,
+            fmt::format("(projectile width = {:g}, inf)", projectile_width), "m");
+    require(h_ratio > 1.0 && h_ratio <= 3.0, w, "h-ratio (h / spacing)", h_ratio, "(1, 3]");
+    require_positive(w, "--end-time", end_time, "s");
+    require(cfl > 0 && cfl <= 1, w, "cfl", cfl, "(0, 1]");
+    require(alpha >= 0 && beta >= 0, w, "viscosity alpha, beta", std::min(alpha, beta), "[0, inf)");
+    require(hourglass >= 0, w, "--hourglass", hourglass, "[0, inf)");
+    require_positive(w, "contact kappa", contact_kappa);
+    require(friction >= 0, w, "--friction", friction, "[0, inf)");
+    require(fragment_friction >= 0, w, "--fragment-friction", fragment_friction, "[0, inf)");
+    for (double t : snapshots)
+      require(t > 0 && t <= end_time * (1 + 1e-9), w, "a --snapshots time", t,
+              fmt::format("(0, end time = {:g}]", end_time), "s");
+  }
+  /// Number of model halves the energies are multiplied by to give the whole strip's [-].
+  double symmetry_factor() const { return half ? 2.0 : 1.0; }
+};
+
+/// \brief A step of the projectile's rear-face velocity (elastic-plastic bar physics).
+struct VelocityStep {
+  double time_s = 0;          ///< when the velocity reached the plateau after it
+  double before_m_per_s = 0;  ///< plateau before [m/s]
+  double after_m_per_s = 0;   ///< plateau after [m/s]
+  double drop() const { return before_m_per_s - after_m_per_s; }
+};
+
+/// \brief What a snapshot time records.
+struct DeepSnapshot {
+  double requested_s = 0;    ///< the snapshot time asked for [s]
+  double time_s = 0;         ///< the first step at or after it [s]
+  double penetration_m = 0;  ///< nose displacement below the original target face [m]
+  /// Half width of the projectile's face (particles within 2 mm of the nose) minus the initial
+  /// half width [m]: > 0 when the nose mushrooms.
+  double face_growth_m = 0;
+  std::vector<double> x, y, damage;  ///< every particle (ghosts excepted) [m], [m], [-]
+  std::vector<int> body;
+};
+
+/// \brief What one deep-target run gives back.
+struct DeepTargetResult {
+  std::size_t particles = 0, steps = 0, ghosts = 0;
+  double wall_time_s = 0;
+  double cl_target = 0;                         ///< longitudinal speed of the target [m/s]
+  double kinetic_energy_0 = 0;                  ///< of the whole strip [J/m]
+  std::vector<double> gauge_time;               ///< [s]
+  std::vector<double> rear_velocity;            ///< target rear face on the axis, -v_y [m/s]
+  std::vector<double> projectile_velocity;      ///< projectile rear face on the axis, -v_y [m/s]
+  std::vector<observe::EnergyRecord> energies;  ///< of the whole strip (x symmetry_factor)
+  double energy_closure = 0;                    ///< max |E(t) - E(0)| / E(0)
+  /// Arrival of the compressive front at the rear face on the axis: the first crossing of half
+  /// the first pulse's peak (the peak within 1.5 H / C_l), as the flyer plate's arrival is the
+  /// half-velocity crossing: an SPH front is smeared over a few smoothing lengths about the
+  /// true one, and its very first motion runs ahead of it. [s]
+  double rear_arrival_s = std::numeric_limits<double>::quiet_NaN();
+  double rear_first_motion_s = std::numeric_limits<double>::quiet_NaN();  ///< |v| > 0.5% v0 [s]
+  double rear_rise_time_s = std::numeric_limits<double>::quiet_NaN();  ///< 10% to 90% of peak [s]
+  double rear_peak_velocity = 0;  ///< peak of the first pulse [m/s]
+  double first_damage_time_s = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> rear_spall_onset_s;
+  /// A failed (D = 1) particle in the rear half of the target before the rear face moved.
+  bool rear_half_failed_before_arrival = false;
+  std::optional<double> cone_half_angle_deg;  ///< at 5 us; none when no cone crack shows
+  std::vector<double> cone_histogram;         ///< failed particles per 5 deg bin, 0-90 deg
+  /// Causality (A2): damaged particles whose first damage came before the compressive wave
+  /// could reach them, r / C_l minus one kernel support's travel; the smallest margin [s].
+  std::size_t causality_violations = 0;
+  double causality_margin_s = std::numeric_limits<double>::infinity();
+  double damage_apparent_speed = 0;  ///< largest r / t_d of a damaged particle [m/s]
+  std::vector<VelocityStep> projectile_steps;
+  std::vector<DeepSnapshot> snapshots;
+  std::size_t broken_springs = 0, failed_springs = 0, correction_fallbacks = 0;
+  double min_dt_s = 0, first_dt_s = 0;
+  /// Smallest distance between particles that meet only through contact over the run, in
+  /// spacings (no pass-through: well above 0).
+  double min_contact_distance = std::numeric_limits<double>::infinity();
+  std::string health_failure;  ///< empty when the run reached its end time
+};
+
+namespace detail {
+
+/// Distance [m] of point p from the projectile's initial face (segment |x| <= w/2, y = 0).
+inline double distance_from_face(const Vec<2, double>& p, double half_width) {
+  const double dx = std::max(0.0, std::abs(p[0]) - half_width);
+  return std::hypot(dx, p[1]);
+}
+
+/// \brief Observer of the deep-target run: the two gauges, the damage clock of every target
+/// particle, snapshots, and the time-step range.
+class DeepTargetWatch {
+ public:
+  DeepTargetWatch(const DeepTargetConfig& cfg, std::size_t projectile, std::size_t target,
+                  double cl)
+      : cfg_(cfg), pb_(projectile), tb_(target), cl_(cl) {
+    snap_times_ = cfg.snapshots;
+    std::sort(snap_times_.begin(), snap_times_.end());
+  }
+
+  template <class Sim>
+  void on_start(const Sim& sim) {
+    const auto& ps = sim.particles();
+    std::uint32_t idmax = 0;
+    for (std::size_t i = 0; i < sim.owned(); ++i) idmax = std::max(idmax, ps.id[i]);
+    x0_.assign(idmax + 1, Vec<2, double>::Zero());
+    damaged_at_.assign(idmax + 1, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < sim.owned(); ++i) x0_[ps.id[i]] = ps.x[i].template cast<double>();
+    const double s = cfg_.spacing;
+    for (std::size_t i = 0; i < sim.owned(); ++i) {
+      const auto& x = ps.x[i];
+      if (std::abs(x[0]) >= s) continue;  // the one (half) or two (full) columns on the axis
+      if (ps.body[i] == tb_ && x[1] < -cfg_.target_depth + s) rear_ids_.push_back(ps.id[i]);
+      if (ps.body[i] == pb_ && x[1] > cfg_.projectile_length - s) proj_ids_.push_back(ps.id[i]);
+    }
+    require(!rear_ids_.empty() && !proj_ids_.empty(), "deep target", "gauge particles on the axis",
+            0, "[1, inf)");
+    first_dt_ = min_dt_ = double(sim.dt());
+    record(sim);
+  }
+  template <class Sim>
+  void on_step(const Sim& sim) {
+    min_dt_ = std::min(min_dt_, double(sim.dt()));
+    record(sim);
+  }
+  template <class Sim>
+  void on_end(const Sim& sim) {
+    if (time_.empty() || time_.back() != double(sim.time())) record(sim);
+  }
+
+  void finish(DeepTargetResult& r) const {
+    r.gauge_time = time_;
+    r.rear_velocity = rear_v_;
+    r.projectile_velocity = proj_v_;
+    r.rear_first_motion_s = arrival_;
+    {
+      const double window = 1.5 * cfg_.target_depth / cl_;
+      double peak = 0;
+      for (std::size_t k = 0; k < time_.size() && time_[k] <= window; ++k)
+        peak = std::max(peak, rear_v_[k]);
+      r.rear_peak_velocity = peak;
+      double t10 = std::numeric_limits<double>::quiet_NaN(), t90 = t10;
+      for (std::size_t k = 0; k < time_.size() && peak > 0; ++k) {
+        if (std::isnan(t10) && rear_v_[k] >= 0.1 * peak) t10 = time_[k];
+        if (std::isnan(r.rear_arrival_s) && rear_v_[k] >= 0.5 * peak) r.rear_arrival_s = time_[k];
+        if (std::isnan(t90) && rear_v_[k] >= 0.9 * peak) t90 = time_[k];
+      }
+      r.rear_rise_time_s = t90 - t10;
+    }
+    r.first_damage_time_s = first_damage_;
+    r.rear_spall_onset_s = spall_;
+    r.rear_half_failed_before_arrival = rear_half_early_;
+    r.snapshots = snaps_;
+    r.min_dt_s = min_dt_;
+    r.min_contact_distance = min_gap_;
+    r.first_dt_s = first_dt_;
+    // Causality: no damage at r before r / C_l, within one kernel support (2h) of travel.
+    const double tol = 2.0 * cfg_.h_ratio * cfg_.spacing / cl_, hw = 0.5 * cfg_.projectile_width;
+    for (std::size_t id = 0; id < damaged_at_.size(); ++id) {
+      if (!std::isfinite(damaged_at_[id])) continue;
+      const double margin = damaged_at_[id] - distance_from_face(x0_[id], hw) / cl_ + tol;
+      r.causality_margin_s = std::min(r.causality_margin_s, margin);
+      r.causality_violations += margin < 0;
+    }
+    // The fastest apparent speed of damage from the face, r / t_d over damaged particles: the
+    // damage front may not outrun the longitudinal wave.
+    for (std::size_t id = 0; id < damaged_at_.size(); ++id)
+      if (std::isfinite(damaged_at_[id]) && damaged_at_[id] > 0)
+        r.damage_apparent_speed =
+            std::max(r.damage_apparent_speed, distance_from_face(x0_[id], hw) / damaged_at_[id]);
+  }
+
+ private:
+  template <class Sim>
+  void record(const Sim& sim) {
+    const auto& ps = sim.particles();
+    const double t = double(sim.time());
+    if (version_ != sim.layout_version() || index_.empty()) {
+      index_.assign(x0_.size(), std::uint32_t(-1));
+      for (std::size_t i = 0; i < sim.owned(); ++i) index_[ps.id[i]] = std::uint32_t(i);
+      version_ = sim.layout_version();
+    }
+    auto mean_down = [&](const std::vector<std::uint32_t>& ids) {
+      double v = 0;
+      for (auto id : ids) v -= double(ps.v[index_[id]][1]);
+      return v / double(ids.size());
+    };
+    time_.push_back(t);
+    rear_v_.push_back(mean_down(rear_ids_));
+    proj_v_.push_back(mean_down(proj_ids_));
+    if (std::isnan(arrival_) && std::abs(rear_v_.back()) > 0.005 * cfg_.velocity) arrival_ = t;
+    // Damage clock of every target particle; rear spall: failure within a quarter of the depth
+    // from the rear face and half a depth of the axis.
+    const auto d = sim.damage_field();
+    const double H = cfg_.target_depth;
+    for (std::size_t i = 0; i < sim.owned(); ++i) {
+      if (ps.body[i] != tb_ || !(d[i] > 0)) continue;
+      const auto id = ps.id[i];
+      if (std::isfinite(damaged_at_[id]) && !(d[i] >= 1)) continue;
+      if (!std::isfinite(damaged_at_[id])) {
+        damaged_at_[id] = t;
+        if (std::isnan(first_damage_)) first_damage_ = t;
+      }
+      if (d[i] >= 1 && x0_[id][1] < -0.5 * H && (std::isnan(arrival_) || t < arrival_))
+        rear_half_early_ = true;
+      if (!spall_ && d[i] >= 1 && x0_[id][1] < -0.75 * H && std::abs(x0_[id][0]) < 0.5 * H)
+        spall_ = t;
+    }
+    while (next_snap_ < snap_times_.size() && t >= snap_times_[next_snap_] * (1 - 1e-9)) {
+      snaps_.push_back(snapshot(sim, d));
+      snaps_.back().requested_s = snap_times_[next_snap_];
+      ++next_snap_;
+    }
+    // Closest approach of particles that meet only through contact (different bodies, or
+    // fragments across a separated spring), in spacings.
+    const auto& cp = sim.contact_pairs();
+    for (std::size_t i = 0; i < sim.owned() && i < cp.particles(); ++i)
+      for (std::uint32_t k = cp.begin(i); k < cp.end(i); ++k)
+        min_gap_ = std::min(min_gap_, double((ps.x[i] - ps.x[cp.index[k]]).norm()) / cfg_.spacing);
+  }
+
+  template <class Sim, class D>
+  DeepSnapshot snapshot(const Sim& sim, const D& d) const {
+    const auto& ps = sim.particles();
+    DeepSnapshot s;
+    s.time_s = double(sim.time());
+    double nose = std::numeric_limits<double>::infinity();
+    const double hw = 0.5 * cfg_.projectile_width;
+    for (std::size_t i = 0; i < sim.owned(); ++i) {
+      s.x.push_back(double(ps.x[i][0]));
+      s.y.push_back(double(ps.x[i][1]));
+      s.damage.push_back(double(d[i]));
+      s.body.push_back(int(ps.body[i]));
+      if (ps.body[i] == pb_ && std::abs(x0_[ps.id[i]][0]) < 0.5 * hw)
+        nose = std::min(nose, double(ps.x[i][1]));
+    }
+    s.penetration_m = 0.5 * cfg_.spacing - nose;
+    double face = 0;
+    for (std::size_t i = 0; i < sim.owned(); ++i)
+      if (ps.body[i] == pb_ && double(ps.x[i][1]) < nose + 2e-3)
+        face = std::max(face, std::abs(double(ps.x[i][0])) + 0.5 * cfg_.spacing);
+    s.face_growth_m = face - hw;
+    return s;
+  }
+
+  DeepTargetConfig cfg_;
+  std::size_t pb_, tb_;
+  double cl_;
+  std::vector<double> snap_times_;
+  std::size_t next_snap_ = 0;
+  std::vector<Vec<2, double>> x0_;  // by creation id
+  std::vector<double> damaged_at_;  // by creation id
+  std::vector<std::uint32_t> rear_ids_, proj_ids_, index_;
+  std::size_t version_ = std::size_t(-1);
+  std::vector<double> time_, rear_v_, proj_v_;
+  double arrival_ = std::numeric_limits<double>::quiet_NaN();
+  double first_damage_ = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> spall_;
+  bool rear_half_early_ = false;
+  std::vector<DeepSnapshot> snaps_;
+  double min_dt_ = 0, first_dt_ = 0;
+  double min_gap_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace detail
+
+/// \brief Cone (ring) crack half-angle from the axis [deg] on a damage snapshot: the failed
+/// target particles (D = 1) outside the projectile's footprint, 4 spacings to a third of the
+/// depth from the contact edge (x = w/2, y = 0), binned by the angle of (|x| - w/2, -y) from the
+/// shot direction in 5 degree bins; the cone is the fullest bin between 20 and 85 degrees when it
+/// holds at least 8 particles and twice the mean of those bins, else none. `histogram` gets the
+/// 18 bin counts (0-90 degrees).
+inline std::optional<double> cone_half_angle(const DeepSnapshot& s, std::size_t target,
+                                             const DeepTargetConfig& cfg,
+                                             std::vector<double>& histogram) {
+  histogram.assign(18, 0.0);
+  const double hw = 0.5 * cfg.projectile_width;
+  const double rmin = 4 * cfg.spacing, rmax = cfg.target_depth / 3;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (s.body[i] != int(target) || s.damage[i] < 1) continue;
+    const double dx = std::abs(s.x[i]) - hw, dy = -s.y[i];
+    const double r = std::hypot(dx, dy);
+    if (dx <= 0 || dy <= 0 || r < rmin || r > rmax) continue;
+    const double phi = std::atan2(dx, dy) * 180.0 / M_PI;
+    histogram[std::min<std::size_t>(17, std::size_t(phi / 5.0))] += 1;
+  }
+  std::size_t best = 4;
+  double sum = 0;
+  int bins = 0;
+  for (std::size_t b = 4; b < 17; ++b) {  // 20-85 deg
+    sum += histogram[b];
+    ++bins;
+    if (histogram[b] > histogram[best]) best = b;
+  }
+  const double mean = sum / bins;
+  if (histogram[best] < 8 || histogram[best] < 2 * mean) return std::nullopt;
+  return 5.0 * double(best) + 2.5;
+}
+
+/// \brief Steps of a decelerating velocity history: the plateaus between them are the local
+/// maxima of dv/dt (where the deceleration is least), dv/dt taken by central differences over
+/// +-`window` [s]; a step is the fall from one plateau (the start value first) to the next when
+/// it exceeds `threshold` [m/s] (smaller falls merge into the next step).
+inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
+                                                const std::vector<double>& v, double threshold,
+                                                double window) {
+  std::vector<VelocityStep> out;
+  const std::size_t n = t.size();
+  if (n < 3) return out;
+  std::vector<double> rate(n, 0.0);
+  for (std::size_t k = 0, lo = 0, hi = 0; k < n; ++k) {
+    while (t[lo] < t[k] - window) ++lo;
+    while (hi + 1 < n && t[hi + 1] <= t[k] + window) ++hi;
+    rate[k] = t[hi] > t[lo] ? (v[hi] - v[lo]) / (t[hi] - t[lo]) : 0.0;
+  }
+  double plateau = v.front(), started = t.front();
+  bool falling = false;
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    if (!falling) {
+      if (v[k] < plateau - threshold) falling = true;
+      continue;
+    }
+    // A plateau: dv/dt at a local maximum, at least `window` after the fall began.
+    if (rate[k] >= rate[k - 1] && rate[k] > rate[k + 1] && t[k] > t.front() + window) {
+      if (plateau - v[k] < threshold) continue;
+      VelocityStep st;
+      st.time_s = t[k];
+      st.before_m_per_s = plateau;
+      st.after_m_per_s = v[k];
+      out.push_back(st);
+      plateau = v[k];
+      started = t[k];
+      falling = false;
+    }
+  }
+  (void)started;
+  return out;
+}
+
+/// \brief Adds the body `b` made of material preset `name` to `sim` (the concrete model is known
+/// only here, so the run itself is compiled once for every pair of presets).
+template <class S>
+std::size_t add_preset_body(Simulation<S>& sim, const scene::Body<2>& b, const std::string& name,
+                            bool damage) {
+  std::size_t index = 0;
+  material::presets::visit_preset(
+      name, [&](const auto& model) { index = sim.add_body(b, model); }, damage);
+  return index;
+}
+
+inline double preset_longitudinal_speed(const std::string& name) {
+  double c = 0;
+  material::presets::visit_preset(name,
+                                  [&](const auto& m) { c = material::longitudinal_speed(m); });
+  return c;
+}
+
+/// \brief Runs the deep-target case with scheme S. Extra observers (progress, snapshots) run
+/// beside the case's own. A run stopped by the health check returns what it recorded up to
+/// the failure, with health_failure set.
+template <class S = DeepTargetScheme<>, class... Obs>
+DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
+  using V = Vec<2, double>;
+  cfg.validate();
+  Simulation<S> sim;
+  sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
+  sim.contact = contact::PenaltyContact(cfg.contact_kappa, cfg.fragment_friction);
+  sim.integrator = time::Leapfrog(cfg.cfl);
+  sim.bonds.failed_pairs = cfg.failed_pairs;
+  if constexpr (S::Hourglass::enabled) sim.hourglass.alpha = cfg.hourglass;
+  // The health check's runaway speed is relative to the impact velocity (HealthLimits).
+
+  const double s = cfg.spacing;
+  auto rows = [&](double len) { return double(std::max(1L, std::lround(len / s))) * s; };
+  const double half_w = 0.5 * rows(cfg.target_width), half_p = 0.5 * rows(cfg.projectile_width);
+  scene::Body<2> projectile, target;
+  projectile.name = "projectile";
+  target.name = "target";
+  projectile.spacing = target.spacing = s;
+  projectile.h_ratio = target.h_ratio = cfg.h_ratio;
+  projectile.box.lo = V(cfg.half ? 0.0 : -half_p, 0.0);
+  projectile.box.hi = V(half_p, rows(cfg.projectile_length));
+  target.box.lo = V(cfg.half ? 0.0 : -half_w, -rows(cfg.target_depth));
+  target.box.hi = V(half_w, 0.0);
+  projectile.velocity = V(0.0, -cfg.velocity);
+  projectile.interaction = sph::ListKind::all;  // a metal that flows past 2h
+  target.interaction = sph::ListKind::fixed;    // the ceramic keeps its springs
+  const std::size_t pb = add_preset_body(sim, projectile, cfg.projectile_material, cfg.damage);
+  const std::size_t tb = add_preset_body(sim, target, cfg.target_material, cfg.damage);
+  sim.contact.set_friction(pb, tb, cfg.friction);
+  if (cfg.half) sim.boundaries.add({V(0.0, 0.0), V(1.0, 0.0)});
+
+  const double cl = preset_longitudinal_speed(cfg.target_material);
+  detail::DeepTargetWatch watch(cfg, pb, tb, cl);
+  observe::EnergyTally<2> energies(10);
+  DeepTargetResult r;
+  r.cl_target = cl;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    sim.run(cfg.end_time, watch, energies, extra...);
+  } catch (const HealthError& e) {
+    r.health_failure = e.what();
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  watch.finish(r);
+  r.particles = sim.owned();
+  r.ghosts = sim.particles().size() - sim.owned();
+  r.steps = sim.step_count();
+  r.broken_springs = sim.broken_springs();
+  r.failed_springs = sim.springs().failed();
+  r.correction_fallbacks = sim.correction_fallbacks();
+  const double f = cfg.symmetry_factor();
+  for (auto e : energies.rows()) {
+    for (double* v : {&e.kinetic, &e.internal, &e.contact, &e.plastic_work, &e.viscous_heat,
+                      &e.boundary, &e.boundary_work, &e.friction_heat})
+      *v *= f;
+    r.energies.push_back(e);
+  }
+  r.energy_closure = energies.closure_error();
+  r.kinetic_energy_0 = r.energies.empty() ? 0.0 : r.energies.front().kinetic;
+  // The cone at 5 us (A4), from the snapshot taken at the first step at or after 5 us.
+  for (const auto& snap : r.snapshots)
+    if (snap.time_s >= 5e-6 * (1 - 1e-9) && snap.time_s < 5e-6 + 2 * r.first_dt_s) {
+      r.cone_half_angle_deg = cone_half_angle(snap, tb, cfg, r.cone_histogram);
+      break;
+    }
+  // Steps of the projectile's rear face: falls of more than 10 m/s between plateaus, dv/dt over
+  // +-0.25 us.
+  r.projectile_steps = velocity_steps(r.gauge_time, r.projectile_velocity, 10.0, 0.25e-6);
+  return r;
+}
+
+}  // namespace cases

@@ -1,0 +1,307 @@
+// SPDX-License-Identifier: MIT
+// Deep-target impact (chapter section 7.5, fig. 7.13, "distal boundary effect"): a 4340 steel
+// strip (Johnson-Cook, Mie-Grueneisen, all-neighbour SPH) at 715 m/s on a deep SiC block (JH-1
+// table 7.1, pseudo-springs), 2D plane strain, half model by default. Writes the gauges, the
+// energies by mechanism, damage snapshots, VTK, and a summary with the checks of
+// shared/reference/impact-cases.md §6(A); plot.py draws them. Exit status 3 when the health
+// check stopped the run (every output up to the failure is written), 2 on bad input.
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <sstream>
+
+#include <shatter/io/csv.hpp>
+#include <shatter/io/json.hpp>
+#include <shatter/observe/output.hpp>
+#include <shatter/version.hpp>
+
+#include "deep_target/case.hpp"
+
+namespace sc = cases;
+namespace ob = shatter::observe;
+namespace io = shatter::io;
+
+namespace {
+
+std::string us_label(double t) {
+  return fmt::format("{:g}us", std::round(t * 1e8) / 100.0);
+}
+
+std::vector<double> parse_times(const std::string& list) {
+  std::vector<double> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    std::size_t used = 0;
+    double t = 0;
+    try {
+      t = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size())
+      throw shatter::ParameterError("deep target: --snapshots: '" + item +
+                                    "' is not a time in seconds (e.g. 5e-6,8e-6)");
+    out.push_back(t);
+  }
+  return out;
+}
+
+void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& r,
+                   const std::string& out, int threads) {
+  io::write_csv(out + "/gauges.csv",
+                {"time_s", "rear_face_axis_velocity_m_per_s", "projectile_rear_velocity_m_per_s"},
+                {r.gauge_time, r.rear_velocity, r.projectile_velocity});
+  {
+    std::vector<std::vector<double>> c(11);
+    const double e0 = r.energies.empty() ? 0.0 : r.energies.front().total();
+    for (const auto& e : r.energies) {
+      const double closure = e0 != 0 ? (e.total() - e.boundary_work - e0) / e0 : 0.0;
+      for (auto [k, v] : {std::pair{0, e.time},
+                          {1, e.kinetic},
+                          {2, e.internal},
+                          {3, e.elastic()},
+                          {4, e.plastic_work},
+                          {5, e.viscous_heat},
+                          {6, e.friction_heat},
+                          {7, e.contact},
+                          {8, e.total()},
+                          {9, e.total() - e.boundary_work - e0},
+                          {10, closure}})
+        c[std::size_t(k)].push_back(v);
+    }
+    io::write_csv(
+        out + "/energies.csv",
+        {"time_s", "kinetic_J_per_m", "internal_J_per_m", "recoverable_internal_J_per_m",
+         "plastic_work_J_per_m", "artificial_heat_J_per_m", "friction_heat_J_per_m",
+         "contact_J_per_m", "total_J_per_m", "closure_error_J_per_m", "closure_error_relative"},
+        c);
+  }
+  std::vector<double> snap_t, pen, growth;
+  for (const auto& s : r.snapshots) {
+    io::write_csv(out + "/damage_" + us_label(s.requested_s) + ".csv",
+                  {"x_m", "y_m", "damage", "body"},
+                  {s.x, s.y, s.damage, std::vector<double>(s.body.begin(), s.body.end())});
+    snap_t.push_back(s.time_s);
+    pen.push_back(s.penetration_m);
+    growth.push_back(s.face_growth_m);
+  }
+  io::write_csv(out + "/cone_histogram.csv", {"angle_from_axis_deg", "failed_particles"},
+                {[] {
+                   std::vector<double> a;
+                   for (int b = 0; b < 18; ++b) a.push_back(5.0 * b + 2.5);
+                   return a;
+                 }(),
+                 r.cone_histogram.empty() ? std::vector<double>(18, 0.0) : r.cone_histogram});
+
+  io::JsonObject params;
+  params.set("projectile_material", cfg.projectile_material)
+      .set("target_material", cfg.target_material)
+      .set("projectile_width_m", cfg.projectile_width)
+      .set("projectile_length_m", cfg.projectile_length)
+      .set("target_width_m", cfg.target_width)
+      .set("target_depth_m", cfg.target_depth)
+      .set("velocity_m_per_s", cfg.velocity)
+      .set("spacing_m", cfg.spacing)
+      .set("h_ratio", cfg.h_ratio)
+      .set("end_time_s", cfg.end_time)
+      .set("half_model", cfg.half)
+      .set("damage", cfg.damage)
+      .set("failed_pairs", cfg.failed_pairs)
+      .set("friction_projectile_target", cfg.friction)
+      .set("friction_fragments", cfg.fragment_friction)
+      .set("hourglass", cfg.hourglass)
+      .set("alpha", cfg.alpha)
+      .set("beta", cfg.beta)
+      .set("cfl", cfg.cfl)
+      .set("contact_kappa", cfg.contact_kappa)
+      .set("snapshots_s", cfg.snapshots)
+      .set("threads", threads);
+  io::JsonObject scheme;
+  for (const auto& [slot, name] : shatter::policy_names<sc::DeepTargetScheme<>>())
+    scheme.set(std::string(slot), std::string(name));
+  std::vector<io::JsonObject> steps;
+  for (const auto& st : r.projectile_steps) {
+    io::JsonObject o;
+    o.set("time_s", st.time_s)
+        .set("before_m_per_s", st.before_m_per_s)
+        .set("after_m_per_s", st.after_m_per_s)
+        .set("drop_m_per_s", st.drop());
+    steps.push_back(o);
+  }
+  const double H = cfg.target_depth;
+  io::JsonObject s;
+  s.set("shatter_version", std::string(shatter::version_string))
+      .set("scheme", scheme)
+      .set("particles", r.particles)
+      .set("ghosts", r.ghosts)
+      .set("steps", r.steps)
+      .set("wall_time_s", r.wall_time_s)
+      .set("particle_steps_per_s", double(r.particles) * double(r.steps) / r.wall_time_s)
+      .set("completed", r.health_failure.empty());
+  if (r.health_failure.empty())
+    s.set_null("health_failure");
+  else
+    s.set("health_failure", r.health_failure);
+  s.set("target_longitudinal_speed_m_per_s", r.cl_target)
+      .set("kinetic_energy_0_J_per_m", r.kinetic_energy_0)
+      .set("rear_arrival_s", r.rear_arrival_s)
+      .set("rear_arrival_expected_s", H / r.cl_target)
+      .set("rear_first_motion_s", r.rear_first_motion_s)
+      .set("rear_rise_time_s", r.rear_rise_time_s)
+      .set("rear_peak_velocity_m_per_s", r.rear_peak_velocity)
+      .set("first_damage_time_s", r.first_damage_time_s)
+      .set("causality_violations", r.causality_violations)
+      .set("causality_margin_s", r.causality_margin_s)
+      .set("damage_apparent_speed_max_m_per_s", r.damage_apparent_speed)
+      .set("rear_half_failed_before_arrival", r.rear_half_failed_before_arrival)
+      .set("min_contact_distance_spacings", r.min_contact_distance);
+  if (r.rear_spall_onset_s)
+    s.set("rear_spall_onset_s", *r.rear_spall_onset_s);
+  else
+    s.set_null("rear_spall_onset_s");
+  if (r.cone_half_angle_deg)
+    s.set("cone_half_angle_deg", *r.cone_half_angle_deg);
+  else
+    s.set_null("cone_half_angle_deg");
+  s.set("snapshot_times_s", snap_t)
+      .set("penetration_m", pen)
+      .set("projectile_face_growth_m", growth)
+      .set("projectile_rear_velocity", steps)
+      .set("energy_closure", r.energy_closure)
+      .set("broken_springs", r.broken_springs)
+      .set("failed_springs", r.failed_springs)
+      .set("correction_fallbacks", r.correction_fallbacks)
+      .set("first_dt_s", r.first_dt_s)
+      .set("min_dt_s", r.min_dt_s)
+      .set("energy_units", "J/m, whole strip (half model x 2)")
+      .set("parameters", params);
+  s.write(out + "/summary.json");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sc::DeepTargetConfig cfg;
+  std::string out = "out/deep_target", damage = "on", half = "on", failed_pairs = "on",
+              snapshots = "5e-6,8e-6,10e-6,20e-6";
+  int threads = 0;
+  CLI::App app{
+      "Deep SiC target hit by a deformable 4340 steel strip (chapter section 7.5, fig. 7.13), "
+      "2D plane strain, pseudo-spring SPH (shatter). SI units throughout; energies per metre of "
+      "depth."};
+  std::vector<std::string> presets;
+  for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
+  app.add_option("--projectile-width", cfg.projectile_width, "Projectile width [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--projectile-length", cfg.projectile_length, "Projectile length [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--target-width", cfg.target_width, "Target width [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--target-depth", cfg.target_depth, "Target depth (thickness) [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--velocity", cfg.velocity, "Impact velocity [m/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--spacing", cfg.spacing, "Particle spacing of both bodies [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--projectile-material", cfg.projectile_material, "Projectile material preset")
+      ->check(CLI::IsMember(presets))
+      ->capture_default_str();
+  app.add_option("--target-material", cfg.target_material,
+                 "Target material preset (sic-jh1: table 7.1, rate constant C = 0.009)")
+      ->check(CLI::IsMember(presets))
+      ->capture_default_str();
+  app.add_option("--friction", cfg.friction,
+                 "Coulomb coefficient between projectile and target (0: frictionless)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--fragment-friction", cfg.fragment_friction,
+                 "Coulomb coefficient between separated target fragments (SiC failed slope)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--hourglass", cfg.hourglass,
+                 "Hourglass-control coefficient of the target's fixed stencil (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--damage", damage, "on: damage, failure and spring breaking; off: none")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--failed-pairs", failed_pairs,
+                 "on: failed springs carry compression and shear until they open; off: a broken "
+                 "spring ends the interaction")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--half", half, "on: half model with a symmetry plane on the axis; off: full")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--end-time", cfg.end_time, "End time [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--snapshots", snapshots,
+                 "Comma-separated times of the damage snapshots and VTK frames [s]")
+      ->capture_default_str();
+  app.add_option("--alpha", cfg.alpha, "Monaghan viscosity alpha")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--beta", cfg.beta, "Monaghan viscosity beta")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
+      ->check(CLI::Range(1.0, 3.0))
+      ->capture_default_str();
+  app.add_option("--cfl", cfg.cfl, "Courant number")
+      ->check(CLI::Range(1e-3, 1.0))
+      ->capture_default_str();
+  app.add_option("--out", out, "Output directory")->capture_default_str();
+  app.add_option("--threads", threads, "OpenMP threads (0: all)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    cfg.damage = damage == "on";
+    cfg.half = half == "on";
+    cfg.failed_pairs = failed_pairs == "on";
+    cfg.snapshots = parse_times(snapshots);
+    if (!app.count("--snapshots"))  // the default times that fall within the run
+      std::erase_if(cfg.snapshots, [&](double t) { return t > cfg.end_time * (1 + 1e-9); });
+    cfg.validate();
+    std::filesystem::create_directories(out);
+    shatter::set_thread_count(threads);
+    ob::Progress progress(cfg.end_time, 5.0);
+    std::vector<double> vtk_times = cfg.snapshots;
+    ob::VtkSnapshots vtk(out, "deep_target", vtk_times);
+    const auto r = sc::run_deep_target(cfg, progress, vtk);
+    write_outputs(cfg, r, out, shatter::thread_count());
+    fmt::print(
+        "particles {} (+{} ghosts)  steps {}  wall {:.1f} s  rear arrival {:.3f} us (H/C_l "
+        "{:.3f} us)  first damage {:.3f} us  rear spall {}  cone {}  energy closure {:.4f}  "
+        "broken springs {}  failed springs {}\n",
+        r.particles, r.ghosts, r.steps, r.wall_time_s, r.rear_arrival_s * 1e6,
+        cfg.target_depth / r.cl_target * 1e6, r.first_damage_time_s * 1e6,
+        r.rear_spall_onset_s ? fmt::format("{:.3f} us", *r.rear_spall_onset_s * 1e6) : "none",
+        r.cone_half_angle_deg ? fmt::format("{:.1f} deg", *r.cone_half_angle_deg) : "none",
+        r.energy_closure, r.broken_springs, r.failed_springs);
+    for (const auto& s : r.snapshots)
+      fmt::print("  t = {:.2f} us: nose penetration {:.3f} mm, face growth {:.3f} mm\n",
+                 s.time_s * 1e6, s.penetration_m * 1e3, s.face_growth_m * 1e3);
+    fmt::print("wrote {}/\n", out);
+    if (!r.health_failure.empty()) {
+      fmt::print(stderr, "deep_target: stopped by the health check: {}\n", r.health_failure);
+      return 3;
+    }
+    return 0;
+  } catch (const shatter::Error& e) {
+    fmt::print(stderr, "deep_target: {}\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    fmt::print(stderr, "deep_target: {}\n", e.what());
+    return 2;
+  }
+}

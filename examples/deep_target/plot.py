@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Plots of a deep-target run (examples/deep_target): the damage panels of chapter fig. 7.13
+(damage_<t>us.png, damage 0-1, projectile drawn in grey; a half model is mirrored about the
+axis for display), the energies by mechanism (energies.png) and the two gauges (gauges.png).
+
+Usage: /usr/bin/python3 examples/deep_target/plot.py OUT_DIR [OUT_DIR ...]
+Debian's matplotlib is installed for /usr/bin/python3."""
+import csv
+import glob
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    head, body = rows[0], rows[1:]
+    return {h: [float(r[k]) for r in body] for k, h in enumerate(head)}
+
+
+def damage_panel(path, out, summary):
+    c = columns(path)
+    half = summary["parameters"]["half_model"]
+    spacing = summary["parameters"]["spacing_m"]
+    x, y, d, b = c["x_m"], c["y_m"], c["damage"], c["body"]
+    if half:  # mirror the modelled half about the axis x = 0 for display
+        x = x + [-v for v in x]
+        y, d, b = y + y, d + d, b + b
+    tx = [1e3 * xi for xi, bi in zip(x, b) if bi == 1]
+    ty = [1e3 * yi for yi, bi in zip(y, b) if bi == 1]
+    td = [di for di, bi in zip(d, b) if bi == 1]
+    px = [1e3 * xi for xi, bi in zip(x, b) if bi == 0]
+    py = [1e3 * yi for yi, bi in zip(y, b) if bi == 0]
+    width = 1e3 * summary["parameters"]["target_width_m"]
+    depth = 1e3 * summary["parameters"]["target_depth_m"]
+    fig, ax = plt.subplots(figsize=(9, 9 * (depth + 25) / width + 0.8))
+    size = max(0.05, (72.0 * 9 * spacing * 1e3 / width) ** 2)
+    sc = ax.scatter(tx, ty, c=td, s=size, marker="s", cmap="jet", vmin=0, vmax=1, linewidths=0)
+    ax.scatter(px, py, c="0.55", s=size, marker="s", linewidths=0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    t_us = float(os.path.basename(path)[len("damage_"):-len("us.csv")])
+    ax.set_title(f"damage at {t_us:g} us ({summary['parameters']['velocity_m_per_s']:g} m/s, "
+                 f"spacing {1e3 * spacing:g} mm{', half model mirrored' if half else ''})")
+    fig.colorbar(sc, ax=ax, label="damage D [-]", shrink=0.6)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def energies(d):
+    c = columns(os.path.join(d, "energies.csv"))
+    t = [1e6 * v for v in c["time_s"]]
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for key, label in [("kinetic_J_per_m", "kinetic"), ("internal_J_per_m", "internal"),
+                       ("plastic_work_J_per_m", "plastic work"),
+                       ("artificial_heat_J_per_m", "artificial viscosity + hourglass heat"),
+                       ("recoverable_internal_J_per_m", "recoverable internal"),
+                       ("friction_heat_J_per_m", "friction heat"), ("contact_J_per_m", "contact"),
+                       ("total_J_per_m", "total")]:
+        ax.plot(t, c[key], label=label)
+    ax.set_xlabel("time [us]")
+    ax.set_ylabel("energy [J/m]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    worst = max(abs(v) for v in c["closure_error_relative"])
+    ax.set_title(f"energies (whole strip, per metre of depth); closure error {100 * worst:.2f}%")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "energies.png"), dpi=130)
+    plt.close(fig)
+
+
+def gauges(d, summary):
+    c = columns(os.path.join(d, "gauges.csv"))
+    t = [1e6 * v for v in c["time_s"]]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    a1.plot(t, c["rear_face_axis_velocity_m_per_s"])
+    a1.axvline(1e6 * summary["rear_arrival_expected_s"], color="k", ls="--", lw=0.8,
+               label="H / C_l")
+    if summary["rear_arrival_s"] is not None:
+        a1.axvline(1e6 * summary["rear_arrival_s"], color="r", ls=":", lw=0.8,
+                   label="half-peak arrival")
+    a1.set_ylabel("target rear face, axis [m/s]")
+    a1.legend(fontsize=8)
+    a1.grid(alpha=0.3)
+    a2.plot(t, c["projectile_rear_velocity_m_per_s"])
+    for s in summary["projectile_rear_velocity"]:
+        a2.axvline(1e6 * s["time_s"], color="r", ls=":", lw=0.8)
+    a2.set_ylabel("projectile rear face [m/s]")
+    a2.set_xlabel("time [us]")
+    a2.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "gauges.png"), dpi=130)
+    plt.close(fig)
+
+
+def main(dirs):
+    for d in dirs:
+        with open(os.path.join(d, "summary.json")) as f:
+            summary = json.load(f)
+        for path in sorted(glob.glob(os.path.join(d, "damage_*us.csv"))):
+            damage_panel(path, path[:-4] + ".png", summary)
+        energies(d)
+        gauges(d, summary)
+        print(f"plotted {d}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    main(sys.argv[1:])
