@@ -72,6 +72,9 @@ struct DeepTargetConfig {
   double cfl = 0.2;
   double alpha = 1.0, beta = 1.0;  ///< Monaghan viscosity (the examples' brittle default)
   double hourglass = 1.0;          ///< hourglass-control coefficient of the ceramic's stencil
+  /// How far a particle's correction gain may grow over its intact value
+  /// (sph::RandlesLibersky::max_gain_growth).
+  double max_gain_growth = 2.0;
   double contact_kappa = 1.0;      ///< penalty contact stiffness factor
   /// Coulomb coefficient between projectile and target: 0, frictionless, as impact-cases.md §6
   /// proposes (the chapter does not say).
@@ -105,6 +108,7 @@ struct DeepTargetConfig {
     require(cfl > 0 && cfl <= 1, w, "cfl", cfl, "(0, 1]");
     require(alpha >= 0 && beta >= 0, w, "viscosity alpha, beta", std::min(alpha, beta), "[0, inf)");
     require(hourglass >= 0, w, "--hourglass", hourglass, "[0, inf)");
+    require(max_gain_growth >= 1, w, "--max-gain-growth", max_gain_growth, "[1, inf)");
     require_positive(w, "contact kappa", contact_kappa);
     require(friction >= 0, w, "--friction", friction, "[0, inf)");
     require(fragment_friction >= 0, w, "--fragment-friction", fragment_friction, "[0, inf)");
@@ -395,8 +399,8 @@ inline std::optional<double> cone_half_angle(const DeepSnapshot& s, std::size_t 
 }
 
 /// \brief Steps of a decelerating velocity history: the plateaus between them are the local
-/// maxima of dv/dt (where the deceleration is least), dv/dt taken by central differences over
-/// +-`window` [s]; a step is the fall from one plateau (the start value first) to the next when
+/// maxima of dv/dt (where the deceleration is least) below a third of the step's steepest
+/// deceleration, dv/dt taken by central differences over +-`window` [s]; a step is the fall from one plateau (the start value first) to the next when
 /// it exceeds `threshold` [m/s] (smaller falls merge into the next step).
 inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
                                                 const std::vector<double>& v, double threshold,
@@ -410,15 +414,17 @@ inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
     while (hi + 1 < n && t[hi + 1] <= t[k] + window) ++hi;
     rate[k] = t[hi] > t[lo] ? (v[hi] - v[lo]) / (t[hi] - t[lo]) : 0.0;
   }
-  double plateau = v.front(), started = t.front();
+  double plateau = v.front(), started = t.front(), steepest = 0;
   bool falling = false;
   for (std::size_t k = 1; k + 1 < n; ++k) {
     if (!falling) {
-      if (v[k] < plateau - threshold) falling = true;
+      if (v[k] < plateau - threshold) falling = true, steepest = 0;
       continue;
     }
-    // A plateau: dv/dt at a local maximum, at least `window` after the fall began.
-    if (rate[k] >= rate[k - 1] && rate[k] > rate[k + 1] && t[k] > t.front() + window) {
+    steepest = std::min(steepest, rate[k]);
+    // A plateau: dv/dt at a local maximum where the deceleration has fallen below a third of
+    // the step's steepest.
+    if (rate[k] >= rate[k - 1] && rate[k] > rate[k + 1] && rate[k] > steepest / 3) {
       if (plateau - v[k] < threshold) continue;
       VelocityStep st;
       st.time_s = t[k];
@@ -464,6 +470,7 @@ DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
   sim.contact = contact::PenaltyContact(cfg.contact_kappa, cfg.fragment_friction);
   sim.integrator = time::Leapfrog(cfg.cfl);
   sim.bonds.failed_pairs = cfg.failed_pairs;
+  sim.correction.max_gain_growth = cfg.max_gain_growth;
   if constexpr (S::Hourglass::enabled) sim.hourglass.alpha = cfg.hourglass;
   // The health check's runaway speed is relative to the impact velocity (HealthLimits).
 

@@ -112,6 +112,7 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
       .set("friction_projectile_target", cfg.friction)
       .set("friction_fragments", cfg.fragment_friction)
       .set("hourglass", cfg.hourglass)
+      .set("max_gain_growth", cfg.max_gain_growth)
       .set("alpha", cfg.alpha)
       .set("beta", cfg.beta)
       .set("cfl", cfg.cfl)
@@ -229,6 +230,10 @@ int main(int argc, char** argv) {
   app.add_option("--hourglass", cfg.hourglass,
                  "Hourglass-control coefficient of the target's fixed stencil (0: off)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-gain-growth", cfg.max_gain_growth,
+                 "How far a particle's gradient-correction gain may grow over its intact value")
+      ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   app.add_option("--damage", damage, "on: damage, failure and spring breaking; off: none")
       ->check(CLI::IsMember({"on", "off"}))

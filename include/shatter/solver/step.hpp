@@ -3,22 +3,30 @@
 // One time step, phase by phase (kick-drift-kick leapfrog). `step` at the bottom of this file is
 // the whole sequence; each phase above it is a free function over the state and the policies it
 // uses:
-//   kick, drift                 v += dt/2 a, x += dt v
+//   kick                        v += dt/2 a
+//   old stress power            e += dt/2 sigma^n : L / rho with the configuration of the last
+//                               force pass (energy closes where factors and corrections change)
+//   drift                       x += dt v
 //   exchange_kinematics         communication: ghosts of x, v, m, h, rho (serial: nothing);
 //                               mirror ghosts of symmetry planes
 //   neighbours                  ordinary SPH rebuilds its list (re-sorting by cell every few
 //                               steps); fixed connectivity keeps the list of t = 0; contact
 //                               candidates (solver/neighbours.hpp)
+//   bonds                       spring factors from the damage of the last material update and
+//                               the pairs' stretch (failed springs open and close); interface
+//                               springs; before pass 1, so pass 1 and pass 2 see one set of
+//                               factors
 //   velocity gradient + material  per material group on its concrete model, one fused loop:
 //                               pair pass 1 (correction, velocity gradient), the material update
-//                               (continuity, Jaumann, strength, EOS, sound speed, energy) and the
-//                               particle's stress factor sigma C / rho^2 for pass 2
+//                               (continuity, Jaumann, strength, EOS, sound speed, the new
+//                               stress's half of the stress power) and the particle's stress
+//                               factor sigma C / rho^2 for pass 2
 //   refresh                     communication: ghosts of stress factors, correction, damage, c;
-//                               mirror ghosts likewise
-//   bonds                       spring factors from the new damage; interface springs
+//                               mirror ghosts likewise (and velocity gradients)
 //   forces                      pair pass 2 from the new stress, artificial viscosity (its heat
-//                               goes into the energy); formulation source terms
-//   contact, boundaries         penalty contact between bodies and fragments; walls
+//                               goes into the energy); hourglass control on the fixed stencil;
+//                               formulation source terms
+//   contact, boundaries         penalty contact with friction between bodies and fragments; walls
 //   kick, time step, health     v += dt/2 a; the global CFL / contact / wall step; the check
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -145,13 +153,15 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
       material::step_point(g.model, L3, dt, pt, state, /*stress_power=*/false);
       if constexpr (std::decay_t<decltype(g.model)>::has_damage) {
         // Failed material dilates by opening between particles (its springs open), not inside
-        // them: a failed particle carries no hydrostatic tension, so below the reference density
-        // its pressure is 0 either way, and its density stays at the reference (compare
-        // Spheral's relaxation of damaged density to rho0, failed-material-notes.md §1.2).
-        // Without the floor a fragment at a free surface, pulled apart by the few pairs it
-        // keeps, lowered its density without limit.
-        if (g.model.damage(state) >= 1 && pt.rho < g.model.reference_density())
-          pt.rho = g.model.reference_density();
+        // them: once a failed particle's pressure is 0 (it carries no hydrostatic tension), its
+        // density stops falling (compare Spheral's relaxation of damaged density to rho0,
+        // failed-material-notes.md §1.2). Its stress is the same either way; without the rule a
+        // fragment at a free surface, pulled apart by the few pairs it keeps, lowered its
+        // density without limit, and recompression had to fill that void first. (A floor at
+        // rho0 instead would hold JH-1's bulking pressure for ever: the particle could never
+        // dilate to relieve it, and pushed its neighbours apart until the end of the run.)
+        if (g.model.damage(state) >= 1 && !(pt.p > Real(0)) && pt.rho < ps.rho[i])
+          pt.rho = ps.rho[i];
       }
       // The new stress's half of the step's stress power (old_stress_power has the other),
       // with the densities the forces of this configuration use: pass 1's G_i has 1/rho_i of
