@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Set up a Debian 12 machine, build the deep-target example (Release), run the chapter's deep
 # SiC target hit by a 4340 steel strip at 715 m/s (section 7.5, fig. 7.13; 2D plane strain,
-# half model, 0.25 mm, to 20 us: about 3 minutes on 2 cores) and plot it. Extra arguments go to
+# half model, 0.25 mm, to 20 us: about 5 minutes on 2 cores) and plot it. Extra arguments go to
 # the example, e.g.  bash scripts/deep-target.sh --spacing 1e-3 --velocity 1000  (see --help).
 # Exit status: the example's (3 when the health check stopped the run; its outputs up to the
 # failure are written and plotted).

@@ -66,16 +66,17 @@ struct DeepTargetConfig {
   double spacing = 0.25e-3;          ///< lattice spacing of both bodies [m]
   double h_ratio = 1.5;              ///< smoothing length / spacing
   double end_time = 20e-6;           ///< [s]
-  /// Courant number: 0.2, below the examples' 0.3. With failed particles the energy closes to
-  /// 1.7% of the impact energy by 20 us at 0.2 and to 5% by 10 us at 0.3 (0.5 mm spacing; the
-  /// closing note of the deep-target work has the table).
-  double cfl = 0.2;
+  /// Courant number: 0.15, half the examples' 0.3. Failed particles with few closed pairs
+  /// are stiffer than intact ones (their correction gain is up to twice as large), and at the
+  /// usual step the energy drifts: at 0.25 mm the closure error by 20 us is 4.1% at 0.2 and
+  /// 1.4% at 0.15 (the closing note of the deep-target work has the table).
+  double cfl = 0.15;
   double alpha = 1.0, beta = 1.0;  ///< Monaghan viscosity (the examples' brittle default)
   double hourglass = 1.0;          ///< hourglass-control coefficient of the ceramic's stencil
   /// How far a particle's correction gain may grow over its intact value
   /// (sph::RandlesLibersky::max_gain_growth).
   double max_gain_growth = 2.0;
-  double contact_kappa = 1.0;      ///< penalty contact stiffness factor
+  double contact_kappa = 1.0;  ///< penalty contact stiffness factor
   /// Coulomb coefficient between projectile and target: 0, frictionless, as impact-cases.md §6
   /// proposes (the chapter does not say).
   double friction = 0.0;
@@ -400,8 +401,9 @@ inline std::optional<double> cone_half_angle(const DeepSnapshot& s, std::size_t 
 
 /// \brief Steps of a decelerating velocity history: the plateaus between them are the local
 /// maxima of dv/dt (where the deceleration is least) below a third of the step's steepest
-/// deceleration, dv/dt taken by central differences over +-`window` [s]; a step is the fall from one plateau (the start value first) to the next when
-/// it exceeds `threshold` [m/s] (smaller falls merge into the next step).
+/// deceleration, dv/dt taken by central differences over +-`window` [s]; a step is the fall from
+/// one plateau (the start value first) to the next when it exceeds `threshold` [m/s] (smaller falls
+/// merge into the next step).
 inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
                                                 const std::vector<double>& v, double threshold,
                                                 double window) {
