@@ -416,7 +416,7 @@ inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
     while (hi + 1 < n && t[hi + 1] <= t[k] + window) ++hi;
     rate[k] = t[hi] > t[lo] ? (v[hi] - v[lo]) / (t[hi] - t[lo]) : 0.0;
   }
-  double plateau = v.front(), started = t.front(), steepest = 0;
+  double plateau = v.front(), steepest = 0;
   bool falling = false;
   for (std::size_t k = 1; k + 1 < n; ++k) {
     if (!falling) {
@@ -434,11 +434,9 @@ inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
       st.after_m_per_s = v[k];
       out.push_back(st);
       plateau = v[k];
-      started = t[k];
       falling = false;
     }
   }
-  (void)started;
   return out;
 }
 

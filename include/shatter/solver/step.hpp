@@ -204,7 +204,7 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
 /// step (springs that fail, open and close); taking both halves with the new configuration's L
 /// created energy at every failure (18% of the impact energy by 10 us in the deep target).
 template <Scheme S>
-void old_stress_power(State<S>& st, const Policies<S>& pol, typename S::Real dt) {
+void old_stress_power(State<S>& st, typename S::Real dt) {
   using Real = typename S::Real;
   auto& ps = st.particles;
   const SymMat<S::dim, Real>* C = nullptr;
@@ -219,7 +219,6 @@ void old_stress_power(State<S>& st, const Policies<S>& pol, typename S::Real dt)
           Real(0.5) * dt * sigma.cwiseProduct(Real(0.5) * (L3 + L3.transpose())).sum() / ps.rho[i];
     });
   };
-  (void)pol;
   for (const auto& b : st.bodies) {
     if (S::Interaction::per_body && b.rebuilt)
       half(b.begin, b.end, st.rebuilt_pairs, sph::UnitWeights{});
@@ -438,7 +437,7 @@ void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   using Real = typename S::Real;
   const Real dt = std::min(clock.dt, max_dt);
   pol.integrator.kick(st.particles, Real(0.5) * dt);
-  old_stress_power(st, pol, dt);
+  old_stress_power(st, dt);
   pol.integrator.drift(st.particles, dt);
   pol.communication.exchange_kinematics(st);
   boundary_exchange_kinematics(st, pol);
