@@ -6,6 +6,11 @@
 struct Massless {
   static constexpr const char* name = "massless";
   static constexpr bool has_source = false;
+  static constexpr bool needs_correction = false;
+  template <int Dim, class Real>
+  static Real weight(const shatter::Vec<Dim, Real>&) {
+    return Real(1);
+  }
   template <int Dim, class Real>
   static shatter::Mat3<Real> velocity_gradient(const shatter::Mat<Dim, Real>& L,
                                                const shatter::Vec<Dim, Real>&,

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "shatter/boundary/concepts.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
+#include "shatter/formulation/cartesian.hpp"
 
 namespace shatter::boundary {
 
@@ -31,9 +33,12 @@ struct Wall {
 /// |F_t| = min(mu F_n, m |v_t| / dt) (Coulomb, capped so that one step never reverses v_t);
 /// its work (negative: dissipation) is accumulated in work() with the velocity at the step's
 /// end, v + dt/2 a, so that it is centred on the interval the force acts over in the leapfrog.
-template <int Dim, class Real = double>
+/// With a formulation whose particles weigh F::weight(x) times a Cartesian one (r-z: r, per
+/// radian), k is multiplied by that weight, so the wall pressure and sqrt(m/k) are unchanged.
+template <int Dim, class Real = double, class Formulation = formulation::Cartesian>
 class RigidWalls {
  public:
+  using formulation_type = Formulation;
   static constexpr bool enabled = true;
   static constexpr const char* name = "rigid-walls";
   double kappa = 1.0;  ///< penalty stiffness factor, as PenaltyContact's
@@ -51,16 +56,19 @@ class RigidWalls {
   const std::vector<Wall<Dim, Real>>& walls() const { return walls_; }
 
   /// Adds the wall accelerations to ps.a (called after every other force, so ps.a is then the
-  /// whole acceleration); returns the shortest sqrt(m / (2 k)) of the particles touching a wall
-  /// [s] (+inf when none does).
-  Real add_forces(Particles<Dim, Real>& ps, std::span<const Real> body_spacing, Real dt) {
+  /// whole acceleration) of the first `count` particles (all by default; with mirror ghosts the
+  /// owned ones); returns the shortest sqrt(m / (2 k)) of the particles touching a wall [s] (+inf
+  /// when none does).
+  Real add_forces(Particles<Dim, Real>& ps, std::span<const Real> body_spacing, Real dt,
+                  std::size_t count = std::numeric_limits<std::size_t>::max()) {
+    const std::size_t n = std::min(count, ps.size());
     Real tmin = std::numeric_limits<Real>::infinity();
     const bool friction =
         std::any_of(walls_.begin(), walls_.end(), [](const auto& w) { return w.friction > 0; });
-    if (friction) friction_.assign(ps.size(), Vec<Dim, Real>::Zero());
+    if (friction) friction_.assign(n, Vec<Dim, Real>::Zero());
     for (const auto& w : walls_) {
-      const Real t = parallel_min<Real>(
-          0, ps.size(), std::numeric_limits<Real>::infinity(), [&](std::size_t i) {
+      const Real t =
+          parallel_min<Real>(0, n, std::numeric_limits<Real>::infinity(), [&](std::size_t i) {
             const Real s = body_spacing[ps.body[i]];
             const Real d = (ps.x[i] - w.point).dot(w.normal);
             if (d >= Real(0.5) * s) return std::numeric_limits<Real>::infinity();
@@ -84,7 +92,7 @@ class RigidWalls {
     }
     if (friction) {
       double p = 0;  // serial sum: independent of the thread count
-      for (std::size_t i = 0; i < ps.size(); ++i)
+      for (std::size_t i = 0; i < n; ++i)
         p += double(friction_[i].dot(ps.v[i] + Real(0.5) * dt * ps.a[i]));
       work_ += p * double(dt);
     }
@@ -93,10 +101,12 @@ class RigidWalls {
 
   /// Energy stored in the walls' penalty springs [J], sum of k (s - 2d)^2 / 4 (per unit depth
   /// in 2D, per unit area in 1D).
-  double energy(const Particles<Dim, Real>& ps, std::span<const Real> body_spacing) const {
+  double energy(const Particles<Dim, Real>& ps, std::span<const Real> body_spacing,
+                std::size_t count = std::numeric_limits<std::size_t>::max()) const {
     double u = 0;
+    const std::size_t n = std::min(count, ps.size());
     for (const auto& w : walls_)
-      for (std::size_t i = 0; i < ps.size(); ++i) {
+      for (std::size_t i = 0; i < n; ++i) {
         const Real s = body_spacing[ps.body[i]];
         const Real d = (ps.x[i] - w.point).dot(w.normal);
         if (d < Real(0.5) * s) u += 0.25 * double(stiffness(ps, i, s) * (s - 2 * d) * (s - 2 * d));
@@ -110,7 +120,10 @@ class RigidWalls {
 
  private:
   Real stiffness(const Particles<Dim, Real>& ps, std::size_t i, Real s) const {
-    return Real(kappa) * ps.rho[i] * ps.c[i] * ps.c[i] * std::pow(s, Real(Dim - 2));
+    Real k = Real(kappa) * ps.rho[i] * ps.c[i] * ps.c[i] * std::pow(s, Real(Dim - 2));
+    if constexpr (!std::is_same_v<Formulation, formulation::Cartesian>)
+      k *= std::abs(Formulation::weight(ps.x[i]));
+    return k;
   }
   std::vector<Wall<Dim, Real>> walls_;
   std::vector<Vec<Dim, Real>> friction_;

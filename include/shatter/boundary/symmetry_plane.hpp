@@ -2,15 +2,18 @@
 #pragma once
 // Symmetry planes by mirror ghosts, for half (and quarter) models.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "shatter/boundary/concepts.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/core/types.hpp"
+#include "shatter/formulation/cartesian.hpp"
 
 namespace shatter::boundary {
 
@@ -34,9 +37,16 @@ struct Plane {
 /// The ghosts of bodies on fixed connectivity are made once, at t = 0 (solver: after the first
 /// re-sort, before the fixed connectivity), and join that list; the ghosts of bodies that
 /// rebuild their list every step are made again after every drift, before the list is rebuilt.
-template <int Dim, class Real = double>
+///
+/// With a formulation whose particle weight is not 1 (formulation::Axisymmetric: r, per
+/// radian), a ghost weighs its source's mass times weight(x') / weight(x): the axis r = 0 gives
+/// ghosts of mass -m (the odd continuation of the weight r, see formulation/axisymmetric.hpp),
+/// a plane z = z0 ghosts of mass m; other planes are refused there. The ghost of the axis takes
+/// the stress factor A R.
+template <int Dim, class Real = double, class Formulation = formulation::Cartesian>
 class SymmetryPlanes {
  public:
+  using formulation_type = Formulation;
   static constexpr bool enabled = true;
   static constexpr const char* name = "symmetry-planes";
   using VecD = Vec<Dim, Real>;
@@ -48,6 +58,14 @@ class SymmetryPlanes {
     require(n > Real(0), "SymmetryPlanes", "|normal|", double(n), "(0, inf)");
     Plane<Dim, Real> u = p;
     u.normal /= n;
+    if constexpr (!std::is_same_v<Formulation, formulation::Cartesian>) {
+      // r-z: the axis (r = 0, normal along r) or a plane z = z0 (normal along z).
+      const bool axis = std::abs(u.normal[1]) < Real(1e-12) && u.point[0] == Real(0);
+      const bool axial = std::abs(u.normal[0]) < Real(1e-12);
+      require(axis || axial, "SymmetryPlanes (axisymmetric)", "plane normal's r component",
+              double(u.normal[0]),
+              "0 (a plane z = z0) or +-1 through r = 0 (the axis): no other plane is a symmetry");
+    }
     planes_.push_back(u);
   }
   const std::vector<Plane<Dim, Real>>& planes() const { return planes_; }
@@ -116,7 +134,10 @@ class SymmetryPlanes {
       const auto& pl = planes_[plane_[k]];
       ps.x[g] = ps.x[i] - Real(2) * (ps.x[i] - pl.point).dot(pl.normal) * pl.normal;
       ps.v[g] = reflect(pl.normal, ps.v[i]);
-      ps.m[g] = ps.m[i];
+      if constexpr (std::is_same_v<Formulation, formulation::Cartesian>)
+        ps.m[g] = ps.m[i];
+      else
+        ps.m[g] = ps.m[i] * Formulation::weight(ps.x[g]) / Formulation::weight(ps.x[i]);
       ps.h[g] = ps.h[i];
       ps.rho[g] = ps.rho[i];
     }
@@ -141,7 +162,13 @@ class SymmetryPlanes {
       ps.c[g] = ps.c[i];
       ps.e[g] = ps.e[i];
       const MatD r = R.template topLeftCorner<Dim, Dim>();
-      if (A && A->size() == ps.size()) (*A)[g] = r * (*A)[i] * r;
+      if (A && A->size() == ps.size()) {
+        (*A)[g] = r * (*A)[i] * r;
+        // Across the r-z axis (a ghost whose weight has the other sign): A R, the mirror image
+        // with its r row negated (formulation/axisymmetric.hpp explains why).
+        if constexpr (!std::is_same_v<Formulation, formulation::Cartesian>)
+          if ((ps.m[g] < Real(0)) != (ps.m[i] < Real(0))) (*A)[g] = (*A)[i] * r;
+      }
       if (C && C->size() == ps.size()) (*C)[g] = SymMat<Dim, Real>::from(r * (*C)[i].matrix() * r);
       if (damage && damage->size() == ps.size()) (*damage)[g] = (*damage)[i];
       if (L && L->size() == ps.size()) (*L)[g] = r * (*L)[i] * r;

@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "shatter/contact/concepts.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
+#include "shatter/formulation/cartesian.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 
 namespace shatter::contact {
@@ -26,7 +28,10 @@ namespace shatter::contact {
 /// The stiffness k = kappa * M_ij * s_ij^(Dim-2) scales with the harmonic mean of the two
 /// longitudinal moduli M = rho c^2 [Pa], so the contact layer is about as stiff as kappa lattice
 /// spacings of the material: a stress sigma closes the gap by ~ sigma/(kappa M) of a spacing.
-/// (F is a force per unit depth in 2D and per unit area in 1D, as the particle masses are.)
+/// (F is a force per unit depth in 2D and per unit area in 1D, as the particle masses are; with
+/// a formulation whose particles weigh F::weight(x) times a Cartesian one, e.g. per radian r in
+/// r-z, k is multiplied by the pair's mean weight, so the contact pressure and the spring's
+/// time scale sqrt(m/k) stay those of the Cartesian contact.)
 /// The normal force is antisymmetric (momentum exact) and conservative, with potential energy
 /// k (d0 - r)^2 / 2 per pair; the stable time step of the pair spring is reported to the
 /// driver. Default kappa = 1: the interface is one spacing of material thick in compliance,
@@ -40,7 +45,9 @@ namespace shatter::contact {
 /// conserved and the heat is tallied (friction_heat()). The coefficient mu is `friction` for
 /// every pair of bodies, and for fragments of one body (particles whose spring has separated),
 /// unless set_friction() gave that pair of bodies its own. Default 0: frictionless.
-struct PenaltyContact {
+template <class Formulation = formulation::Cartesian>
+struct BasicPenaltyContact {
+  using formulation_type = Formulation;
   static constexpr bool enabled = true;
   static constexpr const char* name = "penalty";
   double kappa = 1.0;
@@ -49,8 +56,8 @@ struct PenaltyContact {
   double skin = 0.5;
   double friction = 0.0;  ///< Coulomb coefficient mu of every pair without its own [-]
 
-  PenaltyContact() = default;
-  explicit PenaltyContact(double k, double mu = 0.0) : kappa(k), friction(mu) {
+  BasicPenaltyContact() = default;
+  explicit BasicPenaltyContact(double k, double mu = 0.0) : kappa(k), friction(mu) {
     require_positive("PenaltyContact", "stiffness factor kappa", k);
     require(mu >= 0.0, "PenaltyContact", "friction coefficient", mu, "[0, inf)");
   }
@@ -82,7 +89,11 @@ struct PenaltyContact {
   Real stiffness(const Particles<Dim, Real>& ps, std::size_t i, std::size_t j, Real s) const {
     const Real Mi = ps.rho[i] * ps.c[i] * ps.c[i], Mj = ps.rho[j] * ps.c[j] * ps.c[j];
     const Real M = Real(2) * Mi * Mj / (Mi + Mj);
-    return Real(kappa) * M * std::pow(s, Real(Dim - 2));
+    Real k = Real(kappa) * M * std::pow(s, Real(Dim - 2));
+    if constexpr (!std::is_same_v<Formulation, formulation::Cartesian>)
+      k *= Real(0.5) *
+           (std::abs(Formulation::weight(ps.x[i])) + std::abs(Formulation::weight(ps.x[j])));
+    return k;
   }
 
   /// Adds contact accelerations to ps.a and the friction heat of a step dt [s] to ps.e (none
@@ -110,7 +121,9 @@ struct PenaltyContact {
             const Real kij = stiffness(ps, i, j, s);
             const Real fn = kij * (s - r);
             f.noalias() += (fn / r) * xij;
-            const Real mred = ps.m[i] * ps.m[j] / (ps.m[i] + ps.m[j]);
+            // |m|: the mirror ghosts of an r-z axis weigh -m (formulation/axisymmetric.hpp).
+            const Real mi = std::abs(ps.m[i]), mj = std::abs(ps.m[j]);
+            const Real mred = mi * mj / (mi + mj);
             tmin = std::min(tmin, std::sqrt(mred / kij));
             if (rubs) {
               const Real mu = Real(friction_between(ps.body[i], ps.body[j]));
@@ -165,5 +178,8 @@ struct PenaltyContact {
   std::vector<double> heating_;  // scratch: each particle's friction heating rate [W]
   double heat_ = 0;
 };
+
+/// \brief Penalty contact of Cartesian particles (uniaxial strain, plane strain, 3D).
+using PenaltyContact = BasicPenaltyContact<>;
 
 }  // namespace shatter::contact

@@ -15,6 +15,14 @@ namespace shatter::formulation {
 struct Cartesian {
   static constexpr const char* name = "cartesian";
   static constexpr bool has_source = false;
+  static constexpr bool needs_correction = false;
+
+  /// The measure of a particle relative to the Cartesian one: 1 (contact and wall stiffnesses
+  /// and the hourglass pair weights scale with it).
+  template <int Dim, class Real>
+  static constexpr Real weight(const Vec<Dim, Real>& /*x*/) {
+    return Real(1);
+  }
 
   template <class Real, int Dim>
   static Real particle_mass(Real rho0, Real spacing, const Vec<Dim, Real>& /*x*/) {

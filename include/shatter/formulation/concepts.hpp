@@ -17,6 +17,10 @@ namespace shatter::formulation {
 /// - `F::velocity_gradient(L, x, v)`: the 3x3 velocity gradient [1/s] a material point sees from
 ///   the Dim x Dim gradient L of the pair pass (plane strain: zero out-of-plane rows and columns;
 ///   r-z: the hoop term v_r / r);
+/// - `F::weight(x)`: the measure of a particle at x relative to the Cartesian one (1; r-z: r,
+///   per radian), by which contact and wall stiffnesses and hourglass pair weights scale;
+/// - `F::needs_correction`: whether the formulation is consistent only with the gradient
+///   correction (r-z: its pair weights carry r);
 /// - `F::has_source`: whether `F::add_source(ps, i)` adds a term to the acceleration of particle
 ///   i after the pair pass (r-z: the hoop stress); false costs nothing.
 // Kept by hand: clang-format 14 mangles a conjunction of requires-expressions.
@@ -26,6 +30,8 @@ concept Formulation = requires(Real r, const Vec<Dim, Real>& x, const Mat<Dim, R
   { F::name } -> std::convertible_to<const char*>;
   { F::particle_mass(r, r, x) } -> std::convertible_to<Real>;
   { F::velocity_gradient(L, x, x) } -> std::convertible_to<Mat3<Real>>;
+  { F::weight(x) } -> std::convertible_to<Real>;
+  { F::needs_correction } -> std::convertible_to<bool>;
   { F::has_source } -> std::convertible_to<bool>;
 } && (!F::has_source || requires(Particles<Dim, Real>& ps, std::size_t i) { F::add_source(ps, i); });
 // clang-format on

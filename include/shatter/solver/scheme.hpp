@@ -107,6 +107,17 @@ constexpr bool check_scheme() {
   static_assert(!S::Hourglass::enabled || S::Interaction::fixed,
                 "scheme: hourglass control acts on the fixed stencil (Interaction = "
                 "sph::FixedConnectivity or sph::PerBody)");
+  static_assert(!S::Formulation::needs_correction || S::Correction::enabled,
+                "scheme: this formulation (e.g. formulation::Axisymmetric) is consistent only with "
+                "the gradient correction (Correction = sph::RandlesLibersky)");
+  if constexpr (requires { typename S::Contact::formulation_type; })
+    static_assert(std::is_same_v<typename S::Contact::formulation_type, typename S::Formulation>,
+                  "scheme: the contact policy's formulation differs from the scheme's (r-z: "
+                  "contact::BasicPenaltyContact<formulation::Axisymmetric>)");
+  if constexpr (requires { typename S::Boundaries::formulation_type; })
+    static_assert(std::is_same_v<typename S::Boundaries::formulation_type, typename S::Formulation>,
+                  "scheme: the boundaries' formulation differs from the scheme's (r-z: "
+                  "boundary::RigidWalls<2, Real, formulation::Axisymmetric>)");
   static_assert(std::is_same_v<typename S::Real, double> || std::is_same_v<typename S::Real, float>,
                 "scheme: Real must be double or float");
   return true;

@@ -141,8 +141,9 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
       if constexpr (S::Correction::enabled)
         if (!st.template get<field::CorrectionFloor>().empty())
           floor = st.template get<field::CorrectionFloor>()[i];
-      const bool ok = sph::velocity_gradient_at<typename S::Kernel>(ps, pairs, pol.correction, w, i,
-                                                                    L, Ci, floor);
+      const bool ok = sph::velocity_gradient_at<typename S::Kernel, typename S::Correction,
+                                                typename S::Formulation>(ps, pairs, pol.correction,
+                                                                         w, i, L, Ci, floor);
       material::Point<Real> pt;
       pt.rho = ps.rho[i];
       pt.e = ps.e[i];
@@ -287,21 +288,21 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
     const auto& L = st.template get<field::VelocityGradient>();
     auto hg = [&](std::size_t begin, std::size_t end) {
       if constexpr (State<S>::template has<field::ViscousHeat>)
-        sph::hourglass_pass<typename S::Kernel>(
+        sph::hourglass_pass<typename S::Kernel, typename S::Formulation>(
             begin, end, ps, st.pairs, L, pol.hourglass,
             detail::AddAndTallyHeating<Real>{ps.e.data(),
                                              st.template get<field::ViscousHeat>().data(), dt_heat},
             detail::weights(st));
       else
-        sph::hourglass_pass<typename S::Kernel>(begin, end, ps, st.pairs, L, pol.hourglass,
-                                                sph::AddHeating<Real>{ps.e.data(), dt_heat},
-                                                detail::weights(st));
+        sph::hourglass_pass<typename S::Kernel, typename S::Formulation>(
+            begin, end, ps, st.pairs, L, pol.hourglass, sph::AddHeating<Real>{ps.e.data(), dt_heat},
+            detail::weights(st));
     };
     for (const auto& b : st.bodies)
       if (!b.rebuilt) hg(b.begin, b.end);
   }
   if constexpr (S::Formulation::has_source)
-    parallel_for(0, ps.size(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
+    parallel_for(0, st.owned(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
 }
 
 /// \brief Ghosts of boundaries that keep them (symmetry planes): kinematics after the drift.
@@ -423,7 +424,8 @@ void set_correction_floors(State<S>& st, const Policies<S>& pol) {
       for (std::size_t i = b.begin; i < b.end; ++i) {
         Eigen::SelfAdjointEigenSolver<Mat<S::dim, Real>> es;
         es.computeDirect(C[i].matrix(), Eigen::EigenvaluesOnly);
-        const Real gain = es.eigenvalues()[S::dim - 1];  // 1 / lambda_min(M_i)
+        // 1 / lambda_min(M_i), of M_i / weight_i as velocity_gradient_at inverts it
+        const Real gain = es.eigenvalues()[S::dim - 1] * S::Formulation::weight(st.particles.x[i]);
         if (gain > Real(0) && std::isfinite(gain))
           floor[i] = Real(1) / (gain * Real(pol.correction.max_gain_growth));
       }

@@ -18,13 +18,16 @@
 // force takes from the kinetic energy (total energy conserved by the semi-discrete equations,
 // as with the artificial viscosity in pair_rates.hpp). For a linear velocity field with the
 // corrected (exact) L, gamma_ij = 0: smooth fields are untouched to second order.
+#include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "shatter/core/fields.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/core/types.hpp"
+#include "shatter/formulation/cartesian.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 #include "shatter/sph/concepts.hpp"
 #include "shatter/sph/pair_rates.hpp"
@@ -61,7 +64,8 @@ static_assert(Hourglass<NoHourglass> && Hourglass<RateHourglass>);
 /// [W/kg] to `heat(i, de_i)` (StoreHeating or AddHeating, as the force pass does). L holds the
 /// velocity gradients of pass 1 for every particle a row of the list reaches. Gather form: each
 /// particle writes only its own entries.
-template <class K, int Dim, class Real, class Heat, class Weights = UnitWeights>
+template <class K, class F = formulation::Cartesian, int Dim, class Real, class Heat,
+          class Weights = UnitWeights>
 void hourglass_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps,
                     const neighbour::PairList& pairs, const std::vector<Mat<Dim, Real>>& L,
                     const RateHourglass& hg, Heat heat, Weights weights = {}) {
@@ -73,19 +77,25 @@ void hourglass_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps
     const M& Li = L[i];
     V acc = V::Zero();
     Real q = 0;
-    detail::for_each_pair<K>(ps, pairs, weights, i,
-                             [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
-                               const V vij = vi - ps.v[j];
-                               const V gamma = vij - Real(0.5) * (Li * xij + L[j] * xij);
-                               const Real mu =
-                                   hij * gamma.dot(xij) / (r * r + Real(0.01) * hij * hij);
-                               const Real pij = -alpha * Real(0.5) * (ps.c[i] + ps.c[j]) * mu /
-                                                (Real(0.5) * (ps.rho[i] + ps.rho[j]));
-                               const Real fmp = f * ps.m[j] * pij;
-                               const V g = s * xij;
-                               acc.noalias() -= fmp * g;
-                               q += Real(0.5) * fmp * vij.dot(g);
-                             });
+    detail::for_each_pair<K>(
+        ps, pairs, weights, i,
+        [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
+          const V vij = vi - ps.v[j];
+          const V gamma = vij - Real(0.5) * (Li * xij + L[j] * xij);
+          const Real mu = hij * gamma.dot(xij) / (r * r + Real(0.01) * hij * hij);
+          const Real pij =
+              -alpha * Real(0.5) * (ps.c[i] + ps.c[j]) * mu / (Real(0.5) * (ps.rho[i] + ps.rho[j]));
+          Real fmp = f * ps.m[j] * pij;
+          if constexpr (!std::is_same_v<F, formulation::Cartesian>)
+            // |m_j| over the pair's mean |weight|: symmetric, and the
+            // mass of a plane-strain particle (ghosts of an r-z axis
+            // weigh -m).
+            fmp = f * std::abs(ps.m[j]) * pij /
+                  (Real(0.5) * (std::abs(F::weight(ps.x[i])) + std::abs(F::weight(ps.x[j]))));
+          const V g = s * xij;
+          acc.noalias() -= fmp * g;
+          q += Real(0.5) * fmp * vij.dot(g);
+        });
     ps.a[i] += acc;
     heat(i, q);
   });

@@ -21,11 +21,13 @@
 // classical form of Libersky et al. (1993) and Gray, Monaghan & Swift (2001).
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/core/types.hpp"
+#include "shatter/formulation/cartesian.hpp"
 #include "shatter/kernel/concepts.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 #include "shatter/sph/concepts.hpp"
@@ -99,7 +101,13 @@ inline void for_each_pair(const Particles<Dim, Real>& ps, const neighbour::PairL
 /// is parallel to x_ij; it is accumulated as such (upper triangle), so C_i = M_i^-1 is stored
 /// symmetric and L_i = G_i C_i uses exactly the stored C_i that pass 2 uses. `floor` is the
 /// particle's own lower bound on the eigenvalues of M_i (RandlesLibersky::invert; 0: none).
-template <class K, class Corr, int Dim, class Real, class Weights = UnitWeights>
+///
+/// With a formulation F whose masses carry a weight (r-z: m_j = rho r_j A_j per radian), M_i is
+/// about F::weight(x_i) I rather than I: it is inverted as M_i / weight_i, so the correction's
+/// bounds (gain, condition, floor) mean what they mean in Cartesian coordinates, and the stored
+/// C_i = (M_i / weight_i)^-1 / weight_i is the inverse of M_i itself.
+template <class K, class Corr, class F = formulation::Cartesian, int Dim, class Real,
+          class Weights = UnitWeights>
 inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                                  const Corr& corr, Weights weights, std::size_t i,
                                  Mat<Dim, Real>& L, SymMat<Dim, Real>& C, Real floor = Real(0)) {
@@ -137,7 +145,14 @@ inline bool velocity_gradient_at(const Particles<Dim, Real>& ps, const neighbour
       });
   if constexpr (Corr::enabled) {
     M Ci;
-    const bool ok = corr.invert(Mi.matrix(), interacting, Ci, floor);
+    bool ok;
+    if constexpr (std::is_same_v<F, formulation::Cartesian>) {
+      ok = corr.invert(Mi.matrix(), interacting, Ci, floor);
+    } else {
+      const Real wi = F::weight(ps.x[i]);
+      ok = corr.invert(M(Mi.matrix() / wi), interacting, Ci, floor);
+      Ci /= wi;
+    }
     C = SymMat<Dim, Real>::from(Ci);
     L = G * C.matrix();  // C^T = C
     return ok;
@@ -226,6 +241,9 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
                                const Real fm = f * ps.m[j];
                                acc.noalias() += fm * ((Ai + A[j]) * g);
                                if constexpr (Visc::enabled) {
+                                 // |m_j|: dissipative for the ghosts of an r-z axis too, which
+                                 // weigh -m (formulation/axisymmetric.hpp); m_j > 0 otherwise.
+                                 const Real fma = std::abs(fm);
                                  const V vij = vi - ps.v[j];
                                  const Real vx = vij.dot(xij);
                                  if (vx < Real(0)) {
@@ -235,8 +253,8 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
                                    V gbar = g;
                                    if constexpr (Corr::enabled)
                                      gbar = Real(0.5) * (Ci + C[j].matrix()) * g;
-                                   acc.noalias() -= fm * pij * gbar;
-                                   q += Real(0.5) * fm * pij * vij.dot(gbar);
+                                   acc.noalias() -= fma * pij * gbar;
+                                   q += Real(0.5) * fma * pij * vij.dot(gbar);
                                  }
                                }
                              });

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Symmetry planes and rigid walls in one boundary policy (a half or quarter model, or the axis
+// of an r-z model, striking a wall).
+#include <algorithm>
+#include <span>
+
+#include "shatter/boundary/rigid_wall.hpp"
+#include "shatter/boundary/symmetry_plane.hpp"
+#include "shatter/formulation/cartesian.hpp"
+
+namespace shatter::boundary {
+
+/// \brief SymmetryPlanes (mirror ghosts) together with RigidWalls: the walls act on the owned
+/// particles, and the ghosts then mirror their sources' whole accelerations, wall forces
+/// included, so a wall normal to a symmetry plane acts on both halves alike. The walls' energy
+/// and friction work are those of the owned particles. Add planes with `add` and walls with
+/// `walls.add`.
+template <int Dim, class Real = double, class Formulation = formulation::Cartesian>
+class SymmetryAndWalls : public SymmetryPlanes<Dim, Real, Formulation> {
+  using Base = SymmetryPlanes<Dim, Real, Formulation>;
+
+ public:
+  using formulation_type = Formulation;
+  static constexpr const char* name = "symmetry-planes+rigid-walls";
+  RigidWalls<Dim, Real, Formulation> walls;
+
+  Real add_forces(Particles<Dim, Real>& ps, std::span<const Real> body_spacing, Real dt) {
+    const Real t = walls.add_forces(ps, body_spacing, dt, ps.size() - this->ghosts());
+    return std::min(t, Base::add_forces(ps, body_spacing, dt));
+  }
+  double energy(const Particles<Dim, Real>& ps, std::span<const Real> body_spacing) const {
+    return walls.energy(ps, body_spacing, ps.size() - this->ghosts());
+  }
+  double work() const { return walls.work(); }
+};
+
+}  // namespace shatter::boundary

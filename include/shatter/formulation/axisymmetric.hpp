@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cmath>
+
+#include "shatter/core/error.hpp"
+#include "shatter/core/particles.hpp"
+#include "shatter/core/types.hpp"
+#include "shatter/formulation/concepts.hpp"
+
+namespace shatter::formulation {
+
+/// \brief Axisymmetric (r-z) particles in 2D: coordinate 0 is the radius r >= 0, coordinate 1
+/// the axial coordinate z, and the hoop direction theta is the third axis of the 3x3 stress.
+/// Each particle stands for a ring; its mass is per radian, m = rho0 r s^2 [kg/rad] (multiply
+/// masses, forces, momenta and energies by 2 pi for the whole ring: the examples report J).
+///
+/// The pair passes stay those of plane strain (sph/pair_rates.hpp) with these masses, as in
+/// the cylindrical SPH of Petschek & Libersky (1993, J. Comput. Phys. 109, 76-83), whose
+/// particle "mass" is the mass per radian r rho A. What makes that consistent here is the
+/// gradient correction: the corrected velocity gradient is exact for linear fields for any
+/// positive pair weights, so weights m_j / rho_i = r_j A_j give the r-z gradient of v, and the
+/// correction absorbs the 1/r of the weights. The momentum pair force is the variational
+/// partner of that gradient (Bonet & Lok 1999), i.e. the weak form of the r-z divergence with
+/// the volume element r dr dz,
+///     (1/r) [d(r s_rr)/dr + d(s_rz)/dz ...] = (div s)_rz + (s . e_r) / r,
+/// which is the cylindrical divergence except for the hoop stress. The formulation adds the
+/// rest:
+/// - the hoop strain rate D_tt = v_r / r in the 3x3 velocity gradient the material sees
+///   (continuity, strength and EOS then see the full 3D deformation);
+/// - the hoop stress term of the radial momentum equation, dv_r/dt += -sigma_tt / (rho r): the
+///   variational force of the hoop stress power m sigma_tt v_r / (rho r), so the energy
+///   equation (which has sigma_tt D_tt) and the momentum equation close together. Axial momentum
+///   sum m v_z is conserved to round-off (pair forces are antisymmetric, the source is radial).
+///
+/// The axis is a plane of symmetry r = 0 (boundary::SymmetryPlanes<2, Real, Axisymmetric> with
+/// the plane x = 0): mirror ghosts at -r give the particles near the axis a full neighbourhood,
+/// zero radial velocity on the axis and zero shear traction there (the reflective axis of
+/// Petschek & Libersky 1993). Two choices make the particles within a kernel of the axis as
+/// accurate as interior ones (tests/formulation, the spinning disc, measures both):
+/// - the ghost of the axis weighs -m, the odd continuation of the weight r, so every lattice sum
+///   near the axis sees the linear weight r on a full stencil, as an interior particle does
+///   (with +m, the weight |r| whose kink the kernel smooths, the first two rows miss part of
+///   s_rr / r: errors of ~15 omega^2 R against the exact hoop balance);
+/// - its stress factor A = sigma C / rho^2 (C ~ 1/r) is A R (R the mirror), not R A R: the r row
+///   of the continuation, which makes the radial pair force consistent (R A R leaves the first
+///   row with half the hoop term unbalanced: an isotropic stress would push the axis row
+///   outwards by ~ sigma / (rho s)), and the z row of the mirror image, which keeps the axial
+///   pair forces across the axis antisymmetric, so axial momentum is exact. The price: the
+///   radial forces across the axis are not the exact variational partner of the stress power,
+///   so energy near the axis closes to the truncation error (8e-4 of the stress power for
+///   random fields in the test; the runs' energy closure is unchanged at 1e-3) instead of to
+///   round-off.
+/// Pair terms that must not change sign with the weight (artificial viscosity, hourglass
+/// control, contact) use |m|. Lattice particles sit at r >= s/2, so 1/r stays bounded. Needs
+/// the gradient correction (solver::check_scheme refuses a scheme without it).
+struct Axisymmetric {
+  static constexpr const char* name = "axisymmetric";
+  static constexpr bool has_source = true;
+  static constexpr bool needs_correction = true;
+
+  /// The measure of a particle relative to plane strain's: r [m] (per radian). Odd across the
+  /// axis: the mirror ghost at -r of the axis weighs -m (see the class comment).
+  template <int Dim, class Real>
+  static Real weight(const Vec<Dim, Real>& x) {
+    static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
+    return x[0];
+  }
+
+  /// rho0 r s^2 [kg/rad] of a lattice particle at x = (r, z); r must be positive.
+  template <class Real, int Dim>
+  static Real particle_mass(Real rho0, Real spacing, const Vec<Dim, Real>& x) {
+    static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
+    require(x[0] > Real(0), "formulation::Axisymmetric", "radius r of a particle", double(x[0]),
+            "(0, inf) m: the axis is r = 0 and the body lies at r > 0");
+    return rho0 * x[0] * spacing * spacing;
+  }
+
+  /// The in-plane L with the hoop rate v_r / r as the (theta, theta) entry [1/s].
+  template <int Dim, class Real>
+  static Mat3<Real> velocity_gradient(const Mat<Dim, Real>& L, const Vec<Dim, Real>& x,
+                                      const Vec<Dim, Real>& v) {
+    static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
+    Mat3<Real> L3 = embed3<Dim>(L);
+    L3(2, 2) = v[0] / x[0];
+    return L3;
+  }
+
+  /// dv_r/dt += -sigma_tt / (rho r) [m/s^2] at particle i.
+  template <int Dim, class Real>
+  static void add_source(Particles<Dim, Real>& ps, std::size_t i) {
+    static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
+    const Real sigma_tt = ps.S[i].c[2] - ps.p[i];
+    ps.a[i][0] -= sigma_tt / (ps.rho[i] * ps.x[i][0]);
+  }
+};
+
+static_assert(Formulation<Axisymmetric, 2>);
+
+}  // namespace shatter::formulation
