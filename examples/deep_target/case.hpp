@@ -54,7 +54,8 @@ struct DeepTargetScheme : SchemeDefaults<2> {
   using Materials = material::Set<
       material::Elastic<material::Linear<double>>, material::JH1<material::Polynomial<double>>,
       material::JH2<material::Polynomial<double>>, material::JHB<material::Polynomial<double>>,
-      material::JohnsonCook<material::MieGruneisen<double>>>;
+      material::JohnsonCook<material::MieGruneisen<double>>,
+      material::JohnsonCook<material::Linear<double>>>;
 };
 
 /// \brief The checks the impact cases' configurations share (members of these names): spacing,

@@ -41,9 +41,10 @@ template <int Dim, class K>
 struct Scheme : shatter::SchemeDefaults<Dim> {
   using Kernel = K;
   using Bonds = shatter::bond::PseudoSpring<shatter::bond::MeanDamage>;
-  using Materials = m::Set<m::Elastic<m::Linear<double>>, m::JH1<m::Polynomial<double>>,
-                           m::JH2<m::Polynomial<double>>, m::JHB<m::Polynomial<double>>,
-                           m::JohnsonCook<m::MieGruneisen<double>>>;
+  using Materials =
+      m::Set<m::Elastic<m::Linear<double>>, m::JH1<m::Polynomial<double>>,
+             m::JH2<m::Polynomial<double>>, m::JHB<m::Polynomial<double>>,
+             m::JohnsonCook<m::MieGruneisen<double>>, m::JohnsonCook<m::Linear<double>>>;
 };
 
 template <int Dim, class K, class Model>

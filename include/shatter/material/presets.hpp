@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "shatter/core/error.hpp"
+#include "shatter/material/eos/linear.hpp"
 #include "shatter/material/eos/mie_gruneisen.hpp"
 #include "shatter/material/eos/polynomial.hpp"
 #include "shatter/material/strength/jh1.hpp"
@@ -125,10 +126,39 @@ inline JohnsonCook<MieGruneisen<double>> al6061_jc() {
   return {MieGruneisen<double>(2703, 5240, 1.40, 1.97, 0.48), q};
 }
 
+/// \brief 42CrMo4 steel JC, the Taylor-bar set of DynELA's impact samples (pantale/DynELA-v.-4.0,
+/// Documentation/Samples-Impacts.tex, as impact-cases.md §4 T1 gives it): A 806 MPa, B 614 MPa,
+/// n 0.168, C 0.0089 (reference rate 1/s), m 1.1, E 206.9 GPa, nu 0.3, rho 7830 kg/m^3,
+/// cp 460 J/(kg K), T_m 1540 C, T_0 20 C, Taylor-Quinney 0.9. Hypoelastic with the linear EOS
+/// K = E / (3 (1 - 2 nu)) = 172.4 GPa and G = E / (2 (1 + nu)) = 79.6 GPa, as the FEM reference
+/// runs (no EOS is given there). No damage constants are given: failure off.
+inline JohnsonCook<Linear<double>> steel42crmo4_jc() {
+  constexpr double E = 206.9 * GPa, nu = 0.3;
+  JohnsonCookParams<double> q;
+  q.G = E / (2 * (1 + nu)), q.A = 806 * MPa, q.B = 614 * MPa, q.n = 0.168, q.C = 0.0089;
+  q.m = 1.1, q.T_room = 293.15, q.T_melt = 1540 + 273.15, q.cp = 460, q.chi = 0.9;
+  q.failure = false;
+  return {Linear<double>(7830, E / (3 * (1 - 2 * nu))), q};
+}
+
+/// \brief OFHC copper JC: strength Johnson & Cook 1983 (A 90 MPa, B 292 MPa, n 0.31, C 0.025,
+/// m 1.09, T_m 1356 K), damage Johnson & Cook 1985 (0.54, 4.89, -3.03, 0.014, 1.12), as
+/// physics-notes §3 lists them [L]; G 46 GPa and cp 383 J/(kg K) (the 1983 paper's table ?).
+/// Mie-Grueneisen rho0 8930 kg/m^3, C0 3940 m/s, S1 1.489, Gamma0 2.02, a 0.47 (Steinberg 1991
+/// [L]).
+inline JohnsonCook<MieGruneisen<double>> cu_ofhc_jc() {
+  JohnsonCookParams<double> q;
+  q.G = 46 * GPa, q.A = 90 * MPa, q.B = 292 * MPa, q.n = 0.31, q.C = 0.025, q.m = 1.09;
+  q.T_room = 293, q.T_melt = 1356, q.cp = 383, q.chi = 0.9;
+  q.D1 = 0.54, q.D2 = 4.89, q.D3 = -3.03, q.D4 = 0.014, q.D5 = 1.12;
+  return {MieGruneisen<double>(8930, 3940, 1.489, 2.02, 0.47), q};
+}
+
 /// \brief Names accepted by visit_preset, in a stable order.
-inline constexpr std::array<std::string_view, 9> preset_names() {
+inline constexpr std::array<std::string_view, 11> preset_names() {
   return {"sic-jh1",      "b4c-jh2",   "glass-jh2",   "ceramic-jh2-1994", "aln-jhb-illustrative",
-          "steel4340-jc", "al2024-jc", "al2024t3-jc", "al6061-jc"};
+          "steel4340-jc", "al2024-jc", "al2024t3-jc", "al6061-jc",        "42crmo4-jc",
+          "cu-ofhc-jc"};
 }
 
 /// \brief Calls f(model) with the concrete model type of preset `name`, its failure algorithm
@@ -170,6 +200,14 @@ void visit_preset(std::string_view name, F&& f, bool failure = true) {
   }
   if (name == "al6061-jc") {
     f(al6061_jc().with_failure(failure));
+    return;
+  }
+  if (name == "42crmo4-jc") {
+    f(steel42crmo4_jc());  // no damage constants: failure stays off
+    return;
+  }
+  if (name == "cu-ofhc-jc") {
+    f(cu_ofhc_jc().with_failure(failure));
     return;
   }
   std::string valid;
