@@ -1,21 +1,155 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// What the examples' command lines and summaries share: snapshot-time lists, time labels of
-// file names, the scheme's policy names for the summary, and the exit status of bad input.
+// What the examples' command lines and summaries share: validators of numeric options with
+// readable messages, the machine's cores and available memory, snapshot-time lists, time labels
+// of file names, the scheme's policy names for the summary, and the exit status of bad input.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <shatter/core/error.hpp>
 #include <shatter/io/json.hpp>
 #include <shatter/solver/scheme.hpp>
 
 namespace cases {
+
+namespace detail {
+/// Why `text` is no value: it is the next option (a value was left out), or empty; "" if neither.
+inline std::string missing_value(const std::string& text) {
+  if (text.empty()) return "no value given";
+  if (text.size() > 1 && text[0] == '-' &&
+      (std::isalpha(static_cast<unsigned char>(text[1])) || text[1] == '-'))
+    return "no value given (the next argument '" + text + "' is an option)";
+  return "";
+}
+/// `text` as a finite double, whole text used; else the message saying why not.
+inline std::string parse_real(const std::string& text, double& v) {
+  if (auto m = missing_value(text); !m.empty()) return m;
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v)) return "'" + text + "' is not a number";
+  return "";
+}
+}  // namespace detail
+
+/// \brief A CLI11 validator: a real number in [lo, hi] (an end at +-infinity is open, and
+/// `open_lo` excludes lo), with a message that names the value and the range, e.g. "--spacing:
+/// -1e-4 is out of range: must be > 0 [m]" (CLI11's own Range prints the bound of an open end
+/// with all 309 digits of the largest double, and calls text "not in range").
+inline CLI::Validator real_in(double lo, double hi, bool open_lo = false, std::string unit = "") {
+  std::string want;
+  if (std::isinf(hi))
+    want = fmt::format("{} {:g}", open_lo ? ">" : ">=", lo);
+  else
+    want = fmt::format("in {}{:g}, {:g}]", open_lo ? "(" : "[", lo, hi);
+  if (!unit.empty()) want += " [" + unit + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (auto m = detail::parse_real(text, v); !m.empty())
+          return m + ": expected a number " + want;
+        if (v < lo || (open_lo && v == lo) || v > hi)
+          return text + " is out of range: must be " + want;
+        return "";
+      },
+      want);
+}
+/// \brief A real number > 0 (optionally with its unit for the message).
+inline CLI::Validator positive(std::string unit = "") {
+  return real_in(0.0, std::numeric_limits<double>::infinity(), true, std::move(unit));
+}
+/// \brief A real number >= 0.
+inline CLI::Validator non_negative(std::string unit = "") {
+  return real_in(0.0, std::numeric_limits<double>::infinity(), false, std::move(unit));
+}
+/// \brief A real number in [lo, hi].
+inline CLI::Validator in_range(double lo, double hi, std::string unit = "") {
+  return real_in(lo, hi, false, std::move(unit));
+}
+/// \brief A whole number in [lo, hi].
+inline CLI::Validator whole_in(long lo, long hi) {
+  const std::string want = fmt::format("a whole number in [{}, {}]", lo, hi);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        if (auto m = detail::missing_value(text); !m.empty()) return m + ": expected " + want;
+        std::size_t used = 0;
+        long v = 0;
+        try {
+          v = std::stol(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size()) return "'" + text + "' is not " + want;
+        if (v < lo || v > hi) return text + " is out of range: must be " + want;
+        return "";
+      },
+      want);
+}
+/// \brief A text value that is not the next option (a string option given no value would
+/// otherwise take the next flag, e.g. "--out --dim 2" writing into a folder named "--dim").
+inline CLI::Validator given() {
+  return CLI::Validator([](std::string& text) { return detail::missing_value(text); }, "");
+}
+
+/// Cores of this machine (at least 1).
+inline int machine_cores() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+/// \brief The --threads option: a whole number, 0 for all cores.
+inline CLI::Validator threads_option() {
+  return whole_in(0, 4096);
+}
+
+/// \brief Warns (stderr) when --threads asks for more threads than the machine has cores: the
+/// run is accepted (and records the number it was given) but oversubscribes the cores.
+inline void warn_threads(const char* who, int threads) {
+  if (threads > machine_cores())
+    fmt::print(stderr,
+               "{}: warning: --threads {} is more than the {} cores of this machine; the run "
+               "oversubscribes them and will be slower, not faster\n",
+               who, threads, machine_cores());
+}
+
+/// \brief Memory this machine can give a new process now [bytes]: MemAvailable of
+/// /proc/meminfo (free memory plus what the kernel can reclaim), else the free physical pages
+/// (sysconf), else 0 (unknown).
+inline double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string key; in >> key;) {
+    double kb = 0;
+    std::string unit;
+    in >> kb >> unit;
+    if (key == "MemAvailable:") return kb * 1024.0;
+  }
+  const long pages = sysconf(_SC_AVPHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
+}
+
+/// A byte count for people: "512 kB", "3.2 MB", "41.0 GB".
+inline std::string human_bytes(double b) {
+  if (b < 1e6) return fmt::format("{:.0f} kB", b / 1e3);
+  if (b < 1e9) return fmt::format("{:.1f} MB", b / 1e6);
+  return fmt::format("{:.1f} GB", b / 1e9);
+}
 
 /// A time as it appears in file names: 5e-6 -> "5us", 2.5e-6 -> "2.5us" (to 0.01 us).
 inline std::string us_label(double t) {
