@@ -49,8 +49,8 @@ template <int Dim, class K, class Corr, class Inter>
 Row run_one(const sc::FlyerPlateConfig& cfg) {
   const auto sic = shatter::material::make_elastic(3215.0, 449e9, 0.16);
   const auto r = sc::run_flyer_plate<Scheme<Dim, K, Corr, Inter>>(cfg, sic);
-  return {Dim,       K::name,     Corr::name, Inter::name,   cfg.h_ratio, cfg.spacing,
-          cfg.alpha, r.particles, r.steps,    r.wall_time_s, r.l1_error};
+  return {Dim,       K::name,     Corr::name, Inter::name,   cfg.h_ratio,    cfg.spacing,
+          cfg.alpha, r.particles, r.steps,    r.wall_time_s, r.l1_difference};
 }
 
 template <int Dim, class K>

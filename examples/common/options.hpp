@@ -144,11 +144,12 @@ inline double available_memory_bytes() {
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
 }
 
-/// A byte count for people: "512 kB", "3.2 MB", "41.0 GB".
+/// A byte count for people: "512 kB", "3.2 MB", "41.0 GB", "32.5 TB".
 inline std::string human_bytes(double b) {
   if (b < 1e6) return fmt::format("{:.0f} kB", b / 1e3);
   if (b < 1e9) return fmt::format("{:.1f} MB", b / 1e6);
-  return fmt::format("{:.1f} GB", b / 1e9);
+  if (b < 1e12) return fmt::format("{:.1f} GB", b / 1e9);
+  return fmt::format("{:.1f} TB", b / 1e12);
 }
 
 /// A time as it appears in file names: 5e-6 -> "5us", 2.5e-6 -> "2.5us" (to 0.01 us).

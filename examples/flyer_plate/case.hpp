@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <shatter/analysis/plate_impact.hpp>
@@ -78,7 +79,8 @@ struct FlyerPlateConfig {
   double velocity = 148.0;             ///< impact velocity [m/s]
   double flyer_thickness = 3.128e-3;   ///< w [m]
   double target_thickness = 6.256e-3;  ///< 2w [m]
-  double width = 50e-3;                ///< lateral extent in 2D [m] (free lateral edges)
+  double width = 50e-3;                ///< lateral extent along y in 2D and 3D [m] (free edges)
+  double depth = 0;                    ///< lateral extent along z in 3D [m]; 0: the width
   double spacing = 0.1955e-3;          ///< lattice spacing [m]
   double h_ratio = 1.2;                ///< smoothing length / spacing
   double end_time = 3.5e-6;            ///< [s]
@@ -86,8 +88,11 @@ struct FlyerPlateConfig {
   double cfl = 0.3;                    ///< Courant number
   double contact_kappa = 1.0;          ///< penalty contact stiffness factor
   /// End of the L1 window [s]; 0 selects min(end time, 6w/C_l, arrival of the edge release on
-  /// the centre line in 2D).
+  /// the centre line in 2D and 3D).
   double l1_window = 0.0;
+
+  /// Lateral extent along axis d = 1 (y) or 2 (z) [m].
+  double extent(int d) const { return d == 2 && depth > 0 ? depth : width; }
 
   void validate(int dim) const {
     const char* w = "flyer plate";
@@ -99,6 +104,9 @@ struct FlyerPlateConfig {
             fmt::format("[flyer thickness = {:g}, inf)", flyer_thickness), "m");
     if (dim > 1)
       require(width >= 4 * spacing, w, "width", width,
+              fmt::format("[4 spacings = {:g}, inf)", 4 * spacing), "m");
+    if (dim > 2 && depth > 0)
+      require(depth >= 4 * spacing, w, "depth", depth,
               fmt::format("[4 spacings = {:g}, inf)", 4 * spacing), "m");
     require(h_ratio > 0.5 && h_ratio <= 4.0, w, "h-ratio (h / spacing)", h_ratio, "(0.5, 4]");
     require_positive(w, "end time", end_time, "s");
@@ -116,16 +124,27 @@ struct FlyerPlateResult {
   std::vector<double> flyer_time, flyer_velocity;  ///< flyer mean velocity [s], [m/s]
   std::vector<observe::EnergyRecord> energies;
   std::vector<Vec<Dim, double>> momentum;
-  ElasticPlateImpact exact;  ///< exact elastic solution for the same geometry
+  /// Exact elastic solution for the same geometry (one material: the whole history; flyer and
+  /// target of different materials: the first pulse only, see run_flyer_on_target).
+  ElasticPlateImpact exact;
+  bool one_material = true;   ///< flyer and target have the same density and wave speed
+  double target_density = 0;  ///< reference density of the target [kg/m^3]
   std::size_t particles = 0, steps = 0, probe_particles = 0, correction_fallbacks = 0;
   std::size_t contact_searches = 0;  ///< contact-candidate searches over the run
+  std::size_t bytes = 0;             ///< heap bytes of the state and search grid at the end
   double wall_time_s = 0;
-  double l1_window_s = 0;     ///< the L1 error is taken over [0, l1_window_s]
-  double l1_error = 0;        ///< normalised L1 error against the exact elastic solution
-  double arrival_time_s = 0;  ///< free surface at half the impact velocity, rising
+  double l1_window_s = 0;  ///< the L1 difference is taken over [0, l1_window_s]
+  /// Normalised L1 difference of the free-surface history from the exact elastic pulse over the
+  /// window (analysis::l1_error): the error of an elastic run, and for a run whose material
+  /// yields, fails or spalls a measure of how far it departs from the elastic pulse.
+  double l1_difference = 0;
+  /// Free surface at half the plateau velocity, rising [s]; NaN when the run ends before it.
+  double arrival_time_s = 0;
   double peak_velocity = 0;
-  Pullback pullback;           ///< plateau, first minimum, Delta v_sp
-  double spall_stress_pa = 0;  ///< 0.5 rho0 C_l Delta v_sp (acoustic approximation) [Pa]
+  Pullback pullback;  ///< plateau, first minimum, Delta v_sp
+  /// 0.5 rho0 C_l Delta v_sp of the target (acoustic approximation) [Pa]; meaningful only with a
+  /// spall signal (pullback.recovered).
+  double spall_stress_pa = 0;
   /// Distance of the spall plane from the target's free surface [m]; NaN when none formed:
   /// the median position of the target's broken springs within a quarter width of the centre.
   double spall_plane_position_m = std::numeric_limits<double>::quiet_NaN();
@@ -137,29 +156,22 @@ struct FlyerPlateResult {
   std::vector<int> final_body;
 };
 
-/// \brief Runs the flyer-plate scene with scheme S and material `model` for flyer and target.
-/// Extra observers (snapshots, progress) are called beside the built-in probes.
-template <class S, class Model, class... Obs>
-FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Model& model,
-                                         Obs&... extra) {
-  constexpr int dim = S::dim;
-  using V = Vec<dim, double>;
-  cfg.validate(dim);
-  Simulation<S> sim;
-  if constexpr (S::Viscosity::enabled) sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
-  if constexpr (S::Contact::enabled) sim.contact = contact::PenaltyContact(cfg.contact_kappa);
-  sim.integrator = time::Leapfrog(cfg.cfl);
-
-  scene::Body<dim> flyer, target;
+/// \brief The flyer (body 0) and target (body 1) of the scene: whole numbers of rows, laid from
+/// the impact plane x = 0 outwards, so the facing rows are one spacing apart at t = 0 whatever
+/// the spacing (a thickness that is no multiple of it must not leave a gap at the impact face),
+/// and centred across the width (y) and depth (z).
+template <int Dim>
+std::pair<scene::Body<Dim>, scene::Body<Dim>> flyer_plate_bodies(const FlyerPlateConfig& cfg) {
+  using V = Vec<Dim, double>;
+  scene::Body<Dim> flyer, target;
   flyer.name = "flyer";
   target.name = "target";
-  // Whole numbers of rows, laid from the impact plane x = 0 outwards, so the facing rows are one
-  // spacing apart at t = 0 whatever the spacing (a thickness that is no multiple of it must not
-  // leave a gap at the impact face), and centred across the width.
   const double s = cfg.spacing;
-  const double half_width = 0.5 * std::max(1L, std::lround(cfg.width / s)) * s;
-  flyer.box.lo = V::Constant(-half_width);
-  flyer.box.hi = V::Constant(half_width);
+  for (int d = 1; d < Dim; ++d) {
+    const double half = 0.5 * double(std::max(1L, std::lround(cfg.extent(d) / s))) * s;
+    flyer.box.lo[d] = -half;
+    flyer.box.hi[d] = half;
+  }
   target.box = flyer.box;
   flyer.box.lo[0] = -double(std::max(1L, std::lround(cfg.flyer_thickness / s))) * s;
   flyer.box.hi[0] = 0.0;
@@ -169,9 +181,134 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   flyer.h_ratio = target.h_ratio = cfg.h_ratio;
   flyer.velocity = V::Zero();
   flyer.velocity[0] = cfg.velocity;
-  sim.add_body(flyer, model);
-  const std::size_t tb = sim.add_body(target, model);
+  return {flyer, target};
+}
 
+/// \brief Particles of the scene in `dim` dimensions, counted from the lattice without building
+/// it (a double: a mistyped spacing can ask for more than any integer type holds).
+inline double flyer_plate_particles(const FlyerPlateConfig& cfg, int dim) {
+  const double s = cfg.spacing;
+  double n = std::max(1.0, std::round(cfg.flyer_thickness / s)) +
+             std::max(1.0, std::round(cfg.target_thickness / s));
+  for (int d = 1; d < dim; ++d) n *= std::max(1.0, std::round(cfg.extent(d) / s));
+  return n;
+}
+
+/// \brief What a scene will need, known before it is allocated.
+struct FlyerPlateEstimate {
+  double particles = 0;  ///< exact (flyer_plate_particles)
+  double entries = 0;    ///< interaction-list entries (pseudo-springs): interior count, an upper
+                         ///< bound
+  double bytes = 0;      ///< heap bytes of the state and the search grid
+  double dt = 0;         ///< first time step [s]: cfl h / (C_l + v), C_l the faster material's
+  double steps = 0;      ///< end time / dt (the step grows a little as the pulse passes)
+};
+
+/// The policies of scheme S set from the configuration.
+template <class S>
+void configure(Simulation<S>& sim, const FlyerPlateConfig& cfg) {
+  if constexpr (S::Viscosity::enabled) sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
+  if constexpr (S::Contact::enabled) sim.contact = contact::PenaltyContact(cfg.contact_kappa);
+  sim.integrator = time::Leapfrog(cfg.cfl);
+}
+
+/// \brief Density [kg/m^3] and longitudinal wave speed [m/s] of flyer and target: all the run
+/// needs to know of the two materials once their bodies are added.
+struct PlateMaterials {
+  double rho_f = 0, cl_f = 0, rho_t = 0, cl_t = 0;
+  bool one() const { return rho_f == rho_t && cl_f == cl_t; }
+};
+
+/// \brief Adds the flyer (body 0) of `fm` and the target (body 1) of `tm` to `sim`. The only
+/// step that knows the material types, so everything else is compiled once per scheme.
+template <class S, class FlyerModel, class TargetModel>
+PlateMaterials add_flyer_plate_bodies(Simulation<S>& sim, const FlyerPlateConfig& cfg,
+                                      const FlyerModel& fm, const TargetModel& tm) {
+  const auto [flyer, target] = flyer_plate_bodies<S::dim>(cfg);
+  sim.add_body(flyer, fm);
+  sim.add_body(target, tm);
+  return {double(fm.reference_density()), longitudinal_speed(fm), double(tm.reference_density()),
+          longitudinal_speed(tm)};
+}
+
+/// \brief The probe scene of estimate_flyer_plate: `cfg` cut to 8 spacings across and at most
+/// 8 + 16 rows thick (a few dozen to a few thousand particles).
+inline FlyerPlateConfig probe_config(const FlyerPlateConfig& cfg) {
+  FlyerPlateConfig small = cfg;
+  small.width = std::min(cfg.width, 8 * cfg.spacing);
+  small.depth = std::min(cfg.extent(2), 8 * cfg.spacing);
+  small.flyer_thickness = std::min(cfg.flyer_thickness, 8 * cfg.spacing);
+  small.target_thickness = std::min(cfg.target_thickness, 16 * cfg.spacing);
+  return small;
+}
+
+/// \brief Estimates the particles, interaction-list entries, memory and steps of the scene
+/// `cfg` before it is built, from `probe`: a simulation of the same scheme holding the scene of
+/// probe_config(cfg) (add_flyer_plate_bodies). Memory: the bytes per particle and per list entry
+/// of the probe (every array of the state, solver::for_each_array, plus the search grid),
+/// times the scene's particles and its entries, these the particles times the lattice
+/// neighbours inside the kernel support of an interior particle (an upper bound).
+template <class S>
+FlyerPlateEstimate estimate_flyer_plate(const FlyerPlateConfig& cfg, Simulation<S>& probe,
+                                        const PlateMaterials& mats) {
+  constexpr int dim = S::dim;
+  cfg.validate(dim);
+  FlyerPlateEstimate e;
+  e.particles = flyer_plate_particles(cfg, dim);
+  configure(probe, probe_config(cfg));
+  probe.initialise();
+  const double n = double(probe.particles().size());
+  double per_particle = double(probe.search_bytes()), per_entry = 0;
+  solver::for_each_array(probe.state(), [&](auto tag, const auto& a) {
+    const double b = double(a.capacity() * sizeof(a[0]));
+    constexpr auto ext = decltype(tag)::extent;
+    const bool particle_sized = ext == field::Extent::particle || ext == field::Extent::group ||
+                                (ext == field::Extent::list && a.size() == n + 1);
+    (particle_sized ? per_particle : per_entry) += b;
+  });
+  const double probe_entries = std::max<double>(1.0, double(probe.pairs().entries()));
+  // Lattice points k != 0 with |k| < support * h / spacing: an interior particle's neighbours.
+  const double r = S::Kernel::support * cfg.h_ratio;
+  const int m = int(std::floor(r));
+  double neighbours = 0;
+  for (int i = -m; i <= m; ++i)
+    for (int j = dim > 1 ? -m : 0; j <= (dim > 1 ? m : 0); ++j)
+      for (int k = dim > 2 ? -m : 0; k <= (dim > 2 ? m : 0); ++k)
+        if ((i || j || k) && i * i + j * j + k * k < r * r) neighbours += 1;
+  e.entries = e.particles * neighbours;
+  e.bytes = e.particles * per_particle / n + e.entries * per_entry / probe_entries;
+  e.dt = cfg.cfl * cfg.h_ratio * cfg.spacing / (std::max(mats.cl_f, mats.cl_t) + cfg.velocity);
+  e.steps = std::ceil(cfg.end_time / e.dt);
+  return e;
+}
+
+/// \brief estimate_flyer_plate for flyer `fm` on target `tm` (builds its own probe).
+template <class S, class FlyerModel, class TargetModel>
+FlyerPlateEstimate estimate_flyer_on_target(const FlyerPlateConfig& cfg, const FlyerModel& fm,
+                                            const TargetModel& tm) {
+  cfg.validate(S::dim);
+  Simulation<S> probe;
+  const PlateMaterials mats = add_flyer_plate_bodies(probe, probe_config(cfg), fm, tm);
+  return estimate_flyer_plate(cfg, probe, mats);
+}
+
+/// \brief Runs the flyer-plate scene `cfg` in `sim`, which holds its flyer and target
+/// (add_flyer_plate_bodies) of materials `mats`. Extra observers (snapshots, progress) are
+/// called beside the built-in probes.
+///
+/// With one material (same density and wave speed) `exact` is the whole elastic history. With
+/// two, the first pulse of the 1D elastic solution: the contact face moves at u_p =
+/// v Z_f / (Z_f + Z_t) (Z = rho0 C_l, the impedance; Meyers 1994, Dynamic Behavior of
+/// Materials, ch. 3), so the free surface jumps to 2 u_p at wt / C_l,t and the pulse lasts the
+/// round trip in the flyer, 2w / C_l,f; what follows depends on the mismatch and is not
+/// modelled, so the L1 window ends with the first pulse.
+template <class S, class... Obs>
+FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulation<S>& sim,
+                                            const PlateMaterials& mats, Obs&... extra) {
+  constexpr int dim = S::dim;
+  cfg.validate(dim);
+  configure(sim, cfg);
+  const std::size_t tb = 1;
   observe::FreeSurfaceProbe probe(tb);
   observe::BodyMeanVelocity flyer_v(0);
   observe::EnergyTally<dim> energies(10);
@@ -190,26 +327,37 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
   r.probe_particles = probe.particles();
   r.correction_fallbacks = sim.correction_fallbacks();
   r.contact_searches = sim.contact_searches();
+  r.bytes = sim.bytes();
   // Exact solution with the lattice's actual thicknesses (rows x spacing).
   const double w = std::lround(cfg.flyer_thickness / cfg.spacing) * cfg.spacing;
   const double wt = std::lround(cfg.target_thickness / cfg.spacing) * cfg.spacing;
-  r.exact = {cfg.velocity, w, wt, longitudinal_speed(model)};
+  const double cl_f = mats.cl_f, cl_t = mats.cl_t, rho_f = mats.rho_f, rho_t = mats.rho_t;
+  r.one_material = mats.one();
+  r.target_density = rho_t;
+  if (r.one_material) {
+    r.exact = {cfg.velocity, w, wt, cl_t};
+  } else {
+    // First pulse only: amplitude 2 u_p, arrival wt / C_l,t, length 2w / C_l,f (see above).
+    const double zf = rho_f * cl_f, zt = rho_t * cl_t;
+    r.exact = {2 * cfg.velocity * zf / (zf + zt), w * cl_t / cl_f, wt, cl_t};
+  }
   // 1D strain holds on the centre line until release from the free lateral edges arrives.
   double window = std::min(cfg.end_time, 6.0 * w / r.exact.cl);
-  if constexpr (dim > 1) {
+  if (!r.one_material) window = std::min(cfg.end_time, r.exact.arrival() + r.exact.pulse_length());
+  for (int d = 1; d < dim; ++d) {
     const double t_edge =
-        std::sqrt(wt * wt + std::pow(0.5 * cfg.width - cfg.spacing, 2)) / r.exact.cl;
+        std::sqrt(wt * wt + std::pow(0.5 * cfg.extent(d) - cfg.spacing, 2)) / r.exact.cl;
     window = std::min(window, t_edge);
   }
   if (cfg.l1_window > 0) window = cfg.l1_window;
   r.l1_window_s = window;
-  r.l1_error = analysis::l1_error(r.time, r.velocity, r.exact, 0.0, window);
-  r.arrival_time_s = analysis::first_crossing(r.time, r.velocity, 0.5 * cfg.velocity);
+  r.l1_difference = analysis::l1_error(r.time, r.velocity, r.exact, 0.0, window);
+  r.arrival_time_s = analysis::first_crossing(r.time, r.velocity, 0.5 * r.exact.v);
   for (double v : r.velocity) r.peak_velocity = std::max(r.peak_velocity, v);
   // Spall signal: a rise of 5% of the impact velocity after the minimum counts as recovery.
   r.pullback = find_pullback(r.time, r.velocity, r.exact.arrival(), r.exact.pulse_length(),
                              0.05 * cfg.velocity);
-  r.spall_stress_pa = 0.5 * double(model.reference_density()) * r.exact.cl * r.pullback.pullback();
+  r.spall_stress_pa = 0.5 * rho_t * cl_t * r.pullback.pullback();
   r.broken_springs = sim.broken_springs();
   const auto& ps = sim.particles();
   const auto damage = sim.damage_field();
@@ -237,7 +385,7 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
         if (j < i || f[k] > 0 || ps.body[j] != tb) continue;
         const Vec<dim, double> mid = 0.5 * (ps.x[i] + ps.x[j]).template cast<double>();
         bool central = true;
-        for (int d = 1; d < dim; ++d) central = central && std::abs(mid[d]) <= 0.25 * cfg.width;
+        for (int d = 1; d < dim; ++d) central = central && std::abs(mid[d]) <= 0.25 * cfg.extent(d);
         if (central) mids.push_back(mid[0]);
       }
     }
@@ -247,6 +395,24 @@ FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Mode
     }
   }
   return r;
+}
+
+/// \brief Runs the flyer-plate scene with scheme S, the flyer made of `fm` and the target of
+/// `tm` (run_flyer_plate_in).
+template <class S, class FlyerModel, class TargetModel, class... Obs>
+FlyerPlateResult<S::dim> run_flyer_on_target(const FlyerPlateConfig& cfg, const FlyerModel& fm,
+                                             const TargetModel& tm, Obs&... extra) {
+  cfg.validate(S::dim);
+  Simulation<S> sim;
+  const PlateMaterials mats = add_flyer_plate_bodies(sim, cfg, fm, tm);
+  return run_flyer_plate_in(cfg, sim, mats, extra...);
+}
+
+/// \brief run_flyer_on_target with flyer and target both made of `model`.
+template <class S, class Model, class... Obs>
+FlyerPlateResult<S::dim> run_flyer_plate(const FlyerPlateConfig& cfg, const Model& model,
+                                         Obs&... extra) {
+  return run_flyer_on_target<S>(cfg, model, model, extra...);
 }
 
 }  // namespace cases

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Flyer-plate spall test (chapter section 7.4, figs. 7.11-7.12): SiC flyer on a SiC target at
-// 148 m/s, 1D (uniaxial strain) or 2D plane strain, JH-1 with pseudo-springs by default. Writes
-// the target's free-surface velocity, energies, a summary with the spall figures, the final
+// 148 m/s, 2D plane strain by default (1D uniaxial strain and 3D too), JH-1 with pseudo-springs.
+// Writes the target's free-surface velocity, energies, a summary with the spall figures, the final
 // damage field and VTK snapshots; plot.py draws them over the exact elastic pulse.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 #include <shatter/bond/rules.hpp>
@@ -22,19 +24,21 @@
 
 namespace sc = cases;
 namespace ob = shatter::observe;
+namespace m = shatter::material;
 
 namespace {
 
 struct Options {
   sc::FlyerPlateConfig cfg;
-  std::string material = "sic-jh1", kernel = "wendland-c2", out = "out/flyer_plate";
-  std::string damage = "on";
-  int dim = 1, threads = 0;
+  std::string material = "sic-jh1", flyer_material, target_material;  // empty: --material
+  std::string kernel = "wendland-c2", out = "out/flyer_plate", damage = "on", dim = "2";
+  int threads = 0;
   double rho = 3215.0, E = 449e9, nu = 0.16;  // SiC (chapter section 7.4)
   double snapshot_interval = 0.25e-6;
+  const std::string& flyer() const { return flyer_material.empty() ? material : flyer_material; }
+  const std::string& target() const { return target_material.empty() ? material : target_material; }
 };
 
-namespace m = shatter::material;
 // Every material type a preset can have, so one scheme per (dimension, kernel) serves them all;
 // each body's update runs on its concrete type, unused types cost an empty loop.
 template <int Dim, class K>
@@ -46,14 +50,28 @@ struct Scheme : shatter::SchemeDefaults<Dim> {
                            m::JohnsonCook<m::MieGruneisen<double>>>;
 };
 
-template <int Dim, class K, class Model>
-int run(const Options& o, const Model& model) {
-  ob::Progress progress(o.cfg.end_time);
-  ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval);
-  const auto r = sc::run_flyer_plate<Scheme<Dim, K>>(o.cfg, model, progress, snapshots);
+/// Prints one line when the driver starts stepping (after the lattice, the springs and the first
+/// evaluation are built), so a run shows progress at once; ob::Progress follows every second.
+struct StartLine {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  template <class Sim>
+  void on_start(const Sim& sim) const {
+    fmt::print(stderr, "[  0.0%] set up {} particles in {:.2f} s; stepping, dt = {:.3e} s\n",
+               sim.particles().size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+               double(sim.dt()));
+  }
+  template <class Sim>
+  void on_step(const Sim&) const {}
+};
 
-  shatter::io::write_csv(o.out + "/free_surface_velocity.csv", {"time_s", "velocity_m_per_s"},
-                         {r.time, r.velocity});
+/// Writes the histories, the final state and summary.json; prints the result lines.
+template <int Dim>
+int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
+                  const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme) {
+  namespace io = shatter::io;
+  io::write_csv(o.out + "/free_surface_velocity.csv", {"time_s", "velocity_m_per_s"},
+                {r.time, r.velocity});
   // The exact elastic solution, sampled finely and at both sides of every jump, for the plot.
   std::vector<double> te, ve;
   const double t_end = o.cfg.end_time;
@@ -63,6 +81,8 @@ int run(const Options& o, const Model& model) {
     te.push_back(s);
   }
   std::sort(te.begin(), te.end());
+  for (double s : te) ve.push_back(r.exact.velocity(s));
+  io::write_csv(o.out + "/exact_elastic.csv", {"time_s", "velocity_m_per_s"}, {te, ve});
   {
     std::vector<std::vector<double>> fs(Dim + 3);
     for (std::size_t i = 0; i < r.final_x.size(); ++i) {
@@ -74,14 +94,11 @@ int run(const Options& o, const Model& model) {
     std::vector<std::string> h{"x_m", "y_m", "z_m"};
     h.resize(Dim);
     for (const char* n : {"damage", "intact_spring_fraction", "body"}) h.push_back(n);
-    shatter::io::write_csv(o.out + "/final_state.csv", h, fs);
+    io::write_csv(o.out + "/final_state.csv", h, fs);
   }
-  for (double s : te) ve.push_back(r.exact.velocity(s));
-  shatter::io::write_csv(o.out + "/exact_elastic.csv", {"time_s", "velocity_m_per_s"}, {te, ve});
-
   const std::string u = Dim == 1 ? "J_per_m2" : Dim == 2 ? "J_per_m" : "J";
   std::vector<std::vector<double>> cols(6);
-  for (const auto& e : r.energies) {
+  for (const auto& e : r.energies)
     for (auto [k, v] : {std::pair{0, e.time},
                         {1, e.kinetic},
                         {2, e.internal},
@@ -89,69 +106,92 @@ int run(const Options& o, const Model& model) {
                         {4, e.plastic_work},
                         {5, e.total()}})
       cols[k].push_back(v);
-  }
-  shatter::io::write_csv(o.out + "/energies.csv",
-                         {"time_s", "kinetic_" + u, "internal_" + u, "contact_" + u,
-                          "plastic_work_" + u, "total_" + u},
-                         cols);
+  io::write_csv(o.out + "/energies.csv",
+                {"time_s", "kinetic_" + u, "internal_" + u, "contact_" + u, "plastic_work_" + u,
+                 "total_" + u},
+                cols);
 
-  shatter::io::JsonObject params;
-  params.set("material", o.material)
+  io::JsonObject params;
+  params.set("flyer_material", o.flyer())
+      .set("target_material", o.target())
+      .set("material", o.flyer() == o.target() ? o.flyer() : o.flyer() + " on " + o.target())
       .set("damage", o.damage)
       .set("dim", Dim)
       .set("kernel", o.kernel)
       .set("velocity_m_per_s", o.cfg.velocity)
       .set("flyer_thickness_m", o.cfg.flyer_thickness)
       .set("target_thickness_m", o.cfg.target_thickness)
-      .set("width_m", o.cfg.width)
-      .set("spacing_m", o.cfg.spacing)
+      .set("width_m", o.cfg.width);
+  if (Dim == 3) params.set("depth_m", o.cfg.extent(2));
+  params.set("spacing_m", o.cfg.spacing)
       .set("h_ratio", o.cfg.h_ratio)
       .set("end_time_s", o.cfg.end_time)
       .set("alpha", o.cfg.alpha)
       .set("beta", o.cfg.beta)
       .set("cfl", o.cfg.cfl)
       .set("contact_kappa", o.cfg.contact_kappa)
-      .set("density_kg_per_m3", double(model.reference_density()))
-      .set("threads", shatter::thread_count());
-  if (o.material == "elastic") params.set("youngs_modulus_pa", o.E).set("poisson_ratio", o.nu);
-  shatter::io::JsonObject s;
+      .set("threads", shatter::thread_count())
+      .set("cores", sc::machine_cores());
+  params.set("density_kg_per_m3", r.target_density);
+  if (o.flyer() == "elastic" || o.target() == "elastic")
+    params.set("youngs_modulus_pa", o.E).set("poisson_ratio", o.nu);
+  // A spall signal is the free surface's recovery after the pullback (find_pullback): the
+  // recompression reflected from the new free surface at the spall plane makes it speed up
+  // again, by more than 5% of the impact velocity, within 3/4 of a pulse length after the
+  // plateau; an intact target instead unloads to rest and stays there until the pulse, ringing
+  // in the target, comes back. Without that rise there is no pullback and no spall stress.
+  const bool spall = r.pullback.recovered;
+  io::JsonObject s;
   s.set("shatter_version", std::string(shatter::version_string))
-      .set("scheme", cases::scheme_json<Scheme<Dim, K>>())
+      .set("scheme", std::move(scheme))
       .set("particles", r.particles)
+      .set("estimated_bytes", est.bytes)
+      .set("state_bytes", r.bytes)
       .set("steps", r.steps)
       .set("wall_time_s", r.wall_time_s)
       .set("particle_steps_per_s", r.particles * double(r.steps) / r.wall_time_s)
       .set("arrival_time_s", r.arrival_time_s)
       .set("exact_arrival_time_s", r.exact.arrival())
+      .set("exact_solution", std::string(r.one_material ? "whole history (one material)"
+                                                        : "first pulse only (two materials)"))
       .set("peak_velocity_m_per_s", r.peak_velocity)
-      .set("l1_error_vs_elastic", r.l1_error)
+      .set("l1_difference_from_elastic", r.l1_difference)
       .set("l1_window_s", r.l1_window_s)
       .set("longitudinal_speed_m_per_s", r.exact.cl)
       .set("probe_particles", r.probe_particles)
       .set("plateau_m_per_s", r.pullback.plateau)
       .set("first_minimum_m_per_s", r.pullback.minimum)
       .set("first_minimum_time_s", r.pullback.time_of_minimum)
-      .set("spall_signal", r.pullback.recovered)
-      .set("pullback_m_per_s", r.pullback.pullback())
-      .set("spall_stress_pa", r.spall_stress_pa)
-      .set("spall_plane_position_m", r.spall_plane_position_m)
+      .set("spall_signal", spall);
+  if (spall)
+    s.set("pullback_m_per_s", r.pullback.pullback()).set("spall_stress_pa", r.spall_stress_pa);
+  else
+    s.set_null("pullback_m_per_s").set_null("spall_stress_pa");
+  s.set("spall_plane_position_m", r.spall_plane_position_m)
       .set("broken_springs", r.broken_springs)
       .set("contact_searches", r.contact_searches)
       .set("max_damage", r.max_damage)
       .set("correction_fallbacks", r.correction_fallbacks)
       .set("parameters", params);
   s.write(o.out + "/summary.json");
+  const std::string arrival =
+      std::isfinite(r.arrival_time_s)
+          ? fmt::format("arrival {:.4e} s (exact {:.4e})", r.arrival_time_s, r.exact.arrival())
+          : fmt::format("no arrival before the end (exact {:.4e} s)", r.exact.arrival());
   fmt::print(
-      "particles {}  steps {}  wall {:.2f} s  arrival {:.4e} s (exact {:.4e})  "
-      "peak {:.2f} m/s  L1 vs elastic {:.4f} over [0, {:.3e}] s\n",
-      r.particles, r.steps, r.wall_time_s, r.arrival_time_s, r.exact.arrival(), r.peak_velocity,
-      r.l1_error, r.l1_window_s);
-  if (r.pullback.recovered)
+      "particles {}  steps {}  wall {:.2f} s  {}  peak {:.2f} m/s  L1 difference from the "
+      "elastic pulse {:.4f} over [0, {:.3e}] s\n",
+      r.particles, r.steps, r.wall_time_s, arrival, r.peak_velocity, r.l1_difference,
+      r.l1_window_s);
+  if (spall)
     fmt::print(
         "plateau {:.1f} m/s  first minimum {:.1f} m/s  pullback {:.1f} m/s  spall stress "
         "{:.3f} GPa  spall plane {:.3f} mm from the free surface  broken springs {}\n",
         r.pullback.plateau, r.pullback.minimum, r.pullback.pullback(), r.spall_stress_pa * 1e-9,
         r.spall_plane_position_m * 1e3, r.broken_springs);
+  else if (!std::isfinite(r.pullback.minimum))
+    fmt::print("no spall signal: the run ends before the pulse has passed  broken springs {}\n",
+               r.broken_springs);
   else
     fmt::print(
         "plateau {:.1f} m/s  no spall signal: the free surface falls to {:.1f} m/s and does not "
@@ -161,13 +201,61 @@ int run(const Options& o, const Model& model) {
   return 0;
 }
 
+/// Calls f(model) with material `name`: "elastic" (o.rho, o.E, o.nu) or a preset.
+template <class F>
+void visit_material(const Options& o, const std::string& name, F&& f) {
+  if (name == "elastic") return f(m::make_elastic(o.rho, o.E, o.nu));
+  m::presets::visit_preset(name, f, o.damage == "on");
+}
+
+/// Throws (nothing allocated yet) if the scene needs more memory than the machine has free or
+/// more particles or springs than 32-bit indices address; else prints the setup line.
+void check_fits(const sc::FlyerPlateEstimate& est, int dim, double end_time) {
+  const double avail = sc::available_memory_bytes();
+  const std::string need = fmt::format("{:.4g} particles, {:.4g} springs, about {}", est.particles,
+                                       est.entries, sc::human_bytes(est.bytes));
+  if (avail > 0 && est.bytes > avail)
+    throw shatter::ParameterError(fmt::format(
+        "the scene needs {} and this machine has {} available (MemAvailable): not started; "
+        "coarsen --spacing or shrink --width/--depth",
+        need, sc::human_bytes(avail)));
+  constexpr double max_index = 4294967295.0;  // particle and list indices are 32-bit
+  if (est.particles > max_index || est.entries > max_index)
+    throw shatter::ParameterError(
+        fmt::format("the scene needs {}: more than the 2^32 - 1 particles or springs that 32-bit "
+                    "indices address; not started",
+                    need));
+  fmt::print("{}D: {} of {} available, dt ~{:.3e} s, ~{:.0f} steps to {:.3g} s\n", dim, need,
+             sc::human_bytes(avail), est.dt, est.steps, end_time);
+  std::fflush(stdout);
+}
+
 template <int Dim, class K>
 int by_material(const Options& o) {
-  if (o.material == "elastic") return run<Dim, K>(o, m::make_elastic(o.rho, o.E, o.nu));
-  int rc = 0;
-  m::presets::visit_preset(
-      o.material, [&](const auto& model) { rc = run<Dim, K>(o, model); }, o.damage == "on");
-  return rc;
+  using S = Scheme<Dim, K>;
+  // The material types are known only inside visit_material; there the bodies are added and
+  // nothing else, so the estimate and the run are compiled once per scheme.
+  const auto add_bodies = [&](shatter::Simulation<S>& sim, const sc::FlyerPlateConfig& cfg) {
+    sc::PlateMaterials mats;
+    visit_material(o, o.flyer(), [&](const auto& fm) {
+      visit_material(o, o.target(),
+                     [&](const auto& tm) { mats = sc::add_flyer_plate_bodies(sim, cfg, fm, tm); });
+    });
+    return mats;
+  };
+  StartLine start;
+  sc::FlyerPlateEstimate est;
+  {
+    shatter::Simulation<S> probe;
+    est = sc::estimate_flyer_plate(o.cfg, probe, add_bodies(probe, sc::probe_config(o.cfg)));
+  }
+  check_fits(est, Dim, o.cfg.end_time);
+  shatter::Simulation<S> sim;
+  const sc::PlateMaterials mats = add_bodies(sim, o.cfg);
+  ob::Progress progress(o.cfg.end_time);
+  ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval);
+  const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots);
+  return write_outputs<Dim>(o, r, est, sc::scheme_json<S>());
 }
 
 template <int Dim>
@@ -177,85 +265,105 @@ int by_kernel(const Options& o) {
   return by_material<Dim, shatter::kernel::WendlandC2>(o);
 }
 
+/// The one place --dim is dispatched (a name, so that formulations such as "axisymmetric" can
+/// join the numbers).
+int by_dim(const Options& o) {
+  if (o.dim == "1") return by_kernel<1>(o);
+  if (o.dim == "3") return by_kernel<3>(o);
+  return by_kernel<2>(o);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"Flyer-plate impact on SiC (pseudo-spring SPH, shatter). SI units throughout."};
+  CLI::App app{
+      "Flyer-plate impact on SiC (pseudo-spring SPH, shatter), chapter section 7.4. SI units "
+      "throughout."};
   std::vector<std::string> materials{"elastic"};
   for (auto n : m::presets::preset_names()) materials.emplace_back(n);
-  app.add_option("--material", o.material,
-                 "Material of flyer and target: elastic (SiC, E 449 GPa, nu 0.16) or a preset of "
-                 "material_point (sic-jh1 is the chapter's table 7.1)")
+  const std::string mat_help =
+      "elastic (SiC, E 449 GPa, nu 0.16) or a preset of material_point (sic-jh1 is the chapter's "
+      "table 7.1)";
+  app.add_option("--material", o.material, "Material of flyer and target: " + mat_help)
       ->check(CLI::IsMember(materials))
       ->capture_default_str();
+  app.add_option("--flyer-material", o.flyer_material, "Flyer material [default: --material]")
+      ->check(CLI::IsMember(materials));
+  app.add_option("--target-material", o.target_material, "Target material [default: --material]")
+      ->check(CLI::IsMember(materials));
   app.add_option("--damage", o.damage,
                  "on: damage, tensile failure and spring breaking; off: the whole failure "
                  "algorithm switched off")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  app.add_option("--dim", o.dim, "1 (uniaxial strain) or 2 (plane strain)")
-      ->check(CLI::IsMember({1, 2}))
+  app.add_option("--dim", o.dim, "1 (uniaxial strain), 2 (plane strain) or 3")
+      ->check(CLI::IsMember({"1", "2", "3"}))
       ->capture_default_str();
+  const auto length = sc::positive("m");
   app.add_option("--velocity", o.cfg.velocity, "Impact velocity [m/s]")
-      ->check(CLI::PositiveNumber)
+      ->check(sc::positive("m/s"))
       ->capture_default_str();
   app.add_option("--flyer-thickness", o.cfg.flyer_thickness, "Flyer thickness w [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(length)
       ->capture_default_str();
   app.add_option("--target-thickness", o.cfg.target_thickness, "Target thickness [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(length)
       ->capture_default_str();
-  app.add_option("--width", o.cfg.width, "Plate width in 2D [m]")
-      ->check(CLI::PositiveNumber)
+  app.add_option("--width", o.cfg.width, "Plate width (y) in 2D and 3D [m]")
+      ->check(length)
       ->capture_default_str();
+  app.add_option("--depth", o.cfg.depth, "Plate depth (z) in 3D [m] [default: the width]")
+      ->check(length);
   app.add_option("--spacing", o.cfg.spacing, "Particle spacing [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(length)
       ->capture_default_str();
   // Defaults from bench/accuracy_vs_time (bench/README.md): on the 2D error-against-time Pareto
   // front every point has h/s = 1.5 and, for the elastic pulse, alpha = beta = 0.5; Wendland C2
   // is within 0.2% of the cubic spline there and free of the pairing instability.
   o.cfg.h_ratio = 1.5;
   app.add_option("--h-ratio", o.cfg.h_ratio, "Smoothing length / spacing")
-      ->check(CLI::Range(0.5, 4.0))
+      ->check(sc::in_range(0.5, 4.0))
       ->capture_default_str();
   app.add_option("--kernel", o.kernel, "Smoothing kernel")
       ->check(CLI::IsMember({"cubic-spline", "wendland-c2", "wendland-c4"}))
       ->capture_default_str();
   app.add_option("--end-time", o.cfg.end_time, "End time [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(sc::positive("s"))
       ->capture_default_str();
   app.add_option("--alpha", o.cfg.alpha,
                  "Monaghan viscosity alpha [default: 0.5 elastic, 1 with a failure model]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sc::non_negative());
   app.add_option("--beta", o.cfg.beta,
                  "Monaghan viscosity beta [default: 0.5 elastic, 1 with a failure model]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(sc::non_negative());
   app.add_option("--contact-kappa", o.cfg.contact_kappa,
                  "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
-      ->check(CLI::PositiveNumber)
+      ->check(sc::positive())
       ->capture_default_str();
   app.add_option("--cfl", o.cfg.cfl, "Courant number")
-      ->check(CLI::Range(1e-3, 1.0))
+      ->check(sc::in_range(1e-3, 1.0))
       ->capture_default_str();
   app.add_option("--snapshot-interval", o.snapshot_interval, "VTK snapshot interval [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(sc::positive("s"))
       ->capture_default_str();
-  app.add_option("--out", o.out, "Output directory")->capture_default_str();
+  app.add_option("--out", o.out, "Output directory")->check(sc::given())->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (0: all)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(sc::threads_option())
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  sc::warn_threads("flyer_plate", o.threads);
   // The elastic pulse is most accurate at alpha = beta = 0.5; a brittle model needs 1: with 0.5
   // the ringing behind the fronts fails the ceramic before the release waves meet (pullback
   // 22 m/s instead of 36, bench/README.md).
-  const double visc = o.material == "elastic" ? 0.5 : 1.0;  // the same with damage off
+  const bool elastic = o.flyer() == "elastic" && o.target() == "elastic";
+  const double visc = elastic ? 0.5 : 1.0;  // the same with damage off
   if (!app.count("--alpha")) o.cfg.alpha = visc;
   if (!app.count("--beta")) o.cfg.beta = visc;
   return cases::guarded("flyer_plate", [&] {
-    o.cfg.validate(o.dim);
+    o.cfg.validate(std::stoi(o.dim));
     std::filesystem::create_directories(o.out);
     shatter::set_thread_count(o.threads);
-    return o.dim == 1 ? by_kernel<1>(o) : by_kernel<2>(o);
+    return by_dim(o);
   });
 }

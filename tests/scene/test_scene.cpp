@@ -447,7 +447,8 @@ TEST_CASE("Ordinary SPH re-sorts particles by cell without changing the result",
   REQUIRE(a.velocity.size() == b.velocity.size());
   for (std::size_t k = 0; k < a.velocity.size(); ++k)
     CHECK(a.velocity[k] == Approx(b.velocity[k]).margin(1e-9 * cfg.velocity));
-  CHECK(a.l1_error < 0.15);  // ordinary SPH also follows the pulse (full scoring: verification)
+  CHECK(a.l1_difference <
+        0.15);  // ordinary SPH also follows the pulse (full scoring: verification)
 }
 
 TEST_CASE("The free-surface probe takes the rear row within one spacing of the centre line",
@@ -472,6 +473,57 @@ TEST_CASE("A thickness that is no multiple of the spacing leaves no gap at the i
   const auto r = cases::run_flyer_plate<Elastic1>(cfg, sic);
   CHECK(r.exact.w == Approx(14 * cfg.spacing));
   CHECK(std::abs(r.arrival_time_s - r.exact.arrival()) < cfg.h_ratio * cfg.spacing / r.exact.cl);
+}
+
+TEST_CASE("The flyer-plate estimate counts particles and bounds memory before building",
+          "[scene]") {
+  // What the example checks against the machine before it allocates (examples/flyer_plate).
+  cases::FlyerPlateConfig cfg;
+  CHECK(cases::flyer_plate_particles(cfg, 3) == 48.0 * 256 * 256);  // 16 + 32 rows, 50 mm
+  cfg.depth = 25e-3;
+  CHECK(cases::flyer_plate_particles(cfg, 3) == 48.0 * 256 * 128);
+  cfg.spacing = 0.391e-3;
+  cfg.width = 8e-3;
+  cfg.end_time = 2e-8;
+  const auto est = cases::estimate_flyer_on_target<Elastic2>(cfg, sic, sic);
+  const auto r = cases::run_flyer_plate<Elastic2>(cfg, sic);
+  CHECK(est.particles == double(r.particles));
+  // An upper bound of the state's steady size: every particle counted with an interior
+  // particle's neighbours, and the probe's capacity slack; measured 1.2 x here.
+  INFO("estimated " << est.bytes << " B, state " << r.bytes << " B");
+  CHECK(est.bytes >= double(r.bytes));
+  CHECK(est.bytes < 2.0 * double(r.bytes));
+  // The first step is the smallest (the step grows as the impact face's speed falls).
+  CHECK(double(r.steps) <= est.steps);
+  CHECK(double(r.steps) >= 0.8 * est.steps);
+}
+
+TEST_CASE("Flyer and target of different materials: the first pulse of the mismatch", "[scene]") {
+  // An elastic SiC flyer on an elastic steel target (rho 7850, E 200 GPa, nu 0.29), 1D: the
+  // contact face moves at u_p = v Z_f / (Z_f + Z_t), the free surface jumps to 2 u_p at
+  // wt / C_l,t (Meyers 1994, ch. 3).
+  const auto steel = material::make_elastic(7850.0, 200e9, 0.29);
+  // The steel's pulse is only 15 spacings long at the default spacing and its front, slower,
+  // smears over half of it; so 32 rows through the flyer, a target as thin as the flyer, and the
+  // example's viscosity for elastic runs.
+  cases::FlyerPlateConfig cfg;
+  cfg.spacing = cfg.flyer_thickness / 32;
+  cfg.target_thickness = cfg.flyer_thickness;
+  cfg.alpha = cfg.beta = 0.5;
+  cfg.end_time = 1.0e-6;
+  const auto r = cases::run_flyer_on_target<Elastic1>(cfg, sic, steel);
+  const double cf = material::longitudinal_speed(sic), ct = material::longitudinal_speed(steel);
+  const double zf = 3215.0 * cf, zt = 7850.0 * ct;
+  CHECK_FALSE(r.one_material);
+  CHECK(r.exact.v == Approx(2 * cfg.velocity * zf / (zf + zt)));
+  CHECK(r.exact.arrival() == Approx(r.exact.wt / ct));
+  CHECK(r.exact.pulse_length() == Approx(2 * 32 * cfg.spacing / cf));
+  // Plateau within 3% of 2 u_p (as the one-material peak in tests/verification), arrival within
+  // h / C_l,t.
+  INFO("plateau " << r.pullback.plateau << " m/s, 2 u_p " << r.exact.v << " m/s");
+  CHECK(std::abs(r.pullback.plateau - r.exact.v) < 0.03 * r.exact.v);
+  CHECK(std::abs(r.arrival_time_s - r.exact.arrival()) < cfg.h_ratio * cfg.spacing / ct);
+  CHECK(cases::run_flyer_plate<Elastic1>(cfg, sic).one_material);
 }
 
 // ---- Shapes (scene/shape.hpp) ----

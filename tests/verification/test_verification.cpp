@@ -19,6 +19,7 @@ using namespace shatter;
 namespace {
 struct Elastic1 : SchemeDefaults<1> {};
 struct Elastic2 : SchemeDefaults<2> {};
+struct Elastic3 : SchemeDefaults<3> {};
 // SiC of the chapter (section 7.4): rho 3215 kg/m^3, E 449 GPa, nu 0.16.
 constexpr double rho_sic = 3215.0, E_sic = 449e9, nu_sic = 0.16;
 const auto sic = material::make_elastic(rho_sic, E_sic, nu_sic);
@@ -125,6 +126,45 @@ TEST_CASE("2D plane-strain flyer plate converges on the centre line", "[verifica
   CHECK(l1[1] < l1[0] / 1.32);
   CHECK(l1[2] < l1[1] / 1.32);
   CHECK(l1[2] < 0.10);
+}
+
+TEST_CASE("3D flyer plate: arrival and plateau on the centre line at a coarse spacing",
+          "[verification]") {
+  // A sanity check of Dim = 3, not a convergence study: 1 mm on 2 mm, plates 7 mm square,
+  // spacing 0.25 mm (the 2D test's coarsest; 9,408 particles, ~40 steps, a few seconds). The
+  // exact pulse is the 1D one above (free surface at v from 2w/C_l for 2w/C_l; Meyers 1994,
+  // analysis::ElasticPlateImpact, C_l from E, nu and rho of this file); it holds on the centre
+  // line until the release from the nearest lateral edge arrives, sqrt(wt^2 + (W/2 - s)^2)/C_l =
+  // 0.313 us, after the plateau window [2w/C_l + w/(2 C_l), 2w/C_l + 3w/(2 C_l)] = [0.21, 0.29] us.
+  cases::FlyerPlateConfig cfg;
+  cfg.flyer_thickness = 1e-3;
+  cfg.target_thickness = 2e-3;
+  cfg.width = 7e-3;
+  cfg.spacing = 0.25e-3;
+  // The example's defaults for an elastic run (bench/README.md): h/s 1.5, alpha = beta = 0.5;
+  // with 1.2 and 1 the coarse front's smearing leaves the plateau 4-5% low.
+  cfg.h_ratio = 1.5;
+  cfg.alpha = cfg.beta = 0.5;
+  cfg.end_time = 0.3e-6;
+  const auto est = cases::estimate_flyer_on_target<Elastic3>(cfg, sic, sic);
+  const auto r = cases::run_flyer_plate<Elastic3>(cfg, sic);
+  CHECK(r.particles == 12 * 28 * 28);
+  CHECK(est.particles == double(r.particles));
+  INFO("estimated " << est.bytes << " B, state " << r.bytes << " B");
+  CHECK(est.bytes >= double(r.bytes));
+  CHECK(est.bytes < 2.0 * double(r.bytes));
+  const auto ex = exact_pulse(cfg, cl_sic);
+  const double h = cfg.h_ratio * cfg.spacing;
+  // Arrival within h / C_l and momentum to round-off, as in 1D and 2D (check_single_run; the
+  // flyer at rest after 3w/C_l).
+  check_single_run(r, cfg);
+  // Plateau (mean over the middle half of the pulse) within 3% of v, as the 1D peak (measured
+  // 148.2 m/s, arrival 0.09 h/C_l early).
+  const auto p = cases::find_pullback(r.time, r.velocity, ex.arrival(), ex.pulse_length(),
+                                      0.05 * cfg.velocity);
+  INFO("plateau " << p.plateau << " m/s, arrival " << r.arrival_time_s << " s (exact "
+                  << ex.arrival() << ", h/C_l " << h / ex.cl << ")");
+  CHECK(std::abs(p.plateau - cfg.velocity) < 0.03 * cfg.velocity);
 }
 
 TEST_CASE("Total energy is conserved to the time-integration error", "[verification]") {
