@@ -1,3 +1,94 @@
 # SPDX-License-Identifier: MIT
 add_executable(flyer_plate main.cpp)
 target_link_libraries(flyer_plate PRIVATE shatter::cases CLI11::CLI11)
+if(NOT SHATTER_BUILD_TESTS)
+  return()
+endif()
+# What a new user meets first (issue 14, item 5), each in a second or less. Label example.
+set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
+set(py /usr/bin/python3)
+set(tests "")
+macro(flyer_test name)
+  add_test(NAME example_flyer_plate_${name} COMMAND ${ARGN})
+  list(APPEND tests example_flyer_plate_${name})
+endmacro()
+function(expect name pass)  # a function: a macro would strip the regex's escapes once more
+  set_tests_properties(example_flyer_plate_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pass}")
+endfunction()
+
+# Runs: 1D with damage on and off (the chapter's shot), a 2D pair at a coarse spacing for the
+# plots, a run that ends before the pulse arrives, flyer and target of two materials, 3D.
+set(coarse2d --dim 2 --spacing 0.391e-3 --width 12e-3)
+flyer_test(1d_on flyer_plate --dim 1 --end-time 2e-6 --out ${out}/1d_on)
+flyer_test(1d_off flyer_plate --dim 1 --end-time 2e-6 --damage off --out ${out}/1d_off)
+flyer_test(2d_on flyer_plate ${coarse2d} --out ${out}/2d_on)
+flyer_test(2d_off flyer_plate ${coarse2d} --damage off --out ${out}/2d_off)
+flyer_test(no_arrival flyer_plate --dim 1 --end-time 2e-7 --out ${out}/early)
+flyer_test(two_materials flyer_plate --dim 1 --end-time 1.5e-6 --flyer-material steel4340-jc
+           --target-material sic-jh1 --out ${out}/two)
+flyer_test(3d flyer_plate --dim 3 --spacing 0.5e-3 --width 4e-3 --flyer-thickness 1e-3
+           --target-thickness 2e-3 --end-time 0.1e-6 --out ${out}/3d)
+# The setup line (particles, bytes, dt, steps) before the run, and the first progress line at
+# the start of stepping.
+expect(2d_on "2D: 744 particles, [0-9.e+]+ springs, about [0-9.]+ [kMG]B of .* available, dt ~[0-9.e-]+ s, ~[0-9]+ steps.*\\[  0.0%\\] set up 744 particles")
+expect(no_arrival "no arrival before the end \\(exact 5.1304e-07 s\\)")
+expect(3d "3D: 384 particles.*wrote")
+# summary.json: the spall figures only with a spall signal, the L1 difference under its name,
+# both materials recorded, the first-pulse exact solution for two materials.
+flyer_test(summary ${py} -c "import json, sys
+def load(d): return json.load(open('${out}/' + d + '/summary.json'))
+on, off, early, two = load('1d_on'), load('1d_off'), load('early'), load('two')
+assert on['spall_signal'] and on['pullback_m_per_s'] > 20 and on['spall_stress_pa'] > 0.3e9, on
+for s in (off, early):
+    assert not s['spall_signal'] and s['pullback_m_per_s'] is None and s['spall_stress_pa'] is None, s
+assert early['arrival_time_s'] is None, early
+assert 'l1_error_vs_elastic' not in on and on['l1_difference_from_elastic'] > 0, on
+p = two['parameters']
+assert (p['flyer_material'], p['target_material']) == ('steel4340-jc', 'sic-jh1'), p
+assert two['exact_solution'].startswith('first pulse'), two
+print('summaries ok')")
+# The plots check themselves (plot.py: legend outside the axes, no gaps between 2D markers).
+flyer_test(plot_1d ${py} ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${out}/1d_on ${out}/1d_off)
+flyer_test(plot_2d ${py} ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${out}/2d_on ${out}/2d_off)
+set_tests_properties(example_flyer_plate_1d_on example_flyer_plate_1d_off
+                     example_flyer_plate_2d_on example_flyer_plate_2d_off
+                     example_flyer_plate_no_arrival example_flyer_plate_two_materials
+                     PROPERTIES FIXTURES_SETUP flyer_runs)
+set_tests_properties(example_flyer_plate_summary example_flyer_plate_plot_1d
+                     example_flyer_plate_plot_2d PROPERTIES FIXTURES_REQUIRED flyer_runs)
+
+# Command-line errors: a readable message, never CLI11's 309-digit bound.
+flyer_test(bad_spacing flyer_plate --spacing -1e-4)
+expect(bad_spacing "--spacing: -1e-4 is out of range: must be > 0 \\[m\\]")
+flyer_test(bad_velocity flyer_plate --velocity abc)
+expect(bad_velocity "--velocity: 'abc' is not a number: expected a number > 0 \\[m/s\\]")
+flyer_test(missing_value flyer_plate --velocity --dim 1)
+expect(missing_value "--velocity: no value given \\(the next argument '--dim' is an option\\)")
+flyer_test(bad_threads flyer_plate --threads 1.5)
+expect(bad_threads "--threads: '1.5' is not a whole number")
+set_tests_properties(example_flyer_plate_bad_spacing example_flyer_plate_bad_velocity
+                     example_flyer_plate_missing_value PROPERTIES FAIL_REGULAR_EXPRESSION "179769")
+# More threads than cores: accepted, with a warning.
+cmake_host_system_information(RESULT cores QUERY NUMBER_OF_LOGICAL_CORES)
+math(EXPR too_many "${cores} + 1")
+flyer_test(threads_warning flyer_plate --dim 1 --end-time 1e-8 --threads ${too_many}
+           --out ${out}/threads)
+expect(threads_warning "warning: --threads ${too_many} is more than the ${cores} cores")
+# A scene beyond the machine is refused before anything is allocated (2.3e10 particles).
+flyer_test(refused flyer_plate --dim 3 --spacing 1e-5 --out ${out}/refused)
+expect(refused "the scene needs 2.3[0-9]*e\\+10 particles.*not started")
+# scripts/flyer-plate.sh --help describes the script and builds nothing: with cmake and apt
+# shadowed by stand-ins that fail, and no setup line.
+set(shims ${CMAKE_CURRENT_BINARY_DIR}/no_build_shims)
+file(MAKE_DIRECTORY ${shims})
+foreach(tool cmake apt-get dpkg-query)
+  file(WRITE ${shims}/${tool} "#!/bin/sh\necho \"${tool} was called: BUILT\"\nexit 1\n")
+  file(CHMOD ${shims}/${tool} PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
+       GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endforeach()
+flyer_test(script_help ${CMAKE_COMMAND} -E env "PATH=${shims}:$ENV{PATH}" bash
+           ${PROJECT_SOURCE_DIR}/scripts/flyer-plate.sh --help)
+expect(script_help "Usage: bash scripts/flyer-plate.sh.*2D plane")
+set_tests_properties(example_flyer_plate_script_help PROPERTIES FAIL_REGULAR_EXPRESSION
+                                                                "BUILT|setup-debian:")
+set_tests_properties(${tests} PROPERTIES LABELS example TIMEOUT 60)
