@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> presets;
   for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
   auto num = [&](const char* name, double& v, const char* what) {
-    app.add_option(name, v, what)->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option(name, v, what)->check(cases::positive())->capture_default_str();
   };
   app.add_option("--backing", backing, "Which backings to run")
       ->check(CLI::IsMember({"thick", "thin", "both"}))
@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
   num("--interface-shear-strength", cfg.interface_shear_strength, "Interface shear strength [Pa]");
   app.add_option("--interface-fracture-energy", cfg.interface_fracture_energy,
                  "Interface fracture energy [J/m^2] (0: breaks at onset)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   for (auto [opt, v] : {std::pair{"--projectile-material", &cfg.projectile_material},
                         {"--tile-material", &cfg.tile_material},
@@ -229,13 +229,13 @@ int main(int argc, char** argv) {
   app.add_option("--interface-friction", cfg.interface_friction,
                  "Interface friction: shear strength gained per unit compression, and the "
                  "tile-backing Coulomb coefficient after debond")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--friction", cfg.friction, "Coulomb coefficient projectile-tile")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--fragment-friction", cfg.fragment_friction, "Coulomb coefficient of fragments")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--edges", edges, "Backing edges: free, or clamped (outer 3 spacings held)")
       ->check(CLI::IsMember({"free", "clamped"}))
@@ -247,9 +247,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0: all)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::threads_option())
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  cases::warn_threads("conoid", threads);
   return sc::guarded("conoid", [&] {
     cfg.clamped = edges == "clamped";
     cfg.half = half == "on";

@@ -167,22 +167,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> presets;
   for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
   app.add_option("--projectile-width", cfg.projectile_width, "Projectile width [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--projectile-length", cfg.projectile_length, "Projectile length [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--target-width", cfg.target_width, "Target width [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--target-depth", cfg.target_depth, "Target depth (thickness) [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--velocity", cfg.velocity, "Impact velocity [m/s]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--spacing", cfg.spacing, "Particle spacing of both bodies [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--projectile-material", cfg.projectile_material, "Projectile material preset")
       ->check(CLI::IsMember(presets))
@@ -193,19 +193,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--friction", cfg.friction,
                  "Coulomb coefficient between projectile and target (0: frictionless)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--fragment-friction", cfg.fragment_friction,
                  "Coulomb coefficient between separated target fragments (SiC failed slope)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--hourglass", cfg.hourglass,
                  "Hourglass-control coefficient of the target's fixed stencil (0: off)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--max-gain-growth", cfg.max_gain_growth,
                  "How far a particle's gradient-correction gain may grow over its intact value")
-      ->check(CLI::Range(1.0, 1e6))
+      ->check(cases::in_range(1.0, 1e6))
       ->capture_default_str();
   app.add_option("--damage", damage, "on: damage, failure and spring breaking; off: none")
       ->check(CLI::IsMember({"on", "off"}))
@@ -219,28 +219,29 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   app.add_option("--end-time", cfg.end_time, "End time [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(cases::positive())
       ->capture_default_str();
   app.add_option("--snapshots", snapshots,
                  "Comma-separated times of the damage snapshots and VTK frames [s]")
       ->capture_default_str();
   app.add_option("--alpha", cfg.alpha, "Monaghan viscosity alpha")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--beta", cfg.beta, "Monaghan viscosity beta")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::non_negative())
       ->capture_default_str();
   app.add_option("--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
-      ->check(CLI::Range(1.0, 3.0))
+      ->check(cases::in_range(1.0, 3.0))
       ->capture_default_str();
   app.add_option("--cfl", cfg.cfl, "Courant number")
-      ->check(CLI::Range(1e-3, 1.0))
+      ->check(cases::in_range(1e-3, 1.0))
       ->capture_default_str();
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0: all)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cases::threads_option())
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  cases::warn_threads("deep_target", threads);
   return sc::guarded("deep_target", [&] {
     cfg.damage = damage == "on";
     cfg.half = half == "on";
