@@ -17,8 +17,10 @@
 #include <shatter/analysis/signal.hpp>
 #include <shatter/contact/penalty.hpp>
 #include <shatter/core/error.hpp>
+#include <shatter/formulation/cartesian.hpp>
 #include <shatter/material/wave_speed.hpp>
 #include <shatter/observe/energies.hpp>
+#include <shatter/observe/face_probe.hpp>
 #include <shatter/observe/probes.hpp>
 #include <shatter/scene/body.hpp>
 #include <shatter/solver/simulation.hpp>
@@ -156,12 +158,19 @@ struct FlyerPlateResult {
   std::vector<int> final_body;
 };
 
+/// Whether scheme S is axisymmetric (its formulation weighs particles by their radius).
+template <class S>
+inline constexpr bool is_axisymmetric =
+    !std::is_same_v<typename S::Formulation, formulation::Cartesian>;
+
 /// \brief The flyer (body 0) and target (body 1) of the scene: whole numbers of rows, laid from
 /// the impact plane x = 0 outwards, so the facing rows are one spacing apart at t = 0 whatever
 /// the spacing (a thickness that is no multiple of it must not leave a gap at the impact face),
-/// and centred across the width (y) and depth (z).
+/// and centred across the width (y) and depth (z). Axisymmetric (`axisymmetric`, 2D, the axis
+/// along x): discs of radius width/2, y in [0, width/2] (the axis y = 0 a symmetry plane).
 template <int Dim>
-std::pair<scene::Body<Dim>, scene::Body<Dim>> flyer_plate_bodies(const FlyerPlateConfig& cfg) {
+std::pair<scene::Body<Dim>, scene::Body<Dim>> flyer_plate_bodies(const FlyerPlateConfig& cfg,
+                                                                 bool axisymmetric = false) {
   using V = Vec<Dim, double>;
   scene::Body<Dim> flyer, target;
   flyer.name = "flyer";
@@ -169,7 +178,7 @@ std::pair<scene::Body<Dim>, scene::Body<Dim>> flyer_plate_bodies(const FlyerPlat
   const double s = cfg.spacing;
   for (int d = 1; d < Dim; ++d) {
     const double half = 0.5 * double(std::max(1L, std::lround(cfg.extent(d) / s))) * s;
-    flyer.box.lo[d] = -half;
+    flyer.box.lo[d] = axisymmetric ? 0.0 : -half;
     flyer.box.hi[d] = half;
   }
   target.box = flyer.box;
@@ -186,11 +195,13 @@ std::pair<scene::Body<Dim>, scene::Body<Dim>> flyer_plate_bodies(const FlyerPlat
 
 /// \brief Particles of the scene in `dim` dimensions, counted from the lattice without building
 /// it (a double: a mistyped spacing can ask for more than any integer type holds).
-inline double flyer_plate_particles(const FlyerPlateConfig& cfg, int dim) {
+inline double flyer_plate_particles(const FlyerPlateConfig& cfg, int dim,
+                                    bool axisymmetric = false) {
   const double s = cfg.spacing;
   double n = std::max(1.0, std::round(cfg.flyer_thickness / s)) +
              std::max(1.0, std::round(cfg.target_thickness / s));
-  for (int d = 1; d < dim; ++d) n *= std::max(1.0, std::round(cfg.extent(d) / s));
+  for (int d = 1; d < dim; ++d)
+    n *= std::max(1.0, std::round(cfg.extent(d) / s)) / (axisymmetric ? 2.0 : 1.0);
   return n;
 }
 
@@ -208,7 +219,7 @@ struct FlyerPlateEstimate {
 template <class S>
 void configure(Simulation<S>& sim, const FlyerPlateConfig& cfg) {
   if constexpr (S::Viscosity::enabled) sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
-  if constexpr (S::Contact::enabled) sim.contact = contact::PenaltyContact(cfg.contact_kappa);
+  if constexpr (S::Contact::enabled) sim.contact = typename S::Contact(cfg.contact_kappa);
   sim.integrator = time::Leapfrog(cfg.cfl);
 }
 
@@ -224,7 +235,9 @@ struct PlateMaterials {
 template <class S, class FlyerModel, class TargetModel>
 PlateMaterials add_flyer_plate_bodies(Simulation<S>& sim, const FlyerPlateConfig& cfg,
                                       const FlyerModel& fm, const TargetModel& tm) {
-  const auto [flyer, target] = flyer_plate_bodies<S::dim>(cfg);
+  constexpr bool axi = is_axisymmetric<S>;
+  const auto [flyer, target] = flyer_plate_bodies<S::dim>(cfg, axi);
+  if constexpr (axi) sim.boundaries.add({Vec<2, double>::Zero(), Vec<2, double>(0.0, 1.0)});
   sim.add_body(flyer, fm);
   sim.add_body(target, tm);
   return {double(fm.reference_density()), longitudinal_speed(fm), double(tm.reference_density()),
@@ -254,7 +267,7 @@ FlyerPlateEstimate estimate_flyer_plate(const FlyerPlateConfig& cfg, Simulation<
   constexpr int dim = S::dim;
   cfg.validate(dim);
   FlyerPlateEstimate e;
-  e.particles = flyer_plate_particles(cfg, dim);
+  e.particles = flyer_plate_particles(cfg, dim, is_axisymmetric<S>);
   configure(probe, probe_config(cfg));
   probe.initialise();
   const double n = double(probe.particles().size());
@@ -309,7 +322,11 @@ FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulat
   cfg.validate(dim);
   configure(sim, cfg);
   const std::size_t tb = 1;
-  observe::FreeSurfaceProbe probe(tb);
+  // The rear face within one spacing of the centre line (of the axis y = 0 in r-z).
+  observe::FaceProbe<dim> probe(tb, Vec<dim, double>::Unit(0), 1, cfg.spacing,
+                                is_axisymmetric<S>
+                                    ? std::optional<Vec<dim, double>>(Vec<dim, double>::Zero())
+                                    : std::nullopt);
   observe::BodyMeanVelocity flyer_v(0);
   observe::EnergyTally<dim> energies(10);
   const auto start = std::chrono::steady_clock::now();

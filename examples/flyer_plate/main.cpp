@@ -8,8 +8,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
+#include <type_traits>
 
 #include <shatter/bond/rules.hpp>
+#include <shatter/boundary/symmetry_plane.hpp>
+#include <shatter/formulation/axisymmetric.hpp>
 #include <shatter/io/csv.hpp>
 #include <shatter/io/json.hpp>
 #include <shatter/kernel/cubic_spline.hpp>
@@ -41,9 +45,16 @@ struct Options {
 
 // Every material type a preset can have, so one scheme per (dimension, kernel) serves them all;
 // each body's update runs on its concrete type, unused types cost an empty loop.
-template <int Dim, class K>
+// F: Cartesian (1D, plane strain, 3D) or r-z with the axis along x (--dim axisymmetric: disc
+// on disc, the axis y = 0 a symmetry plane).
+template <int Dim, class K, class F = shatter::formulation::Cartesian>
 struct Scheme : shatter::SchemeDefaults<Dim> {
   using Kernel = K;
+  using Formulation = F;
+  using Contact = shatter::contact::BasicPenaltyContact<F>;
+  using Boundaries = std::conditional_t<std::is_same_v<F, shatter::formulation::Cartesian>,
+                                        shatter::boundary::None,
+                                        shatter::boundary::SymmetryPlanes<Dim, double, F>>;
   using Bonds = shatter::bond::PseudoSpring<shatter::bond::MeanDamage>;
   using Materials =
       m::Set<m::Elastic<m::Linear<double>>, m::JH1<m::Polynomial<double>>,
@@ -67,7 +78,7 @@ struct StartLine {
 };
 
 /// Writes the histories, the final state and summary.json; prints the result lines.
-template <int Dim>
+template <int Dim, bool Axi = false>
 int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
                   const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme) {
   namespace io = shatter::io;
@@ -97,15 +108,17 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
     for (const char* n : {"damage", "intact_spring_fraction", "body"}) h.push_back(n);
     io::write_csv(o.out + "/final_state.csv", h, fs);
   }
-  const std::string u = Dim == 1 ? "J_per_m2" : Dim == 2 ? "J_per_m" : "J";
+  // Axisymmetric energies are per radian: times 2 pi for the whole discs [J].
+  const std::string u = Axi ? "J" : Dim == 1 ? "J_per_m2" : Dim == 2 ? "J_per_m" : "J";
+  const double f = Axi ? 2 * std::numbers::pi : 1.0;
   std::vector<std::vector<double>> cols(6);
   for (const auto& e : r.energies)
     for (auto [k, v] : {std::pair{0, e.time},
-                        {1, e.kinetic},
-                        {2, e.internal},
-                        {3, e.contact},
-                        {4, e.plastic_work},
-                        {5, e.total()}})
+                        {1, f * e.kinetic},
+                        {2, f * e.internal},
+                        {3, f * e.contact},
+                        {4, f * e.plastic_work},
+                        {5, f * e.total()}})
       cols[k].push_back(v);
   io::write_csv(o.out + "/energies.csv",
                 {"time_s", "kinetic_" + u, "internal_" + u, "contact_" + u, "plastic_work_" + u,
@@ -118,6 +131,7 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("material", o.flyer() == o.target() ? o.flyer() : o.flyer() + " on " + o.target())
       .set("damage", o.damage)
       .set("dim", Dim)
+      .set("formulation", Axi ? "axisymmetric (discs, axis along x)" : "cartesian")
       .set("kernel", o.kernel)
       .set("velocity_m_per_s", o.cfg.velocity)
       .set("flyer_thickness_m", o.cfg.flyer_thickness)
@@ -231,9 +245,9 @@ void check_fits(const sc::FlyerPlateEstimate& est, int dim, double end_time) {
   std::fflush(stdout);
 }
 
-template <int Dim, class K>
+template <int Dim, class K, class F>
 int by_material(const Options& o) {
-  using S = Scheme<Dim, K>;
+  using S = Scheme<Dim, K, F>;
   // The material types are known only inside visit_material; there the bodies are added and
   // nothing else, so the estimate and the run are compiled once per scheme.
   const auto add_bodies = [&](shatter::Simulation<S>& sim, const sc::FlyerPlateConfig& cfg) {
@@ -256,14 +270,14 @@ int by_material(const Options& o) {
   ob::Progress progress(o.cfg.end_time);
   ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval);
   const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots);
-  return write_outputs<Dim>(o, r, est, sc::scheme_json<S>());
+  return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>());
 }
 
-template <int Dim>
+template <int Dim, class F = shatter::formulation::Cartesian>
 int by_kernel(const Options& o) {
-  if (o.kernel == "cubic-spline") return by_material<Dim, shatter::kernel::CubicSpline>(o);
-  if (o.kernel == "wendland-c4") return by_material<Dim, shatter::kernel::WendlandC4>(o);
-  return by_material<Dim, shatter::kernel::WendlandC2>(o);
+  if (o.kernel == "cubic-spline") return by_material<Dim, shatter::kernel::CubicSpline, F>(o);
+  if (o.kernel == "wendland-c4") return by_material<Dim, shatter::kernel::WendlandC4, F>(o);
+  return by_material<Dim, shatter::kernel::WendlandC2, F>(o);
 }
 
 /// The one place --dim is dispatched (a name, so that formulations such as "axisymmetric" can
@@ -271,6 +285,7 @@ int by_kernel(const Options& o) {
 int by_dim(const Options& o) {
   if (o.dim == "1") return by_kernel<1>(o);
   if (o.dim == "3") return by_kernel<3>(o);
+  if (o.dim == "axisymmetric") return by_kernel<2, shatter::formulation::BasicAxisymmetric<1>>(o);
   return by_kernel<2>(o);
 }
 
@@ -298,8 +313,11 @@ int main(int argc, char** argv) {
                  "algorithm switched off")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  app.add_option("--dim", o.dim, "1 (uniaxial strain), 2 (plane strain) or 3")
-      ->check(CLI::IsMember({"1", "2", "3"}))
+  app.add_option("--dim", o.dim,
+                 "1 (uniaxial strain), 2 (plane strain), 3, or axisymmetric (a disc flyer on a "
+                 "disc target, the experiment's geometry: the axis along x, radius width/2; "
+                 "energies in J)")
+      ->check(CLI::IsMember({"1", "2", "3", "axisymmetric"}))
       ->capture_default_str();
   const auto length = sc::positive("m");
   app.add_option("--velocity", o.cfg.velocity, "Impact velocity [m/s]")
@@ -362,7 +380,7 @@ int main(int argc, char** argv) {
   if (!app.count("--alpha")) o.cfg.alpha = visc;
   if (!app.count("--beta")) o.cfg.beta = visc;
   return cases::guarded("flyer_plate", [&] {
-    o.cfg.validate(std::stoi(o.dim));
+    o.cfg.validate(o.dim == "axisymmetric" ? 2 : std::stoi(o.dim));
     std::filesystem::create_directories(o.out);
     shatter::set_thread_count(o.threads);
     return by_dim(o);

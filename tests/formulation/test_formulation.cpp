@@ -165,6 +165,39 @@ TEST_CASE("Axisymmetric: the spinning-disc stress field gives a_r = -omega^2 r e
   CHECK(hoop > 10.0);
 }
 
+TEST_CASE("Axisymmetric: an axial stress gradient accelerates the axis as the rest",
+          "[formulation]") {
+  // s_zz = k z (H - z) / H (s_rr = s_tt = s_rz = 0; the ends z = 0, H traction-free): the
+  // cylindrical divergence is (0, k (H - 2z) / H), so every particle away from the ends
+  // accelerates at k (H - 2z) / (rho H) along z, those on the axis rows too. (A ghost stress
+  // factor mirrored along z instead of continued, A R, gets the axis rows wrong by half the
+  // gradient: the axis column then lags behind a plate-impact front.) Measured 7e-14 of the
+  // largest acceleration: the pair forces' axial residual, which the axial-momentum balance
+  // would take back from the axis rows, is zero to round-off for this traction-free field.
+  const double R = 2e-3, H = 3e-3, s = 0.1e-3, k = 4e8;  // s_zz up to 100 MPa
+  Simulation<AxiBare> sim;
+  cylinder(sim, 0.0, R, H, s);
+  sim.initialise();
+  auto& ps = sim.particles();
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    const double z = ps.x[i][1];
+    set_stress(ps, i, 0.0, k * z * (H - z) / H, 0.0, 0.0);
+  }
+  forces_of_set_stress(sim);
+  const double margin = 2 * 1.2 * s, scale = k / (rho_sic * H);  // |a_z| <= scale H
+  double worst = 0, worst_axis = 0;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    const double r = ps.x[i][0], z = ps.x[i][1];
+    if (r > R - margin || z < margin || z > H - margin) continue;
+    const double az = k * (H - 2 * z) / (rho_sic * H);
+    const double err = (ps.a[i] - Vec<2>(0.0, az)).norm() / (scale * H);
+    worst = std::max(worst, err);
+    if (r < s) worst_axis = std::max(worst_axis, err);
+  }
+  INFO("worst " << worst << ", axis row " << worst_axis);
+  CHECK(worst < 1e-9);
+}
+
 TEST_CASE("Axisymmetric: a thick tube under the Lame field is in equilibrium", "[formulation]") {
   // Lame (Timoshenko & Goodier 1970, section 28): s_rr = A - B/r^2, s_tt = A + B/r^2, s_zz = 2 nu A
   // (plane strain) has zero cylindrical divergence. Radial and hoop stresses differ by 2B/r^2,
@@ -199,42 +232,45 @@ TEST_CASE("Axisymmetric: the forces do exactly the work of the stress power, hoo
           "[formulation]") {
   // The semi-discrete equations are variational (pair_rates.hpp; axisymmetric.hpp): for any
   // velocities and stresses, sum m v . a = - sum m sigma : D / rho with D the 3x3 rate the
-  // material sees, D_tt = v_r / r included. Random fields on a tube: exact to round-off. On a
-  // solid cylinder the radial forces across the axis are the consistent ones, not the
-  // variational partner (axisymmetric.hpp): the identity holds to the truncation error there.
-  for (double a_in : {0.0, 1e-3}) {
+  // material sees, D_tt = v_r / r included. Smooth fields on a tube: exact to round-off. On a
+  // solid cylinder the forces across the axis are the consistent ones, not the variational
+  // partner (axisymmetric.hpp): the identity holds to the truncation error there.
+  // Relative defect |work + power| / |power| of a cylinder (inner radius a_in) at spacing s.
+  const auto defect = [](double a_in, double s) {
     Simulation<AxiBare> sim;
-    cylinder(sim, a_in, 2e-3, 1.5e-3, 0.1e-3);
+    cylinder(sim, a_in, 2e-3, 1.5e-3, s);
     auto& ps = sim.particles();
-    std::mt19937 gen(7);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const double r = ps.x[i][0], z = ps.x[i][1];
-      ps.v[i] = Vec<2>(r * (50 + 30 * std::sin(3e3 * z)) + 0.1 * u(gen), 20 * std::cos(2e3 * r));
+      ps.v[i] = Vec<2>(r * (50 + 30 * std::sin(3e3 * z)), 20 * std::cos(2e3 * r));
     }
     sim.initialise();
-    for (std::size_t i = 0; i < sim.owned(); ++i)
-      set_stress(ps, i, 1e8 * u(gen), 1e8 * u(gen), 1e8 * u(gen), 5e7 * u(gen));
+    for (std::size_t i = 0; i < sim.owned(); ++i) {
+      const double r = ps.x[i][0] / 2e-3, z = ps.x[i][1] / 1.5e-3;  // smooth fields (1 mm scale)
+      set_stress(ps, i, 1e8 * (1 - r * r + 0.3 * z), 1e8 * (0.5 + z * z), 1e8 * (1 - 0.5 * r * r),
+                 5e7 * r * (1 - z));
+    }
     forces_of_set_stress(sim);
     const auto& st = sim.state();
     const auto& C = st.template get<field::Correction>();
-    double work = 0, power = 0, scale = 0;
+    double work = 0, power = 0;
     for (std::size_t i = 0; i < sim.owned(); ++i) {
       const Mat<2> L = sph::velocity_gradient_with<kernel::WendlandC2>(ps, st.pairs, &C[i],
                                                                        sph::UnitWeights{}, i);
       const Mat3<double> L3 = Axi::velocity_gradient(L, ps.x[i], ps.v[i]);
       const Mat3<double> sigma = ps.S[i].matrix() - ps.p[i] * Mat3<double>::Identity();
-      const double pw = ps.m[i] * sigma.cwiseProduct(0.5 * (L3 + L3.transpose())).sum() / ps.rho[i];
-      power += pw;
-      scale += std::abs(pw);
+      power += ps.m[i] * sigma.cwiseProduct(0.5 * (L3 + L3.transpose())).sum() / ps.rho[i];
       work += ps.m[i] * ps.v[i].dot(ps.a[i]);
     }
-    INFO("r_in " << a_in << ": work " << work << ", stress power " << power);
-    if (a_in > 0)
-      CHECK(std::abs(work + power) < 1e-10 * scale);
-    else  // measured 8.4e-4 of the stress power
-      CHECK(std::abs(work + power) < 2e-3 * std::abs(power));
-  }
+    return std::abs(work + power) / std::abs(power);
+  };
+  const double tube = defect(1e-3, 0.1e-3);
+  const double solid = defect(0.0, 0.1e-3), solid_fine = defect(0.0, 0.05e-3);
+  INFO("tube " << tube << "; solid " << solid << " at 0.1 mm, " << solid_fine << " at 0.05 mm");
+  CHECK(tube < 1e-12);
+  // Measured 5.5e-3 and 4.0e-4: a truncation error of the axis rows, falling with the spacing.
+  CHECK(solid < 1e-2);
+  CHECK(solid_fine < 0.25 * solid);
 }
 
 namespace {
@@ -329,9 +365,9 @@ TEST_CASE("Axisymmetric flyer plate: the axis sees the exact 1D pulse, axial mom
     for (const auto& p : r.momentum) CHECK(std::abs(p[1] - p0) < 1e-12 * std::abs(p0));
     l1.push_back(r.l1);
   }
-  // Measured 0.154, 0.120, 0.084; the 2D test's 0.179, 0.124, 0.086 at the same spacings. Its
-  // tolerances, except the first halving (here 1.29, the coarsest run being the better one).
-  CHECK(l1[1] < l1[0]);
+  // Measured 0.173, 0.123, 0.087; the 2D test's 0.179, 0.124, 0.086 at the same spacings. Its
+  // tolerances.
+  CHECK(l1[1] < l1[0] / 1.32);
   CHECK(l1[2] < l1[1] / 1.32);
   CHECK(l1[2] < 0.10);
 }

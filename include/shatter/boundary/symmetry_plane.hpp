@@ -42,7 +42,7 @@ struct Plane {
 /// radian), a ghost weighs its source's mass times weight(x') / weight(x): the axis r = 0 gives
 /// ghosts of mass -m (the odd continuation of the weight r, see formulation/axisymmetric.hpp),
 /// a plane z = z0 ghosts of mass m; other planes are refused there. The ghost of the axis takes
-/// the stress factor A R.
+/// the stress factor -R A R.
 template <int Dim, class Real = double, class Formulation = formulation::Cartesian>
 class SymmetryPlanes {
  public:
@@ -60,8 +60,9 @@ class SymmetryPlanes {
     u.normal /= n;
     if constexpr (!std::is_same_v<Formulation, formulation::Cartesian>) {
       // r-z: the axis (r = 0, normal along r) or a plane z = z0 (normal along z).
-      const bool axis = std::abs(u.normal[1]) < Real(1e-12) && u.point[0] == Real(0);
-      const bool axial = std::abs(u.normal[0]) < Real(1e-12);
+      constexpr int r = Formulation::radial, z = 1 - Formulation::radial;
+      const bool axis = std::abs(u.normal[z]) < Real(1e-12) && u.point[r] == Real(0);
+      const bool axial = std::abs(u.normal[r]) < Real(1e-12);
       require(axis || axial, "SymmetryPlanes (axisymmetric)", "plane normal's r component",
               double(u.normal[0]),
               "0 (a plane z = z0) or +-1 through r = 0 (the axis): no other plane is a symmetry");
@@ -164,10 +165,10 @@ class SymmetryPlanes {
       const MatD r = R.template topLeftCorner<Dim, Dim>();
       if (A && A->size() == ps.size()) {
         (*A)[g] = r * (*A)[i] * r;
-        // Across the r-z axis (a ghost whose weight has the other sign): A R, the mirror image
-        // with its r row negated (formulation/axisymmetric.hpp explains why).
+        // Across the r-z axis (a ghost whose weight has the other sign): -R A R, the odd
+        // continuation of A ~ 1 / weight (formulation/axisymmetric.hpp explains why).
         if constexpr (!std::is_same_v<Formulation, formulation::Cartesian>)
-          if ((ps.m[g] < Real(0)) != (ps.m[i] < Real(0))) (*A)[g] = (*A)[i] * r;
+          if ((ps.m[g] < Real(0)) != (ps.m[i] < Real(0))) (*A)[g] = -(*A)[g];
       }
       if (C && C->size() == ps.size()) (*C)[g] = SymMat<Dim, Real>::from(r * (*C)[i].matrix() * r);
       if (damage && damage->size() == ps.size()) (*damage)[g] = (*damage)[i];

@@ -9,8 +9,9 @@
 
 namespace shatter::formulation {
 
-/// \brief Axisymmetric (r-z) particles in 2D: coordinate 0 is the radius r >= 0, coordinate 1
-/// the axial coordinate z, and the hoop direction theta is the third axis of the 3x3 stress.
+/// \brief Axisymmetric (r-z) particles in 2D: coordinate `Radial` (0 by default) is the radius
+/// r >= 0, the other one the axial coordinate z, and the hoop direction theta is the third axis
+/// of the 3x3 stress. (Radial = 1 puts the axis along x, e.g. for a plate impact along x.)
 /// Each particle stands for a ring; its mass is per radian, m = rho0 r s^2 [kg/rad] (multiply
 /// masses, forces, momenta and energies by 2 pi for the whole ring: the examples report J).
 ///
@@ -41,20 +42,26 @@ namespace shatter::formulation {
 ///   near the axis sees the linear weight r on a full stencil, as an interior particle does
 ///   (with +m, the weight |r| whose kink the kernel smooths, the first two rows miss part of
 ///   s_rr / r: errors of ~15 omega^2 R against the exact hoop balance);
-/// - its stress factor A = sigma C / rho^2 (C ~ 1/r) is A R (R the mirror), not R A R: the r row
-///   of the continuation, which makes the radial pair force consistent (R A R leaves the first
-///   row with half the hoop term unbalanced: an isotropic stress would push the axis row
-///   outwards by ~ sigma / (rho s)), and the z row of the mirror image, which keeps the axial
-///   pair forces across the axis antisymmetric, so axial momentum is exact. The price: the
-///   radial forces across the axis are not the exact variational partner of the stress power,
-///   so energy near the axis closes to the truncation error (8e-4 of the stress power for
-///   random fields in the test; the runs' energy closure is unchanged at 1e-3) instead of to
-///   round-off.
+/// - its stress factor A = sigma C / rho^2 (C ~ 1/r) is -R A R (R the mirror), the odd
+///   continuation too, so the pair forces near the axis are as consistent as in the interior.
+///   The plain mirror R A R leaves the first row with half its hoop term unbalanced (an
+///   isotropic stress pushes the axis row by ~ sigma / (rho s)); A R (consistent radially, the
+///   mirror axially, which would keep axial momentum exact) gets the axial force of the first
+///   rows wrong where the axial stress varies: in the plate impact the axis column then carries
+///   a shear of 15% of its axial deviator and fails (JH-1) along the axis.
+/// The consistent pair forces across the axis are not exactly antisymmetric: the residual of the
+/// axial forces, a truncation error, is taken back from the particles near the axis
+/// (solver::balance_axial_momentum), so axial momentum is exact; energy near the axis closes
+/// to the truncation error instead of to round-off (tests/formulation measures both).
 /// Pair terms that must not change sign with the weight (artificial viscosity, hourglass
 /// control, contact) use |m|. Lattice particles sit at r >= s/2, so 1/r stays bounded. Needs
 /// the gradient correction (solver::check_scheme refuses a scheme without it).
-struct Axisymmetric {
-  static constexpr const char* name = "axisymmetric";
+template <int Radial = 0>
+struct BasicAxisymmetric {
+  static_assert(Radial == 0 || Radial == 1, "BasicAxisymmetric: the radius is coordinate 0 or 1");
+  static constexpr int radial = Radial;
+  static constexpr int axial = 1 - Radial;
+  static constexpr const char* name = Radial == 0 ? "axisymmetric" : "axisymmetric-axis-x";
   static constexpr bool has_source = true;
   static constexpr bool needs_correction = true;
 
@@ -63,16 +70,16 @@ struct Axisymmetric {
   template <int Dim, class Real>
   static Real weight(const Vec<Dim, Real>& x) {
     static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
-    return x[0];
+    return x[Radial];
   }
 
   /// rho0 r s^2 [kg/rad] of a lattice particle at x = (r, z); r must be positive.
   template <class Real, int Dim>
   static Real particle_mass(Real rho0, Real spacing, const Vec<Dim, Real>& x) {
     static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
-    require(x[0] > Real(0), "formulation::Axisymmetric", "radius r of a particle", double(x[0]),
-            "(0, inf) m: the axis is r = 0 and the body lies at r > 0");
-    return rho0 * x[0] * spacing * spacing;
+    require(x[Radial] > Real(0), "formulation::Axisymmetric", "radius r of a particle",
+            double(x[Radial]), "(0, inf) m: the axis is r = 0 and the body lies at r > 0");
+    return rho0 * x[Radial] * spacing * spacing;
   }
 
   /// The in-plane L with the hoop rate v_r / r as the (theta, theta) entry [1/s].
@@ -81,7 +88,7 @@ struct Axisymmetric {
                                       const Vec<Dim, Real>& v) {
     static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
     Mat3<Real> L3 = embed3<Dim>(L);
-    L3(2, 2) = v[0] / x[0];
+    L3(2, 2) = v[Radial] / x[Radial];
     return L3;
   }
 
@@ -90,10 +97,13 @@ struct Axisymmetric {
   static void add_source(Particles<Dim, Real>& ps, std::size_t i) {
     static_assert(Dim == 2, "formulation::Axisymmetric is two-dimensional (r, z)");
     const Real sigma_tt = ps.S[i].c[2] - ps.p[i];
-    ps.a[i][0] -= sigma_tt / (ps.rho[i] * ps.x[i][0]);
+    ps.a[i][Radial] -= sigma_tt / (ps.rho[i] * ps.x[i][Radial]);
   }
 };
 
-static_assert(Formulation<Axisymmetric, 2>);
+/// r-z with the radius as coordinate 0 and the axis along coordinate 1.
+using Axisymmetric = BasicAxisymmetric<0>;
+
+static_assert(Formulation<Axisymmetric, 2> && Formulation<BasicAxisymmetric<1>, 2>);
 
 }  // namespace shatter::formulation

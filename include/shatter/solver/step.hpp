@@ -243,6 +243,31 @@ void update_bonds(State<S>& st, const Policies<S>& pol) {
   }
 }
 
+/// \brief r-z only, after pass 2 and the hoop source: the pair forces across the axis are the
+/// consistent ones (formulation/axisymmetric.hpp), which are not exactly antisymmetric, so the
+/// owned particles' axial forces sum to a small residual F (a truncation error: 1e-7 of the
+/// momentum over the flyer plate's run). It is taken back from the particles within a kernel
+/// support of the axis, as the same acceleration -F / M_zone each (M_zone their mass): axial
+/// momentum is then conserved to round-off, and a field the pair pass reproduces exactly
+/// (F = 0) is untouched. Serial sums: independent of the thread count.
+template <Scheme S>
+void balance_axial_momentum(State<S>& st, const Policies<S>& pol) {
+  constexpr int r = S::Formulation::radial, z = S::Formulation::axial;
+  auto& ps = st.particles;
+  const double reach = S::Kernel::support;
+  double F = 0, M = 0;
+  for (std::size_t i = 0; i < st.owned(); ++i) {
+    F += double(ps.m[i]) * double(ps.a[i][z]);
+    if (double(ps.x[i][r]) < reach * double(ps.h[i])) M += double(ps.m[i]);
+  }
+  F = pol.communication.sum(F);
+  M = pol.communication.sum(M);
+  if (!(M > 0)) return;
+  const auto da = typename S::Real(F / M);
+  for (std::size_t i = 0; i < st.owned(); ++i)
+    if (double(ps.x[i][r]) < reach * double(ps.h[i])) ps.a[i][z] -= da;
+}
+
 /// \brief Phase "forces": pair pass 2 from the stress factors of the last material update; the
 /// viscous heating of the step, dt_heat de, goes into the energy (dt_heat = 0 when only the
 /// forces are wanted); the formulation's source terms.
@@ -303,6 +328,8 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
   }
   if constexpr (S::Formulation::has_source)
     parallel_for(0, st.owned(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
+  if constexpr (requires { S::Formulation::axial; })
+    if (st.ghosts > 0) balance_axial_momentum<S>(st, pol);
 }
 
 /// \brief Ghosts of boundaries that keep them (symmetry planes): kinematics after the drift.
