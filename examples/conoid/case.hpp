@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,10 +32,11 @@ namespace cases {
 /// \brief Symmetry planes, and optionally the outer edge of one body held by elastic anchors
 /// (a clamped backing): each held particle is tied to its position at t = 0 by a spring of
 /// stiffness k = kappa M s^(Dim-2) (M = rho c^2 its body's longitudinal modulus), as stiff as a
-/// penalty contact, conservative (its energy is in energy()).
-template <int Dim>
-class ClampedSymmetry : public boundary::SymmetryPlanes<Dim> {
-  using Base = boundary::SymmetryPlanes<Dim>;
+/// penalty contact, conservative (its energy is in energy()). With an r-z formulation F the
+/// stiffness is per radian, times the particle's radius, as the wall's (boundary/rigid_wall.hpp).
+template <int Dim, class F = formulation::Cartesian>
+class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
+  using Base = boundary::SymmetryPlanes<Dim, double, F>;
   using VecD = Vec<Dim, double>;
 
  public:
@@ -61,8 +63,9 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim> {
       for (std::size_t i = 0; i < owned; ++i) {
         if (ps.body[i] != body_ || ps.id[i] >= anchor_.size() || std::isnan(anchor_[ps.id[i]][0]))
           continue;
-        ps.a[i] -= k / ps.m[i] * (ps.x[i] - anchor_[ps.id[i]]);
-        scale = std::min(scale, std::sqrt(ps.m[i] / (2 * k)));
+        const double ki = k * std::abs(F::weight(ps.x[i]));
+        ps.a[i] -= ki / ps.m[i] * (ps.x[i] - anchor_[ps.id[i]]);
+        scale = std::min(scale, std::sqrt(ps.m[i] / (2 * ki)));
       }
     }
     // The ghosts mirror their sources' whole accelerations, anchors included.
@@ -74,7 +77,7 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim> {
     double e = 0;
     for (std::size_t i = 0; i < ps.size() - this->ghosts(); ++i)
       if (ps.body[i] == body_ && ps.id[i] < anchor_.size() && !std::isnan(anchor_[ps.id[i]][0]))
-        e += 0.5 * k * (ps.x[i] - anchor_[ps.id[i]]).squaredNorm();
+        e += 0.5 * k * std::abs(F::weight(ps.x[i])) * (ps.x[i] - anchor_[ps.id[i]]).squaredNorm();
     return e;
   }
   double work() const { return 0.0; }
@@ -93,10 +96,13 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim> {
   std::vector<VecD> anchor_;
 };
 
-/// \brief The conoid scheme: the deep target's, with a clampable backing edge.
-struct ConoidScheme : DeepTargetScheme<> {
-  using Boundaries = ClampedSymmetry<2>;
+/// \brief The conoid scheme: the deep target's, with a clampable backing edge; F =
+/// formulation::Axisymmetric makes it r-z (a rod on a round tile and backing).
+template <class F = formulation::Cartesian>
+struct BasicConoidScheme : DeepTargetScheme<kernel::WendlandC2, F> {
+  using Boundaries = ClampedSymmetry<2, F>;
 };
+using ConoidScheme = BasicConoidScheme<>;
 
 /// \brief Geometry, materials and numerics of the conoid case, SI units.
 struct ConoidConfig {
@@ -127,6 +133,9 @@ struct ConoidConfig {
   bool clamped = false;    ///< hold the backing's outer edge (free edges otherwise)
   double clamp_width = 0;  ///< how much of each edge is held [m]; 0: 3 spacings
   bool half = true, damage = true;
+  /// r-z (BasicConoidScheme<formulation::Axisymmetric>): a rod of diameter projectile_width on
+  /// a round tile and backing of diameter width; energies in J. Needs the half model (the axis).
+  bool axisymmetric = false;
   std::string projectile_material = "steel4340-jc", tile_material = "sic-jh1",
               backing_material = "al2024t3-jc";
   std::vector<double> snapshots{2e-6, 12e-6, 22e-6, 35e-6};  ///< [s]
@@ -151,8 +160,11 @@ struct ConoidConfig {
     require(interface_fracture_energy >= 0 && std::isfinite(interface_fracture_energy), w,
             "--interface-fracture-energy", interface_fracture_energy, "[0, inf)", "J/m^2");
     validate_impact_numerics(w, *this);
+    require(half || !axisymmetric, w, "--half", 0.0,
+            "on with --formulation axisymmetric (the axis)");
   }
-  double symmetry_factor() const { return half ? 2.0 : 1.0; }
+  /// Model energies to the whole strip's (two halves) or the whole bodies' (2 pi radians) [-].
+  double symmetry_factor() const { return axisymmetric ? 2 * std::numbers::pi : half ? 2.0 : 1.0; }
 };
 
 /// \brief One snapshot: every particle, and the fragments.
@@ -422,13 +434,13 @@ class ConoidWatch {
 
 /// \brief Runs one conoid case (one backing thickness). Extra observers run beside the case's
 /// own. A run stopped by the health check returns what it recorded, with health_failure set.
-template <class... Obs>
+template <class S = ConoidScheme, class... Obs>
 ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
   using V = Vec<2, double>;
   cfg.validate();
-  Simulation<ConoidScheme> sim;
+  Simulation<S> sim;
   sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
-  sim.contact = contact::PenaltyContact(cfg.contact_kappa, cfg.fragment_friction);
+  sim.contact = typename S::Contact(cfg.contact_kappa, cfg.fragment_friction);
   sim.integrator = time::Leapfrog(cfg.cfl);
   sim.correction.max_gain_growth = cfg.max_gain_growth;
   sim.hourglass.alpha = cfg.hourglass;

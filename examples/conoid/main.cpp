@@ -42,19 +42,16 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       {r.gauge_time, r.interface_velocity, r.rear_velocity, r.projectile_velocity, r.tile_stress,
        r.backing_stress, r.interface_broken_fraction, r.interface_traction_fraction});
   const char* names[] = {"projectile", "tile", "backing"};
-  std::vector<std::string> head{"time_s",
-                                "kinetic_J_per_m",
-                                "internal_J_per_m",
-                                "plastic_work_J_per_m",
-                                "artificial_heat_J_per_m",
-                                "friction_heat_J_per_m",
-                                "contact_J_per_m",
-                                "boundary_J_per_m",
-                                "total_J_per_m",
-                                "closure_error_relative"};
+  // Per metre of depth, or of the whole bodies (r-z).
+  const std::string u = cfg.axisymmetric ? "J" : "J_per_m";
+  std::vector<std::string> head{"time_s"};
+  for (const char* q : {"kinetic", "internal", "plastic_work", "artificial_heat", "friction_heat",
+                        "contact", "boundary", "total"})
+    head.push_back(fmt::format("{}_{}", q, u));
+  head.push_back("closure_error_relative");
   for (const char* b : names)
     for (const char* q : {"kinetic", "plastic_work"})
-      head.push_back(fmt::format("{}_{}_J_per_m", b, q));
+      head.push_back(fmt::format("{}_{}_{}", b, q, u));
   std::vector<std::vector<double>> c(head.size());
   const double e0 = r.energies.empty() ? 0.0 : r.energies.front().total();
   for (std::size_t k = 0; k < r.energies.size(); ++k) {
@@ -105,7 +102,10 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
   ke.set("total", last.kinetic);
   io::JsonObject s;
   s.set("shatter_version", std::string(shatter::version_string))
-      .set("scheme", sc::scheme_json<sc::ConoidScheme>())
+      .set("scheme",
+           cfg.axisymmetric
+               ? sc::scheme_json<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>()
+               : sc::scheme_json<sc::ConoidScheme>())
       .set("backing", label)
       .set("backing_thickness_m", r.backing_thickness)
       .set("particles", r.particles)
@@ -117,7 +117,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
     s.set_null("health_failure");
   else
     s.set("health_failure", r.health_failure);
-  s.set("kinetic_energy_0_J_per_m", r.kinetic_energy_0)
+  const std::string ju = cfg.axisymmetric ? "j" : "j_per_m";
+  s.set("kinetic_energy_0_" + u, r.kinetic_energy_0)
       .set("interface_first_motion_s", r.interface_first_motion_s)
       .set("interface_arrival_s", r.interface_arrival_s)
       .set("backing_rear_first_motion_s", r.rear_first_motion_s)
@@ -147,8 +148,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
     }
     s.set("conoid_by_snapshot", by_time);
   }
-  s.set("kinetic_energy_end_j_per_m", ke)
-      .set("plastic_work_end_j_per_m", wp)
+  s.set("kinetic_energy_end_" + ju, ke)
+      .set("plastic_work_end_" + ju, wp)
       .set("backing_bulge_m", r.bulge_22us_m)
       .set("backing_rear_velocity_22us_m_per_s", r.rear_velocity_22us)
       .set("backing_cone_velocity_22us_m_per_s", r.backing_cone_velocity_22us)
@@ -161,7 +162,9 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       .set("clamped_particles", r.held)
       .set("min_contact_distance_spacings", r.min_contact_distance)
       .set("snapshot_times_s", snap_t)
-      .set("energy_units", f == 2 ? "J/m, whole strip (half model x 2)" : "J/m, whole strip");
+      .set("energy_units", cfg.axisymmetric ? "J, whole bodies (per radian x 2 pi)"
+                           : f == 2         ? "J/m, whole strip (half model x 2)"
+                                            : "J/m, whole strip");
   io::JsonObject p;
   p.set("projectile_material", cfg.projectile_material)
       .set("tile_material", cfg.tile_material)
@@ -179,6 +182,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       .set("fragment_friction", cfg.fragment_friction)
       .set("backing_edges", cfg.clamped ? "clamped" : "free")
       .set("half_model", cfg.half)
+      .set("formulation", cfg.axisymmetric ? "axisymmetric" : "plane-strain")
       .set("cfl", cfg.cfl)
       .set("threads", shatter::thread_count());
   s.set("parameters", p);
@@ -190,7 +194,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
 int main(int argc, char** argv) {
   sc::ConoidConfig cfg;
   std::string out = "out/conoid", backing = "both", edges = "free", half = "on",
-              snapshots = "2e-6,12e-6,22e-6,35e-6";
+              formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6";
   double thick = 6e-3, thin = 3e-3;
   int threads = 0;
   CLI::App app{
@@ -240,6 +244,12 @@ int main(int argc, char** argv) {
   app.add_option("--edges", edges, "Backing edges: free, or clamped (outer 3 spacings held)")
       ->check(CLI::IsMember({"free", "clamped"}))
       ->capture_default_str();
+  app.add_option("--formulation", formulation,
+                 "plane-strain (the chapter's strip, energies per metre) or axisymmetric (a rod of "
+                 "diameter --projectile-width on a round tile and backing of diameter --width, "
+                 "energies in J)")
+      ->check(CLI::IsMember({"plane-strain", "axisymmetric"}))
+      ->capture_default_str();
   app.add_option("--half", half, "on: half model with a symmetry plane; off: full")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
@@ -254,6 +264,7 @@ int main(int argc, char** argv) {
   return sc::guarded("conoid", [&] {
     cfg.clamped = edges == "clamped";
     cfg.half = half == "on";
+    cfg.axisymmetric = formulation == "axisymmetric";
     cfg.snapshots = sc::parse_times(snapshots, "conoid");
     if (!app.count("--snapshots"))
       std::erase_if(cfg.snapshots, [&](double t) { return t > cfg.end_time * (1 + 1e-9); });
@@ -273,18 +284,22 @@ int main(int argc, char** argv) {
       fmt::print("{} backing ({:g} mm):\n", label, hb * 1e3);
       shatter::observe::Progress progress(cfg.end_time, 5.0);
       shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots);
-      const auto r = sc::run_conoid(cfg, progress, vtk);
+      const auto r =
+          cfg.axisymmetric
+              ? sc::run_conoid<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>(
+                    cfg, progress, vtk)
+              : sc::run_conoid(cfg, progress, vtk);
       write_outputs(cfg, r, dir, label);
       fmt::print(
           "  particles {}  steps {}  wall {:.1f} s  interface arrival {:.3f} us  rear arrival "
-          "{:.3f} us  stress ratio {:.3f}  conoid {}  debond {}  KE(end) {:.3g} J/m  Wp(end) "
-          "{:.3g} J/m  closure {:.4f}  fragments {}\n",
+          "{:.3f} us  stress ratio {:.3f}  conoid {}  debond {}  KE(end) {:.3g} {}  Wp(end) "
+          "{:.3g} {}  closure {:.4f}  fragments {}\n",
           r.particles, r.steps, r.wall_time_s, r.interface_arrival_s * 1e6, r.rear_arrival_s * 1e6,
           r.transmitted_stress_ratio,
           r.conoid_half_angle_deg ? fmt::format("{:.1f} deg", *r.conoid_half_angle_deg) : "none",
           r.first_axis_debond_s ? fmt::format("{:.3f} us", *r.first_axis_debond_s * 1e6) : "none",
-          r.energies.back().kinetic, r.energies.back().plastic_work, r.energy_closure,
-          r.fragments_end);
+          r.energies.back().kinetic, cfg.axisymmetric ? "J" : "J/m", r.energies.back().plastic_work,
+          cfg.axisymmetric ? "J" : "J/m", r.energy_closure, r.fragments_end);
       if (!r.health_failure.empty()) {
         fmt::print(stderr, "conoid ({}): stopped by the health check: {}\n", label,
                    r.health_failure);

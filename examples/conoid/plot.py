@@ -87,16 +87,17 @@ def main():
     for b in runs:
         e = read_csv(os.path.join(out, b, "energies.csv"))
         t = [x * 1e6 for x in e["time_s"]]
-        a1.plot(t, e["plastic_work_J_per_m"], color=colour[b], label=label[b])
-        a2.plot(t, e["kinetic_J_per_m"], color=colour[b], label=label[b])
+        u = "_J_per_m" if "kinetic_J_per_m" in e else "_J"  # plane strain, or axisymmetric (J)
+        a1.plot(t, e["plastic_work" + u], color=colour[b], label=label[b])
+        a2.plot(t, e["kinetic" + u], color=colour[b], label=label[b])
         for body, ls in (("projectile", ":"), ("backing", "--")):
-            a1.plot(t, e[f"{body}_plastic_work_J_per_m"], color=colour[b], ls=ls, lw=0.8,
+            a1.plot(t, e[f"{body}_plastic_work{u}"], color=colour[b], ls=ls, lw=0.8,
                     label=f"{b}: {body}")
     a1.set_title("(a) plastic work")
     a2.set_title("(b) kinetic energy")
     for ax in (a1, a2):
         ax.set_xlabel("t [us]")
-        ax.set_ylabel("J/m (whole strip)")
+        ax.set_ylabel("J/m (whole strip)" if u == "_J_per_m" else "J (whole bodies)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include <shatter/boundary/symmetry_plane.hpp>
 #include <shatter/contact/penalty.hpp>
 #include <shatter/core/error.hpp>
+#include <shatter/formulation/axisymmetric.hpp>
 #include <shatter/material/presets.hpp>
 #include <shatter/material/set.hpp>
 #include <shatter/material/wave_speed.hpp>
@@ -43,13 +45,16 @@ using namespace shatter;
 /// \brief The deep-target scheme: plane strain, fixed connectivity with pseudo-springs for the
 /// ceramic and all neighbours for the projectile (sph::PerBody), failed pairs, contact with
 /// friction, hourglass control of the fixed stencil, a symmetry plane on the axis; every
-/// material type a preset can have.
-template <class K = kernel::WendlandC2>
+/// material type a preset can have. F = formulation::Axisymmetric makes it r-z: a round
+/// projectile (its width the diameter) on a cylindrical target, the axis x = 0.
+template <class K = kernel::WendlandC2, class F = formulation::Cartesian>
 struct DeepTargetScheme : SchemeDefaults<2> {
   using Kernel = K;
+  using Formulation = F;
   using Interaction = sph::PerBody;
   using Bonds = bond::PseudoSpring<bond::MeanDamage>;
-  using Boundaries = boundary::SymmetryPlanes<2>;
+  using Boundaries = boundary::SymmetryPlanes<2, double, F>;
+  using Contact = contact::BasicPenaltyContact<F>;
   using Hourglass = sph::RateHourglass;
   using Materials = material::Set<
       material::Elastic<material::Linear<double>>, material::JH1<material::Polynomial<double>>,
@@ -106,7 +111,11 @@ struct DeepTargetConfig {
   /// Coulomb coefficient between fragments of the target (separated springs): the failed
   /// slope alpha = 0.40 of SiC's JH-1 (table 7.1), the friction of the comminuted material.
   double fragment_friction = 0.4;
-  bool half = true;    ///< half model with a symmetry plane on the axis
+  bool half = true;  ///< half model with a symmetry plane on the axis
+  /// r-z (DeepTargetScheme<K, formulation::Axisymmetric>): the strip becomes a rod of diameter
+  /// projectile_width, the target a cylinder of diameter target_width; energies in J. Needs
+  /// the half model (the axis).
+  bool axisymmetric = false;
   bool damage = true;  ///< false: the failure algorithm off in both materials
   /// Failed springs keep carrying compression (bond::PseudoSpring::failed_pairs); false: a
   /// broken spring ends the interaction, as before the failed-pair rule.
@@ -127,9 +136,12 @@ struct DeepTargetConfig {
     require(target_width > projectile_width, w, "--target-width", target_width,
             fmt::format("(projectile width = {:g}, inf)", projectile_width), "m");
     validate_impact_numerics(w, *this);
+    require(half || !axisymmetric, w, "--half", 0.0,
+            "on with --formulation axisymmetric (the axis)");
   }
-  /// Number of model halves the energies are multiplied by to give the whole strip's [-].
-  double symmetry_factor() const { return half ? 2.0 : 1.0; }
+  /// What the model's energies are multiplied by to give the whole strip's (two halves) or the
+  /// whole rod's and cylinder's (2 pi radians) [-].
+  double symmetry_factor() const { return axisymmetric ? 2 * std::numbers::pi : half ? 2.0 : 1.0; }
 };
 
 /// \brief A step of the projectile's rear-face velocity (elastic-plastic bar physics).
@@ -515,7 +527,7 @@ DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
   cfg.validate();
   Simulation<S> sim;
   sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
-  sim.contact = contact::PenaltyContact(cfg.contact_kappa, cfg.fragment_friction);
+  sim.contact = typename S::Contact(cfg.contact_kappa, cfg.fragment_friction);
   sim.integrator = time::Leapfrog(cfg.cfl);
   sim.bonds.failed_pairs = cfg.failed_pairs;
   sim.correction.max_gain_growth = cfg.max_gain_growth;

@@ -25,6 +25,8 @@ namespace {
 
 void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& r,
                    const std::string& out, int threads) {
+  // Energies of the whole strip per metre of depth, or of the whole rod and cylinder (r-z).
+  const std::string u = cfg.axisymmetric ? "J" : "J_per_m";
   io::write_csv(out + "/gauges.csv",
                 {"time_s", "rear_face_axis_velocity_m_per_s", "projectile_rear_velocity_m_per_s"},
                 {r.gauge_time, r.rear_velocity, r.projectile_velocity});
@@ -46,12 +48,11 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
                           {10, closure}})
         c[std::size_t(k)].push_back(v);
     }
-    io::write_csv(
-        out + "/energies.csv",
-        {"time_s", "kinetic_J_per_m", "internal_J_per_m", "recoverable_internal_J_per_m",
-         "plastic_work_J_per_m", "artificial_heat_J_per_m", "friction_heat_J_per_m",
-         "contact_J_per_m", "total_J_per_m", "closure_error_J_per_m", "closure_error_relative"},
-        c);
+    io::write_csv(out + "/energies.csv",
+                  {"time_s", "kinetic_" + u, "internal_" + u, "recoverable_internal_" + u,
+                   "plastic_work_" + u, "artificial_heat_" + u, "friction_heat_" + u,
+                   "contact_" + u, "total_" + u, "closure_error_" + u, "closure_error_relative"},
+                  c);
   }
   std::vector<double> snap_t, pen, growth;
   for (const auto& s : r.snapshots) {
@@ -82,6 +83,7 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
       .set("h_ratio", cfg.h_ratio)
       .set("end_time_s", cfg.end_time)
       .set("half_model", cfg.half)
+      .set("formulation", cfg.axisymmetric ? "axisymmetric" : "plane-strain")
       .set("damage", cfg.damage)
       .set("failed_pairs", cfg.failed_pairs)
       .set("friction_projectile_target", cfg.friction)
@@ -106,7 +108,11 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
   const double H = cfg.target_depth;
   io::JsonObject s;
   s.set("shatter_version", std::string(shatter::version_string))
-      .set("scheme", sc::scheme_json<sc::DeepTargetScheme<>>())
+      .set("scheme",
+           cfg.axisymmetric
+               ? sc::scheme_json<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
+                                                      shatter::formulation::Axisymmetric>>()
+               : sc::scheme_json<sc::DeepTargetScheme<>>())
       .set("particles", r.particles)
       .set("ghosts", r.ghosts)
       .set("steps", r.steps)
@@ -118,7 +124,7 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
   else
     s.set("health_failure", r.health_failure);
   s.set("target_longitudinal_speed_m_per_s", r.cl_target)
-      .set("kinetic_energy_0_J_per_m", r.kinetic_energy_0)
+      .set("kinetic_energy_0_" + u, r.kinetic_energy_0)
       .set("rear_arrival_s", r.rear_arrival_s)
       .set("rear_arrival_expected_s", H / r.cl_target)
       .set("rear_first_motion_s", r.rear_first_motion_s)
@@ -148,7 +154,8 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
       .set("correction_fallbacks", r.correction_fallbacks)
       .set("first_dt_s", r.first_dt_s)
       .set("min_dt_s", r.min_dt_s)
-      .set("energy_units", "J/m, whole strip (half model x 2)")
+      .set("energy_units", cfg.axisymmetric ? "J, whole rod and target (per radian x 2 pi)"
+                                            : "J/m, whole strip (half model x 2)")
       .set("parameters", params);
   s.write(out + "/summary.json");
 }
@@ -158,7 +165,7 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
 int main(int argc, char** argv) {
   sc::DeepTargetConfig cfg;
   std::string out = "out/deep_target", damage = "on", half = "on", failed_pairs = "on",
-              snapshots = "5e-6,8e-6,10e-6,20e-6";
+              formulation = "plane-strain", snapshots = "5e-6,8e-6,10e-6,20e-6";
   int threads = 0;
   CLI::App app{
       "Deep SiC target hit by a deformable 4340 steel strip (chapter section 7.5, fig. 7.13), "
@@ -215,6 +222,12 @@ int main(int argc, char** argv) {
                  "spring ends the interaction")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  app.add_option("--formulation", formulation,
+                 "plane-strain (the chapter's strip, energies per metre) or axisymmetric (a rod of "
+                 "diameter --projectile-width on a cylinder of diameter --target-width, energies "
+                 "in J)")
+      ->check(CLI::IsMember({"plane-strain", "axisymmetric"}))
+      ->capture_default_str();
   app.add_option("--half", half, "on: half model with a symmetry plane on the axis; off: full")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
@@ -245,6 +258,7 @@ int main(int argc, char** argv) {
   return sc::guarded("deep_target", [&] {
     cfg.damage = damage == "on";
     cfg.half = half == "on";
+    cfg.axisymmetric = formulation == "axisymmetric";
     cfg.failed_pairs = failed_pairs == "on";
     cfg.snapshots = sc::parse_times(snapshots, "deep target");
     if (!app.count("--snapshots"))  // the default times that fall within the run
@@ -255,7 +269,12 @@ int main(int argc, char** argv) {
     ob::Progress progress(cfg.end_time, 5.0);
     std::vector<double> vtk_times = cfg.snapshots;
     ob::VtkSnapshots vtk(out, "deep_target", vtk_times);
-    const auto r = sc::run_deep_target(cfg, progress, vtk);
+    const auto r =
+        cfg.axisymmetric
+            ? sc::run_deep_target<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
+                                                       shatter::formulation::Axisymmetric>>(
+                  cfg, progress, vtk)
+            : sc::run_deep_target(cfg, progress, vtk);
     write_outputs(cfg, r, out, shatter::thread_count());
     fmt::print(
         "particles {} (+{} ghosts)  steps {}  wall {:.1f} s  rear arrival {:.3f} us (H/C_l "

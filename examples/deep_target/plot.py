@@ -60,19 +60,21 @@ def energies(d):
     c = columns(os.path.join(d, "energies.csv"))
     t = [1e6 * v for v in c["time_s"]]
     fig, ax = plt.subplots(figsize=(8, 5))
-    for key, label in [("kinetic_J_per_m", "kinetic"), ("internal_J_per_m", "internal"),
-                       ("plastic_work_J_per_m", "plastic work"),
-                       ("artificial_heat_J_per_m", "artificial viscosity + hourglass heat"),
-                       ("recoverable_internal_J_per_m", "recoverable internal"),
-                       ("friction_heat_J_per_m", "friction heat"), ("contact_J_per_m", "contact"),
-                       ("total_J_per_m", "total")]:
-        ax.plot(t, c[key], label=label)
+    u = "_J_per_m" if "kinetic_J_per_m" in c else "_J"  # plane strain, or axisymmetric (J)
+    for key, label in [("kinetic", "kinetic"), ("internal", "internal"),
+                       ("plastic_work", "plastic work"),
+                       ("artificial_heat", "artificial viscosity + hourglass heat"),
+                       ("recoverable_internal", "recoverable internal"),
+                       ("friction_heat", "friction heat"), ("contact", "contact"),
+                       ("total", "total")]:
+        ax.plot(t, c[key + u], label=label)
     ax.set_xlabel("time [us]")
-    ax.set_ylabel("energy [J/m]")
+    ax.set_ylabel("energy [J/m]" if u == "_J_per_m" else "energy [J]")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     worst = max(abs(v) for v in c["closure_error_relative"])
-    ax.set_title(f"energies (whole strip, per metre of depth); closure error {100 * worst:.2f}%")
+    what = "whole strip, per metre of depth" if u == "_J_per_m" else "whole rod and target"
+    ax.set_title(f"energies ({what}); closure error {100 * worst:.2f}%")
     fig.tight_layout()
     fig.savefig(os.path.join(d, "energies.png"), dpi=130)
     plt.close(fig)

@@ -169,6 +169,52 @@ TEST_CASE("Deep target, full model: momentum across contact is conserved to roun
   CHECK(mom.worst < 1e-12);
 }
 
+namespace {
+/// Largest drift of the axial (y) momentum over the run, relative to sum m |v| at the start.
+struct AxialMomentumWatch {
+  double p0 = 0, worst = 0, scale = 0;
+  bool first = true;
+  template <class Sim>
+  void on_step(const Sim& sim) {
+    const auto& ps = sim.particles();
+    double p = 0, s = 0;
+    for (std::size_t i = 0; i < sim.owned(); ++i) {
+      p += ps.m[i] * ps.v[i][1];
+      s += ps.m[i] * ps.v[i].norm();
+    }
+    if (first) p0 = p, scale = s, first = false;
+    worst = std::max(worst, std::abs(p - p0) / scale);
+  }
+};
+}  // namespace
+
+TEST_CASE("Deep target, axisymmetric: a rod on a cylinder, axial momentum exact, spread wave",
+          "[impact]") {
+  // --formulation axisymmetric: the 10 mm strip becomes a rod of 10 mm diameter, the target a
+  // cylinder. Nothing external acts along the axis: axial momentum is conserved to round-off
+  // through contact, springs and the axis (solver::balance_axial_momentum). The compressive
+  // wave spreads in two lateral directions instead of one, so the rear face on the axis moves
+  // far less than under the strip (plane strain at the same spacing).
+  cases::DeepTargetConfig cfg;
+  cfg.spacing = 1e-3;
+  cfg.axisymmetric = true;
+  cfg.end_time = 10e-6;
+  cfg.snapshots = {5e-6};
+  AxialMomentumWatch mom;
+  const auto r = cases::run_deep_target<
+      cases::DeepTargetScheme<kernel::WendlandC2, formulation::Axisymmetric>>(cfg, mom);
+  REQUIRE(r.health_failure.empty());
+  CHECK(mom.worst < 1e-12);
+  // 1/2 rho pi R^2 L v^2 of the rod (4340, rho0 7830 kg/m^3): the lattice's masses per radian
+  // integrate r exactly.
+  CHECK(r.kinetic_energy_0 ==
+        Approx(0.5 * 7830 * M_PI * 25e-6 * 20e-3 * 715.0 * 715.0).epsilon(1e-9));
+  CHECK(r.energy_closure < 0.02);  // measured 0.0058
+  // Measured 17.7 m/s against 114 m/s under the strip.
+  CHECK(r.rear_peak_velocity < 0.5 * coarse_run().rear_peak_velocity);
+  CHECK(r.rear_peak_velocity > 0);
+}
+
 TEST_CASE("Deep target: bad input is rejected naming the option", "[impact]") {
   cases::DeepTargetConfig cfg;
   cfg.spacing = 1e-3;
@@ -180,6 +226,10 @@ TEST_CASE("Deep target: bad input is rejected naming the option", "[impact]") {
   cfg = {};
   cfg.projectile_material = "steel";
   CHECK_THROWS_WITH(cases::run_deep_target(cfg), Catch::Contains("valid presets"));
+  cfg = {};
+  cfg.axisymmetric = true;
+  cfg.half = false;
+  CHECK_THROWS_WITH(cfg.validate(), Catch::Contains("--half"));
 }
 
 namespace {
@@ -325,6 +375,27 @@ TEST_CASE("Conoid: a clamped backing is held by its anchors, its energy accounte
   CHECK(edges.held == 3 * 3);  // 3 columns of the 3-row backing
   CHECK(edges.bulge_22us_m > 10 * cfg.spacing * 0.5);
   CHECK(edges.energy_closure < 0.03);
+}
+
+TEST_CASE("Conoid, axisymmetric: a rod on a round bilayer, axial momentum exact, B1 timing",
+          "[impact]") {
+  // --formulation axisymmetric: the rod (10 mm diameter) on a round tile and backing. Axial
+  // momentum is conserved to round-off through contact, the bonded interface and the axis; the
+  // first compression reaches the interface on the axis at h_c / C_l (B1) as in plane strain,
+  // because the axis sees uniaxial strain until the release from the rod's edge arrives.
+  cases::ConoidConfig cfg;
+  cfg.spacing = 0.5e-3;
+  cfg.axisymmetric = true;
+  cfg.end_time = 2e-6;
+  cfg.snapshots = {};
+  AxialMomentumWatch mom;
+  const auto r = cases::run_conoid<cases::BasicConoidScheme<formulation::Axisymmetric>>(cfg, mom);
+  REQUIRE(r.health_failure.empty());
+  CHECK(mom.worst < 1e-12);
+  CHECK(r.kinetic_energy_0 ==
+        Approx(0.5 * 7830 * M_PI * 25e-6 * 20e-3 * 715.0 * 715.0).epsilon(1e-9));
+  CHECK(r.interface_arrival_s == Approx(6e-3 / r.cl_tile).margin(0.1e-6));
+  CHECK(r.energy_closure < 0.02);
 }
 
 TEST_CASE("Conoid: bad input is rejected naming the option", "[impact]") {

@@ -1,0 +1,312 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The Taylor impact (Taylor 1948; Wilkins & Guinan 1973): a Johnson-Cook cylinder at v onto a
+// rigid wall, the projectile model's own check (shared/reference/impact-cases.md §4, T1:
+// 42CrMo4, 32.4 x 6.4 mm at 287 m/s, 80 us, frictionless; final length 26.52 / 26.56 mm and
+// face diameter 11.15 / 11.16 mm in DynELA / Abaqus axisymmetric, 26.52 / 26.55 and 11.18 /
+// 11.22 mm in 3D). Axisymmetric (r-z, the axis a symmetry plane) or 3D (a quarter model on two
+// symmetry planes); all-neighbour SPH with the gradient correction, as the impact examples'
+// projectile.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include <shatter/boundary/symmetry_and_walls.hpp>
+#include <shatter/core/error.hpp>
+#include <shatter/formulation/axisymmetric.hpp>
+#include <shatter/material/presets.hpp>
+#include <shatter/material/wave_speed.hpp>
+#include <shatter/observe/energies.hpp>
+#include <shatter/scene/body.hpp>
+#include <shatter/scene/shape.hpp>
+#include <shatter/solver/health.hpp>
+#include <shatter/solver/simulation.hpp>
+
+namespace cases {
+
+using namespace shatter;
+
+/// Every Johnson-Cook preset type, for the Taylor schemes' material sets.
+using TaylorMaterials = material::Set<material::JohnsonCook<material::Linear<double>>,
+                                      material::JohnsonCook<material::MieGruneisen<double>>>;
+
+/// r-z: the axis r = 0 a symmetry plane, the wall z = 0 rigid (its stiffness per radian).
+struct TaylorAxiScheme : SchemeDefaults<2> {
+  using Formulation = formulation::Axisymmetric;
+  using Interaction = sph::AllNeighbours;
+  using Contact = contact::NoContact;
+  using Boundaries = boundary::SymmetryAndWalls<2, double, formulation::Axisymmetric>;
+  using Materials = TaylorMaterials;
+};
+/// 3D: a quarter cylinder on the planes x = 0 and y = 0, the wall z = 0.
+struct Taylor3DScheme : SchemeDefaults<3> {
+  using Interaction = sph::AllNeighbours;
+  using Contact = contact::NoContact;
+  using Boundaries = boundary::SymmetryAndWalls<3>;
+  using Materials = TaylorMaterials;
+};
+
+struct TaylorConfig {
+  std::string material = "42crmo4-jc";       ///< a Johnson-Cook preset
+  std::string formulation = "axisymmetric";  ///< "axisymmetric" or "3d"
+  double length = 32.4e-3;                   ///< L0 [m]
+  double diameter = 6.4e-3;                  ///< D0 [m]
+  double velocity = 287.0;                   ///< impact velocity [m/s]
+  double spacing = 0.2e-3;                   ///< lattice spacing [m] (R0 / 16)
+  double h_ratio = 1.3;                      ///< smoothing length / spacing
+  double friction = 0.0;                     ///< Coulomb coefficient on the wall [-]
+  double end_time = 80e-6;                   ///< [s]
+  double cfl = 0.3;
+  /// Monaghan viscosity. The Taylor impact has no shock to capture: the plastic front is slow
+  /// and the elastic precursor weak. alpha = 0.1, beta = 1 match the linear and quadratic bulk
+  /// viscosity of the explicit FEM references (Abaqus/Explicit and LS-DYNA defaults 0.06 and
+  /// 1.2-1.5 times the element length; Monaghan's terms scale with h = 1.3 s). The shock
+  /// defaults alpha = beta = 1 take 18% of the impact energy as artificial heat at 0.4 mm
+  /// (11% at 0.2 mm) that the references turn into plastic work, and leave the face diameter
+  /// 22% (13%) small.
+  double alpha = 0.1, beta = 1.0;
+  double wall_kappa = 1.0;  ///< wall penalty stiffness factor
+
+  bool axisymmetric() const { return formulation == "axisymmetric"; }
+
+  void validate() const {
+    const char* w = "taylor bar";
+    require(formulation == "axisymmetric" || formulation == "3d", w,
+            "formulation (" + formulation + ")", 0, "axisymmetric or 3d");
+    require_positive(w, "length", length, "m");
+    require_positive(w, "diameter", diameter, "m");
+    require_positive(w, "velocity", velocity, "m/s");
+    require_positive(w, "spacing", spacing, "m");
+    require(diameter >= 4 * spacing, w, "diameter", diameter,
+            fmt::format("[4 spacings = {:g}, inf)", 4 * spacing), "m");
+    require(length >= 4 * spacing, w, "length", length,
+            fmt::format("[4 spacings = {:g}, inf)", 4 * spacing), "m");
+    const double n = (axisymmetric() ? 1.0 : 0.25 * diameter / spacing) *
+                     (0.5 * diameter / spacing) * (length / spacing);
+    require(n <= 5e7, w, "particle count (spacing too small)", n, "[1, 5e7]");
+    require(h_ratio > 0.5 && h_ratio <= 4.0, w, "h-ratio (h / spacing)", h_ratio, "(0.5, 4]");
+    require(friction >= 0, w, "friction", friction, "[0, inf)");
+    require_positive(w, "end time", end_time, "s");
+    require(end_time <= 1e-2, w, "end time", end_time, "(0, 0.01] s");
+    require(cfl > 0 && cfl <= 1, w, "cfl", cfl, "(0, 1]");
+    require(alpha >= 0, w, "alpha", alpha, "[0, inf)");
+    require(beta >= 0, w, "beta", beta, "[0, inf)");
+    require_positive(w, "wall kappa", wall_kappa);
+    bool jc = false;
+    material::presets::visit_preset(material, [&](const auto& m) {
+      jc = requires {
+        m.params().A;
+        m.params().T_melt;
+      };
+    });
+    require(jc, w, "material (" + material + ")", 0, "a Johnson-Cook preset (*-jc)");
+  }
+};
+
+struct TaylorProfileRow {
+  double z = 0, radius = 0;  ///< height of a row of particles, outer radius there (+ s/2) [m]
+};
+
+struct TaylorResult {
+  double final_length_m = 0;      ///< largest minus smallest particle height plus one spacing
+  double face_diameter_m = 0;     ///< 2 (largest radius of the wall layer + s/2)
+  double max_radius_m = 0;        ///< 2 x this is the largest diameter anywhere
+  double max_plastic_strain = 0;  ///< over every particle
+  double max_temperature_k = 0;
+  /// ... over the particles off the wall layer (more than s/2 above the lowest row): the wall
+  /// layer's values come from particles held by the wall's penalty springs, scatter from one
+  /// particle to the next (3.6, 2.6, 2.3 at 0.133 mm) and grow with refinement.
+  double max_plastic_strain_off_wall = 0;
+  double max_temperature_off_wall_k = 0;
+  double rebound_velocity = 0;  ///< mass-weighted mean axial velocity at the end [m/s]
+  double energy_closure = 0;    ///< (E - E0 - wall work) / E0, worst over the run
+  std::size_t particles = 0, ghosts = 0, steps = 0, correction_fallbacks = 0;
+  double wall_time_s = 0;
+  std::string health_failure;
+  std::vector<observe::EnergyRecord> energies;      ///< of the whole bar [J]
+  std::vector<TaylorProfileRow> profile;            ///< outer contour at the end
+  std::vector<double> length_time, length_history;  ///< L(t) [s], [m]
+  std::vector<double> final_r, final_z, final_eps_p, final_temperature;
+};
+
+namespace detail {
+/// Plastic strain and temperature [K] of every owned particle, from the Johnson-Cook states.
+template <class Sim>
+void material_fields(const Sim& sim, std::vector<double>& eps_p, std::vector<double>& T) {
+  eps_p.assign(sim.owned(), 0.0);
+  T.assign(sim.owned(), 0.0);
+  solver::for_each_group(sim.groups(), [&](const auto& g) {
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      const auto& s = g.state[i - g.begin];
+      if constexpr (requires {
+                      s.eps_p;
+                      s.dT;
+                      g.model.params().T_room;
+                    }) {
+        eps_p[i] = double(s.eps_p);
+        T[i] = double(g.model.params().T_room + s.dT);
+      }
+    }
+  });
+}
+
+/// The bar's length L [m]: its particles' axial extent plus one spacing (exact for the lattice).
+template <class Sim>
+double bar_length(const Sim& sim, int axis, double s) {
+  const auto& ps = sim.particles();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    lo = std::min(lo, double(ps.x[i][axis]));
+    hi = std::max(hi, double(ps.x[i][axis]));
+  }
+  return hi - lo + s;
+}
+
+/// Records L(t) every `every` steps.
+class LengthWatch {
+ public:
+  LengthWatch(int axis, double s, int every) : axis_(axis), s_(s), every_(every) {}
+  template <class Sim>
+  void on_start(const Sim& sim) {
+    record(sim);
+  }
+  template <class Sim>
+  void on_step(const Sim& sim) {
+    if (sim.step_count() % std::size_t(every_) == 0) record(sim);
+  }
+  template <class Sim>
+  void on_end(const Sim& sim) {
+    record(sim);
+  }
+  std::vector<double> t, L;
+
+ private:
+  template <class Sim>
+  void record(const Sim& sim) {
+    t.push_back(double(sim.time()));
+    L.push_back(bar_length(sim, axis_, s_));
+  }
+  int axis_;
+  double s_;
+  int every_;
+};
+
+inline observe::EnergyRecord scaled(observe::EnergyRecord e, double f) {
+  for (double* v : {&e.kinetic, &e.internal, &e.contact, &e.plastic_work, &e.viscous_heat,
+                    &e.boundary, &e.boundary_work, &e.friction_heat})
+    *v *= f;
+  return e;
+}
+
+template <class S, class... Obs>
+TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
+  constexpr int dim = S::dim;
+  constexpr bool axi = dim == 2;
+  using V = Vec<dim, double>;
+  Simulation<S> sim;
+  sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
+  sim.integrator = time::Leapfrog(cfg.cfl);
+  sim.boundaries.walls.kappa = cfg.wall_kappa;
+  const double s = cfg.spacing;
+  // Whole rows and rings: the lattice fills [0, R] x [0, L] (r-z) or the quarter cylinder.
+  const double R = 0.5 * cfg.diameter, L = cfg.length;
+  V up = V::Zero(), o = V::Zero();
+  up[dim - 1] = 1.0;
+  sim.boundaries.add({o, V::Unit(0)});  // the axis (r-z) or the plane x = 0 (3D)
+  if constexpr (!axi) sim.boundaries.add({o, V::Unit(1)});
+  sim.boundaries.walls.add({o, up, cfg.friction});
+  scene::Body<dim> bar;
+  bar.name = "bar";
+  bar.spacing = s;
+  bar.h_ratio = cfg.h_ratio;
+  bar.velocity = -cfg.velocity * up;
+  if constexpr (axi) {
+    bar.box = {V(0.0, 0.0), V(R, L)};
+  } else {
+    bar.box = {V(0.0, 0.0, 0.0), V(R, R, L)};
+    bar.shape = scene::intersect(scene::disc<3>(V(0.0, 0.0, 0.5 * L), up, R, L),
+                                 scene::box<3>(V(0.0, 0.0, 0.0), V(R, R, L)));
+  }
+  material::presets::visit_preset(cfg.material, [&](const auto& model) {
+    if constexpr (S::Materials::template contains<std::decay_t<decltype(model)>>)
+      sim.add_body(bar, model);
+    else
+      throw ParameterError("taylor bar: material '" + cfg.material +
+                           "' is not a Johnson-Cook preset");
+  });
+  const double scale = axi ? 2 * std::numbers::pi : 4.0;  // per radian -> J; quarter -> whole
+  observe::EnergyTally<dim> tally(10);
+  LengthWatch lw(dim - 1, s, 20);
+  TaylorResult r;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    sim.run(cfg.end_time, tally, lw, extra...);
+  } catch (const HealthError& e) {
+    r.health_failure = e.what();
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.particles = sim.owned();
+  r.ghosts = sim.particles().size() - sim.owned();
+  r.steps = sim.step_count();
+  r.correction_fallbacks = sim.correction_fallbacks();
+  for (const auto& e : tally.rows()) r.energies.push_back(scaled(e, scale));
+  r.energy_closure = tally.closure_error();
+  r.length_time = lw.t;
+  r.length_history = lw.L;
+  r.final_length_m = bar_length(sim, dim - 1, s);
+  detail::material_fields(sim, r.final_eps_p, r.final_temperature);
+  const auto& ps = sim.particles();
+  double zmin = std::numeric_limits<double>::infinity(), mv = 0, m = 0;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    zmin = std::min(zmin, double(ps.x[i][dim - 1]));
+    mv += double(ps.m[i]) * double(ps.v[i][dim - 1]);
+    m += double(ps.m[i]);
+  }
+  r.rebound_velocity = mv / m;
+  const std::size_t rows = std::size_t(std::ceil(r.final_length_m / s)) + 1;
+  r.profile.assign(rows, {});
+  for (std::size_t k = 0; k < rows; ++k) r.profile[k].z = zmin + double(k) * s;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    const double z = double(ps.x[i][dim - 1]);
+    double rad = 0;
+    for (int d = 0; d < dim - 1; ++d) rad += double(ps.x[i][d]) * double(ps.x[i][d]);
+    rad = std::sqrt(rad);
+    r.final_r.push_back(rad);
+    r.final_z.push_back(z);
+    if (z - zmin < 0.5 * s) r.face_diameter_m = std::max(r.face_diameter_m, 2 * (rad + 0.5 * s));
+    r.max_radius_m = std::max(r.max_radius_m, rad + 0.5 * s);
+    const std::size_t k = std::min(rows - 1, std::size_t(std::max(0.0, (z - zmin) / s + 0.5)));
+    r.profile[k].radius = std::max(r.profile[k].radius, rad + 0.5 * s);
+    r.max_plastic_strain = std::max(r.max_plastic_strain, r.final_eps_p[i]);
+    r.max_temperature_k = std::max(r.max_temperature_k, r.final_temperature[i]);
+    if (z - zmin > 0.5 * s) {
+      r.max_plastic_strain_off_wall = std::max(r.max_plastic_strain_off_wall, r.final_eps_p[i]);
+      r.max_temperature_off_wall_k = std::max(r.max_temperature_off_wall_k, r.final_temperature[i]);
+    }
+  }
+  while (!r.profile.empty() && r.profile.back().radius == 0) r.profile.pop_back();
+  return r;
+}
+}  // namespace detail
+
+/// \brief Runs the Taylor impact in the configured formulation. Extra observers (progress,
+/// snapshots) run beside the case's own; a run stopped by the health check returns what it
+/// recorded, with health_failure set.
+template <class... Obs>
+TaylorResult run_taylor_axisymmetric(const TaylorConfig& cfg, Obs&... extra) {
+  cfg.validate();
+  return detail::run<TaylorAxiScheme>(cfg, extra...);
+}
+template <class... Obs>
+TaylorResult run_taylor_3d(const TaylorConfig& cfg, Obs&... extra) {
+  cfg.validate();
+  return detail::run<Taylor3DScheme>(cfg, extra...);
+}
+
+}  // namespace cases

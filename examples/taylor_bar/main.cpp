@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: MIT
+// Taylor impact: a Johnson-Cook cylinder on a rigid wall (shared/reference/impact-cases.md §4,
+// T1: 42CrMo4, 32.4 x 6.4 mm at 287 m/s, 80 us), axisymmetric (r-z) or 3D (quarter model).
+// Writes summary.json (final length, face diameter, peak plastic strain and temperature, the
+// reference values and their tolerances), the final profile, L(t), energies [J, whole bar] and
+// the particles at the end as CSV, VTK snapshots; plot.py draws them. Exit status 3 when the
+// health check stopped the run (outputs up to the failure are written), 2 on bad input.
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <filesystem>
+
+#include <shatter/core/parallel.hpp>
+#include <shatter/io/csv.hpp>
+#include <shatter/io/json.hpp>
+#include <shatter/observe/output.hpp>
+#include <shatter/version.hpp>
+
+#include "common/options.hpp"
+#include "taylor_bar/case.hpp"
+
+namespace sc = cases;
+namespace ob = shatter::observe;
+namespace io = shatter::io;
+
+namespace {
+
+// impact-cases.md §4 T1 (DynELA / Abaqus, frictionless): the references of the default case.
+constexpr double ref_length_axi = 26.54e-3, ref_diameter_axi = 11.155e-3;  // means of the two
+constexpr double ref_length_3d = 26.535e-3, ref_diameter_3d = 11.20e-3;
+
+void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const std::string& out,
+                   int threads) {
+  {
+    std::vector<double> z, rad;
+    for (const auto& p : r.profile) {
+      z.push_back(p.z);
+      rad.push_back(p.radius);
+    }
+    io::write_csv(out + "/profile.csv", {"z_m", "outer_radius_m"}, {z, rad});
+  }
+  io::write_csv(out + "/length.csv", {"time_s", "length_m"}, {r.length_time, r.length_history});
+  io::write_csv(out + "/particles_end.csv", {"r_m", "z_m", "plastic_strain", "temperature_K"},
+                {r.final_r, r.final_z, r.final_eps_p, r.final_temperature});
+  {
+    std::vector<std::vector<double>> c(8);
+    const double e0 = r.energies.empty() ? 0.0 : r.energies.front().total();
+    for (const auto& e : r.energies) {
+      const double closure = e0 != 0 ? (e.total() - e.boundary_work - e0) / e0 : 0.0;
+      for (auto [k, v] : {std::pair{0, e.time},
+                          {1, e.kinetic},
+                          {2, e.internal},
+                          {3, e.plastic_work},
+                          {4, e.viscous_heat},
+                          {5, e.boundary},
+                          {6, e.boundary_work},
+                          {7, closure}})
+        c[std::size_t(k)].push_back(v);
+    }
+    io::write_csv(out + "/energies.csv",
+                  {"time_s", "kinetic_J", "internal_J", "plastic_work_J", "artificial_heat_J",
+                   "wall_penalty_J", "wall_friction_work_J", "closure_error_relative"},
+                  c);
+  }
+  const bool axi = cfg.axisymmetric();
+  const bool reference_case =
+      cfg.material == "42crmo4-jc" && cfg.friction == 0 && std::abs(cfg.length - 32.4e-3) < 1e-9 &&
+      std::abs(cfg.diameter - 6.4e-3) < 1e-9 && std::abs(cfg.velocity - 287) < 1e-9 &&
+      std::abs(cfg.end_time - 80e-6) < 1e-12;
+  io::JsonObject params;
+  params.set("formulation", cfg.formulation)
+      .set("material", cfg.material)
+      .set("length_m", cfg.length)
+      .set("diameter_m", cfg.diameter)
+      .set("velocity_m_per_s", cfg.velocity)
+      .set("spacing_m", cfg.spacing)
+      .set("h_ratio", cfg.h_ratio)
+      .set("friction", cfg.friction)
+      .set("end_time_s", cfg.end_time)
+      .set("alpha", cfg.alpha)
+      .set("beta", cfg.beta)
+      .set("cfl", cfg.cfl)
+      .set("wall_kappa", cfg.wall_kappa)
+      .set("threads", threads);
+  io::JsonObject s;
+  s.set("shatter_version", std::string(shatter::version_string))
+      .set("scheme",
+           axi ? sc::scheme_json<sc::TaylorAxiScheme>() : sc::scheme_json<sc::Taylor3DScheme>())
+      .set("particles", r.particles)
+      .set("ghosts", r.ghosts)
+      .set("steps", r.steps)
+      .set("wall_time_s", r.wall_time_s)
+      .set("completed", r.health_failure.empty());
+  if (r.health_failure.empty())
+    s.set_null("health_failure");
+  else
+    s.set("health_failure", r.health_failure);
+  s.set("final_length_m", r.final_length_m)
+      .set("face_diameter_m", r.face_diameter_m)
+      .set("max_diameter_m", 2 * r.max_radius_m)
+      .set("max_plastic_strain", r.max_plastic_strain)
+      .set("max_temperature_k", r.max_temperature_k)
+      .set("max_plastic_strain_off_wall", r.max_plastic_strain_off_wall)
+      .set("max_temperature_off_wall_k", r.max_temperature_off_wall_k)
+      .set("final_mean_axial_velocity_m_per_s", r.rebound_velocity)
+      .set("energy_closure", r.energy_closure)
+      .set("correction_fallbacks", r.correction_fallbacks);
+  if (reference_case) {
+    const double Lref = axi ? ref_length_axi : ref_length_3d;
+    const double Dref = axi ? ref_diameter_axi : ref_diameter_3d;
+    io::JsonObject ref;
+    ref.set("source", "impact-cases.md §4 T1: DynELA / Abaqus, frictionless")
+        .set("final_length_m", Lref)
+        .set("face_diameter_m", Dref)
+        .set("max_plastic_strain", axi ? 1.795 : 1.84)
+        .set("max_temperature_k", axi ? 586.5 + 273.15 : 597 + 273.15)
+        .set("length_tolerance", 0.02)
+        .set("diameter_tolerance", 0.04)
+        .set("length_error", r.final_length_m / Lref - 1)
+        .set("diameter_error", r.face_diameter_m / Dref - 1)
+        .set("length_within_tolerance", std::abs(r.final_length_m / Lref - 1) <= 0.02)
+        .set("diameter_within_tolerance", std::abs(r.face_diameter_m / Dref - 1) <= 0.04);
+    s.set("reference", ref);
+  } else {
+    s.set_null("reference");
+  }
+  s.set("energy_units", axi ? "J, whole bar (per radian x 2 pi)" : "J, whole bar (quarter x 4)")
+      .set("parameters", params);
+  s.write(out + "/summary.json");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sc::TaylorConfig cfg;
+  std::string out = "out/taylor_bar";
+  int threads = 0;
+  double snapshot_interval = 10e-6;
+  CLI::App app{
+      "Taylor impact: a Johnson-Cook cylinder on a rigid wall, axisymmetric or 3D (quarter "
+      "model), SPH (shatter). SI units throughout; energies in J for the whole bar."};
+  std::vector<std::string> presets;
+  for (auto n : shatter::material::presets::preset_names())
+    if (std::string_view(n).ends_with("-jc")) presets.emplace_back(n);
+  app.add_option("--formulation", cfg.formulation, "axisymmetric (r-z) or 3d (quarter model)")
+      ->check(CLI::IsMember({"axisymmetric", "3d"}))
+      ->capture_default_str();
+  app.add_option("--material", cfg.material, "Johnson-Cook material preset")
+      ->check(CLI::IsMember(presets))
+      ->capture_default_str();
+  app.add_option("--length", cfg.length, "Bar length L0 [m]")
+      ->check(CLI::Range(1e-4, 10.0))
+      ->capture_default_str();
+  app.add_option("--diameter", cfg.diameter, "Bar diameter D0 [m]")
+      ->check(CLI::Range(1e-4, 10.0))
+      ->capture_default_str();
+  app.add_option("--velocity", cfg.velocity, "Impact velocity [m/s]")
+      ->check(CLI::Range(1e-3, 1e4))
+      ->capture_default_str();
+  app.add_option("--spacing", cfg.spacing, "Particle spacing [m]")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  app.add_option("--friction", cfg.friction, "Coulomb coefficient on the wall (0: frictionless)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--end-time", cfg.end_time, "End time [s]")
+      ->check(CLI::Range(1e-9, 1e-2))
+      ->capture_default_str();
+  app.add_option("--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
+      ->check(CLI::Range(1.0, 3.0))
+      ->capture_default_str();
+  app.add_option("--cfl", cfg.cfl, "Courant number")
+      ->check(CLI::Range(1e-3, 1.0))
+      ->capture_default_str();
+  app.add_option("--alpha", cfg.alpha, "Monaghan viscosity alpha")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--beta", cfg.beta, "Monaghan viscosity beta")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--snapshot-interval", snapshot_interval, "VTK snapshot interval [s]")
+      ->check(CLI::Range(1e-9, 1.0))
+      ->capture_default_str();
+  app.add_option("--out", out, "Output directory")->capture_default_str();
+  app.add_option("--threads", threads, "OpenMP threads (0: all)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  return sc::guarded("taylor_bar", [&] {
+    cfg.validate();
+    std::filesystem::create_directories(out);
+    shatter::set_thread_count(threads);
+    ob::Progress progress(cfg.end_time, 5.0);
+    ob::VtkSnapshots vtk(out, "taylor_bar", snapshot_interval);
+    const auto r = cfg.axisymmetric() ? sc::run_taylor_axisymmetric(cfg, progress, vtk)
+                                      : sc::run_taylor_3d(cfg, progress, vtk);
+    write_outputs(cfg, r, out, shatter::thread_count());
+    fmt::print(
+        "{}: particles {} (+{} ghosts)  steps {}  wall {:.1f} s  final length {:.3f} mm  face "
+        "diameter {:.3f} mm  max plastic strain {:.3f}  max temperature {:.0f} K  energy "
+        "closure {:.4f}\n",
+        cfg.formulation, r.particles, r.ghosts, r.steps, r.wall_time_s, r.final_length_m * 1e3,
+        r.face_diameter_m * 1e3, r.max_plastic_strain, r.max_temperature_k, r.energy_closure);
+    fmt::print("wrote {}/\n", out);
+    if (!r.health_failure.empty()) {
+      fmt::print(stderr, "taylor_bar: stopped by the health check: {}\n", r.health_failure);
+      return 3;
+    }
+    return 0;
+  });
+}
