@@ -9,6 +9,16 @@ target_link_libraries(shatter_test_main PUBLIC Catch2::Catch2 shatter::cases)
 target_include_directories(shatter_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 file(GLOB shatter_module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+# A ';' in a test name is a list separator to CMake: catch_discover_tests splits the name into
+# two CTest tests whose filters match nothing, and they "pass" without running a check.
+foreach(src IN LISTS shatter_module_tests)
+  file(READ ${src} text)
+  string(REGEX MATCH "TEST_CASE\\([ \t\r\n]*\"[^\"]*;[^\"]*\"" bad "${text}")
+  if(bad)
+    message(FATAL_ERROR "${src}: a test name with ';' (CTest would split it and run nothing): "
+                        "${bad}")
+  endif()
+endforeach()
 foreach(src IN LISTS shatter_module_tests)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -24,6 +24,7 @@
 #include <shatter/core/error.hpp>
 #include <shatter/io/json.hpp>
 #include <shatter/solver/scheme.hpp>
+#include <shatter/version.hpp>
 
 namespace cases {
 
@@ -186,6 +187,28 @@ shatter::io::JsonObject scheme_json() {
   for (const auto& [slot, name] : shatter::policy_names<S>())
     o.set(std::string(slot), std::string(name));
   return o;
+}
+
+/// \brief What every impact summary starts with: the version, the scheme's policies, particles
+/// (and ghosts), steps, wall time [s], throughput, whether the run completed, and the health
+/// check's failure (null when none). R has particles, ghosts, steps, wall_time_s and
+/// health_failure.
+template <class R>
+shatter::io::JsonObject run_summary(const shatter::io::JsonObject& scheme, const R& r) {
+  shatter::io::JsonObject s;
+  s.set("shatter_version", std::string(shatter::version_string))
+      .set("scheme", scheme)
+      .set("particles", r.particles)
+      .set("ghosts", r.ghosts)
+      .set("steps", r.steps)
+      .set("wall_time_s", r.wall_time_s)
+      .set("particle_steps_per_s", double(r.particles) * double(r.steps) / r.wall_time_s)
+      .set("completed", r.health_failure.empty());
+  if (r.health_failure.empty())
+    s.set_null("health_failure");
+  else
+    s.set("health_failure", r.health_failure);
+  return s;
 }
 
 /// \brief Runs an example's body; bad input (a shatter::Error or a file-system error) is

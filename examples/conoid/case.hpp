@@ -503,10 +503,10 @@ ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
   for (auto st : sp.iface_status) r.interface_broken += st == bond::InterfaceStatus::broken;
   r.interface_broken /= 2;
   const double f = cfg.symmetry_factor();
-  for (const auto& e : energies.rows()) r.energies.push_back(detail::scaled(e, f));
+  for (const auto& e : energies.rows()) r.energies.push_back(observe::scaled(e, f));
   for (const auto& rows_b : energies.body_rows()) {
     r.body_energies.emplace_back();
-    for (const auto& e : rows_b) r.body_energies.back().push_back(detail::scaled(e, f));
+    for (const auto& e : rows_b) r.body_energies.back().push_back(observe::scaled(e, f));
   }
   r.energy_closure = energies.closure_error();
   r.kinetic_energy_0 = r.energies.empty() ? 0.0 : r.energies.front().kinetic;

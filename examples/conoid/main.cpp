@@ -100,23 +100,12 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
   const auto& last = r.energies.back();
   wp.set("total", last.plastic_work);
   ke.set("total", last.kinetic);
-  io::JsonObject s;
-  s.set("shatter_version", std::string(shatter::version_string))
-      .set("scheme",
-           cfg.axisymmetric
-               ? sc::scheme_json<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>()
-               : sc::scheme_json<sc::ConoidScheme>())
-      .set("backing", label)
-      .set("backing_thickness_m", r.backing_thickness)
-      .set("particles", r.particles)
-      .set("ghosts", r.ghosts)
-      .set("steps", r.steps)
-      .set("wall_time_s", r.wall_time_s)
-      .set("completed", r.health_failure.empty());
-  if (r.health_failure.empty())
-    s.set_null("health_failure");
-  else
-    s.set("health_failure", r.health_failure);
+  io::JsonObject s = sc::run_summary(
+      cfg.axisymmetric
+          ? sc::scheme_json<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>()
+          : sc::scheme_json<sc::ConoidScheme>(),
+      r);
+  s.set("backing", label).set("backing_thickness_m", r.backing_thickness);
   const std::string ju = cfg.axisymmetric ? "j" : "j_per_m";
   s.set("kinetic_energy_0_" + u, r.kinetic_energy_0)
       .set("interface_first_motion_s", r.interface_first_motion_s)

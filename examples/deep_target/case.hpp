@@ -251,14 +251,6 @@ double timed_run(Sim& sim, double t_end, std::string& failure, Obs&... obs) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// An energy record of a model scaled by f (the half model's by 2: the whole strip's).
-inline observe::EnergyRecord scaled(observe::EnergyRecord e, double f) {
-  for (double* v : {&e.kinetic, &e.internal, &e.contact, &e.plastic_work, &e.viscous_heat,
-                    &e.boundary, &e.boundary_work, &e.friction_heat})
-    *v *= f;
-  return e;
-}
-
 /// Distance [m] of point p from the projectile's initial face (segment |x| <= w/2, y = 0).
 inline double distance_from_face(const Vec<2, double>& p, double half_width) {
   const double dx = std::max(0.0, std::abs(p[0]) - half_width);
@@ -568,7 +560,7 @@ DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
   r.failed_springs = sim.springs().failed();
   r.correction_fallbacks = sim.correction_fallbacks();
   const double f = cfg.symmetry_factor();
-  for (const auto& e : energies.rows()) r.energies.push_back(detail::scaled(e, f));
+  for (const auto& e : energies.rows()) r.energies.push_back(observe::scaled(e, f));
   r.energy_closure = energies.closure_error();
   r.kinetic_energy_0 = r.energies.empty() ? 0.0 : r.energies.front().kinetic;
   // The cone at 5 us (A4), from the snapshot taken at the first step at or after 5 us.

@@ -106,23 +106,11 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
     steps.push_back(o);
   }
   const double H = cfg.target_depth;
-  io::JsonObject s;
-  s.set("shatter_version", std::string(shatter::version_string))
-      .set("scheme",
-           cfg.axisymmetric
-               ? sc::scheme_json<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
-                                                      shatter::formulation::Axisymmetric>>()
-               : sc::scheme_json<sc::DeepTargetScheme<>>())
-      .set("particles", r.particles)
-      .set("ghosts", r.ghosts)
-      .set("steps", r.steps)
-      .set("wall_time_s", r.wall_time_s)
-      .set("particle_steps_per_s", double(r.particles) * double(r.steps) / r.wall_time_s)
-      .set("completed", r.health_failure.empty());
-  if (r.health_failure.empty())
-    s.set_null("health_failure");
-  else
-    s.set("health_failure", r.health_failure);
+  io::JsonObject s = sc::run_summary(
+      cfg.axisymmetric ? sc::scheme_json<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
+                                                              shatter::formulation::Axisymmetric>>()
+                       : sc::scheme_json<sc::DeepTargetScheme<>>(),
+      r);
   s.set("target_longitudinal_speed_m_per_s", r.cl_target)
       .set("kinetic_energy_0_" + u, r.kinetic_energy_0)
       .set("rear_arrival_s", r.rear_arrival_s)

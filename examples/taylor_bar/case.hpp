@@ -197,13 +197,6 @@ class LengthWatch {
   int every_;
 };
 
-inline observe::EnergyRecord scaled(observe::EnergyRecord e, double f) {
-  for (double* v : {&e.kinetic, &e.internal, &e.contact, &e.plastic_work, &e.viscous_heat,
-                    &e.boundary, &e.boundary_work, &e.friction_heat})
-    *v *= f;
-  return e;
-}
-
 template <class S, class... Obs>
 TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
   constexpr int dim = S::dim;
@@ -255,7 +248,7 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
   r.ghosts = sim.particles().size() - sim.owned();
   r.steps = sim.step_count();
   r.correction_fallbacks = sim.correction_fallbacks();
-  for (const auto& e : tally.rows()) r.energies.push_back(scaled(e, scale));
+  for (const auto& e : tally.rows()) r.energies.push_back(observe::scaled(e, scale));
   r.energy_closure = tally.closure_error();
   r.length_time = lw.t;
   r.length_history = lw.L;

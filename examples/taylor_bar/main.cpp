@@ -81,19 +81,8 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
       .set("cfl", cfg.cfl)
       .set("wall_kappa", cfg.wall_kappa)
       .set("threads", threads);
-  io::JsonObject s;
-  s.set("shatter_version", std::string(shatter::version_string))
-      .set("scheme",
-           axi ? sc::scheme_json<sc::TaylorAxiScheme>() : sc::scheme_json<sc::Taylor3DScheme>())
-      .set("particles", r.particles)
-      .set("ghosts", r.ghosts)
-      .set("steps", r.steps)
-      .set("wall_time_s", r.wall_time_s)
-      .set("completed", r.health_failure.empty());
-  if (r.health_failure.empty())
-    s.set_null("health_failure");
-  else
-    s.set("health_failure", r.health_failure);
+  io::JsonObject s = sc::run_summary(
+      axi ? sc::scheme_json<sc::TaylorAxiScheme>() : sc::scheme_json<sc::Taylor3DScheme>(), r);
   s.set("final_length_m", r.final_length_m)
       .set("face_diameter_m", r.face_diameter_m)
       .set("max_diameter_m", 2 * r.max_radius_m)

@@ -22,7 +22,7 @@ TEST_CASE("SymTensor3 round-trips a symmetric matrix and gives its blocks", "[co
   CHECK(s.block<3>() == m);
 }
 
-TEST_CASE("PlaneSymTensor keeps the in-plane and zz parts; SymMat round-trips", "[core]") {
+TEST_CASE("PlaneSymTensor keeps the in-plane and zz parts, SymMat round-trips", "[core]") {
   Mat3<double> m;
   m << 1, 4, 0, 4, 2, 0, 0, 0, 3;
   const auto s = PlaneSymTensor<double>::from(m);
@@ -44,7 +44,7 @@ TEST_CASE("PlaneSymTensor keeps the in-plane and zz parts; SymMat round-trips", 
   static_assert(sizeof(SymMat<2>) == 24 && sizeof(SymMat<3>) == 48);
 }
 
-TEST_CASE("embed3 pads with zeros; deviator is traceless; von Mises of uniaxial deviator",
+TEST_CASE("embed3 pads with zeros, deviator is traceless, von Mises of uniaxial deviator",
           "[core]") {
   Mat<2, double> a;
   a << 1, 2, 3, 4;
@@ -74,7 +74,7 @@ TEST_CASE("require names the parameter, value and range", "[core]") {
   CHECK_NOTHROW(require_in("x", "nu", 0.2, -1.0, 0.5));
 }
 
-TEST_CASE("parallel loops visit every index once; min is exact", "[core]") {
+TEST_CASE("parallel loops visit every index once, min is exact", "[core]") {
   std::vector<int> hits(1000, 0);
   parallel_for(0, hits.size(), [&](std::size_t i) { hits[i] += 1; });
   CHECK(std::accumulate(hits.begin(), hits.end(), 0) == 1000);

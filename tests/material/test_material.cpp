@@ -8,6 +8,7 @@
 #include <cstring>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "shatter/material/eos/linear.hpp"
@@ -547,7 +548,30 @@ TEST_CASE("Johnson-Cook flow stress matches the closed form at several (eps_p, r
   CHECK(m.flow_stress(0.3, 1e3, 2500) == 0.0);
 }
 
-TEST_CASE("Johnson-Cook radial return lands on the flow stress; heating follows chi sigma dep",
+TEST_CASE("The Taylor-bar presets carry their published constants", "[material][jc]") {
+  // 42CrMo4 (DynELA's Taylor set, impact-cases.md §4 T1): A 806 MPa, B 614 MPa, n 0.168,
+  // C 0.0089, m 1.1, T 20 -> 1540 C; E 206.9 GPa, nu 0.3 give G and K; rho 7830. OFHC copper
+  // (Johnson & Cook 1983): A 90 MPa, B 292 MPa, n 0.31, C 0.025, m 1.09, T_m 1356 K.
+  const auto st = presets::steel42crmo4_jc();
+  const double T0 = 293.15, Tm = 1813.15;
+  for (auto [ep, rate, T] : {std::tuple{0.0, 1.0, T0}, {0.2, 1e4, T0}, {1.0, 1e3, 900.0}}) {
+    const double expect = (806 + 614 * std::pow(ep, 0.168)) * MPa * (1 + 0.0089 * std::log(rate)) *
+                          (1 - std::pow((T - T0) / (Tm - T0), 1.1));
+    CHECK(rel(st.flow_stress(ep, rate, T), expect) < 1e-12);
+  }
+  CHECK(st.shear_modulus() == Approx(206.9e9 / 2.6).epsilon(1e-12));
+  CHECK(st.eos().bulk_modulus() == Approx(206.9e9 / 1.2).epsilon(1e-12));
+  CHECK(st.reference_density() == 7830.0);
+  // No damage constants are published for it: failure is off, the material never fails.
+  CHECK_FALSE(st.params().failure);
+  const auto cu = presets::cu_ofhc_jc();
+  const double expect_cu = (90 + 292 * std::pow(0.3, 0.31)) * MPa * (1 + 0.025 * std::log(1e3)) *
+                           (1 - std::pow((600.0 - 293) / (1356.0 - 293), 1.09));
+  CHECK(rel(cu.flow_stress(0.3, 1e3, 600), expect_cu) < 1e-12);
+  CHECK(cu.params().D2 == 4.89);
+}
+
+TEST_CASE("Johnson-Cook radial return lands on the flow stress, heating follows chi sigma dep",
           "[material][jc]") {
   auto q = presets::steel4340_jc().params();
   q.chi = 0;  // isothermal, so the closed form below needs only eps_p
@@ -705,7 +729,7 @@ TEST_CASE("The driver and the solver's range update give the same stress history
   compare(presets::al6061_jc(), StrainPath::uniaxial_stress, 0.2, true);
 }
 
-TEST_CASE("Every preset runs every path; failure off keeps damage at zero", "[material][presets]") {
+TEST_CASE("Every preset runs every path, failure off keeps damage at zero", "[material][presets]") {
   // "Failure off gives no damage" is vacuous on a path that does not damage the point with
   // failure on (hydrostatic, or below the fracture strain): it is asserted only where the same
   // path with failure on does damage the point (by plastic flow, or by hydrostatic tension as

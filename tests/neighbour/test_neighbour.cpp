@@ -160,7 +160,7 @@ TEMPLATE_TEST_CASE("cell list and brute force give the reference pair sets on ra
   CHECK(entries(reference<D>(x, 0.1, accept_all)) > 2000);
 }
 
-TEMPLATE_TEST_CASE("particles exactly on cell faces; pairs at exactly r are excluded",
+TEMPLATE_TEST_CASE("particles exactly on cell faces, pairs at exactly r are excluded",
                    "[neighbour]", DimC<1>, DimC<2>, DimC<3>) {
   constexpr int D = TestType::value;
   const int m = D == 3 ? 8 : (D == 2 ? 16 : 40);
@@ -271,7 +271,7 @@ TEMPLATE_TEST_CASE("a domain much larger than the support does not allocate a hu
   CHECK(mismatch(search<D, CellList<D>>(y, r), reference<D>(y, r, accept_all)) == "");
 }
 
-TEMPLATE_TEST_CASE("accept filter: pairs of the same body only; accept sees r_ij^2", "[neighbour]",
+TEMPLATE_TEST_CASE("accept filter: pairs of the same body only, accept sees r_ij^2", "[neighbour]",
                    DimC<1>, DimC<2>, DimC<3>) {
   constexpr int D = TestType::value;
   const auto x = random_cloud<D>(800, 1.0, 31);

@@ -17,7 +17,7 @@ const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
 
 }  // namespace
 
-TEST_CASE("Lattice fills a box with whole rows; bad boxes are rejected by name", "[scene]") {
+TEST_CASE("Lattice fills a box with whole rows, bad boxes are rejected by name", "[scene]") {
   scene::Box<2> box{Vec<2>(0, 0), Vec<2>(1.0, 0.5)};
   const auto pts = scene::lattice(box, 0.1);
   CHECK(pts.size() == 50);

@@ -120,7 +120,7 @@ TEST_CASE("Corrected gradients reproduce linear fields exactly in 1D, 2D and 3D"
   check_linear_reproduction<3>();
 }
 
-TEST_CASE("Rigid translation gives zero velocity gradient; rigid rotation zero strain rate",
+TEST_CASE("Rigid translation gives zero velocity gradient, rigid rotation zero strain rate",
           "[sph]") {
   auto ps = block<2>(8, 1e-3, 1.2, 0.15);
   const auto pl = pairs_within(ps, 1.5e-3);

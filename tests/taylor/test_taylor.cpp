@@ -42,7 +42,7 @@ TEST_CASE("Taylor bar, axisymmetric, default spacing: final length and face diam
   CHECK(r.energies.back().kinetic < 0.02 * r.energies.front().kinetic);
 }
 
-TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing; both converge",
+TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing, both converge",
           "[taylor]") {
   // At 0.4 mm (R0/8) both discretisations carry the same SPH error; the formulations must agree
   // within 1% on the length (the issue's cross-check). 3D: a quarter model on two symmetry

@@ -28,6 +28,16 @@ struct EnergyRecord {
   double elastic() const { return internal - plastic_work - viscous_heat - friction_heat; }
 };
 
+/// \brief An energy record with every energy multiplied by f [-]: a symmetric model's record
+/// as the whole body's (2 for a half model, 4 for a quarter, 2 pi for the radian of an r-z
+/// model). Time is kept.
+inline EnergyRecord scaled(EnergyRecord e, double f) {
+  for (double* v : {&e.kinetic, &e.internal, &e.contact, &e.plastic_work, &e.viscous_heat,
+                    &e.boundary, &e.boundary_work, &e.friction_heat})
+    *v *= f;
+  return e;
+}
+
 /// \brief Kinetic, internal, contact energy, plastic work and viscous heat, in total and per
 /// body, and linear momentum, every `interval` steps (and at start and end). The closure error
 /// is (total - boundary work) - total at the start, relative to the start's total.
