@@ -34,8 +34,11 @@ const cases::DeepSnapshot* snapshot_at(const cases::DeepTargetResult& r, double 
   return nullptr;
 }
 
-/// Largest drift of the total momentum over the run, relative to sum m |v| at the start.
+/// Largest drift of the total momentum over the run, relative to sum m |v| at the start; of the
+/// axial (y) momentum only with `axial_only` (r-z: radial momentum is not conserved, the hoop
+/// stress acts on it).
 struct MomentumWatch {
+  bool axial_only = false;
   double p0 = 0, worst = 0, scale = 0;
   bool first = true;
   template <class Sim>
@@ -48,7 +51,8 @@ struct MomentumWatch {
       s += ps.m[i] * ps.v[i].norm();
     }
     if (first) p0 = p[1], scale = s, first = false;
-    worst = std::max({worst, std::abs(p[0]) / scale, std::abs(p[1] - p0) / scale});
+    worst =
+        std::max({worst, axial_only ? 0.0 : std::abs(p[0]) / scale, std::abs(p[1] - p0) / scale});
   }
 };
 
@@ -169,25 +173,6 @@ TEST_CASE("Deep target, full model: momentum across contact is conserved to roun
   CHECK(mom.worst < 1e-12);
 }
 
-namespace {
-/// Largest drift of the axial (y) momentum over the run, relative to sum m |v| at the start.
-struct AxialMomentumWatch {
-  double p0 = 0, worst = 0, scale = 0;
-  bool first = true;
-  template <class Sim>
-  void on_step(const Sim& sim) {
-    const auto& ps = sim.particles();
-    double p = 0, s = 0;
-    for (std::size_t i = 0; i < sim.owned(); ++i) {
-      p += ps.m[i] * ps.v[i][1];
-      s += ps.m[i] * ps.v[i].norm();
-    }
-    if (first) p0 = p, scale = s, first = false;
-    worst = std::max(worst, std::abs(p - p0) / scale);
-  }
-};
-}  // namespace
-
 TEST_CASE("Deep target, axisymmetric: a rod on a cylinder, axial momentum exact, spread wave",
           "[impact]") {
   // --formulation axisymmetric: the 10 mm strip becomes a rod of 10 mm diameter, the target a
@@ -200,7 +185,7 @@ TEST_CASE("Deep target, axisymmetric: a rod on a cylinder, axial momentum exact,
   cfg.axisymmetric = true;
   cfg.end_time = 10e-6;
   cfg.snapshots = {5e-6};
-  AxialMomentumWatch mom;
+  MomentumWatch mom{true};
   const auto r = cases::run_deep_target<
       cases::DeepTargetScheme<kernel::WendlandC2, formulation::Axisymmetric>>(cfg, mom);
   REQUIRE(r.health_failure.empty());
@@ -388,7 +373,7 @@ TEST_CASE("Conoid, axisymmetric: a rod on a round bilayer, axial momentum exact,
   cfg.axisymmetric = true;
   cfg.end_time = 2e-6;
   cfg.snapshots = {};
-  AxialMomentumWatch mom;
+  MomentumWatch mom{true};
   const auto r = cases::run_conoid<cases::BasicConoidScheme<formulation::Axisymmetric>>(cfg, mom);
   REQUIRE(r.health_failure.empty());
   CHECK(mom.worst < 1e-12);
