@@ -5,13 +5,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "shatter/analysis/plate_impact.hpp"
 #include "shatter/analysis/signal.hpp"
 #include "shatter/boundary/rigid_wall.hpp"
-#include "shatter/boundary/symmetry_and_walls.hpp"
 #include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/contact/penalty.hpp"
 #include "shatter/formulation/axisymmetric.hpp"
@@ -372,7 +370,7 @@ TEST_CASE("Axisymmetric flyer plate: the axis sees the exact 1D pulse, axial mom
   CHECK(l1[2] < 0.10);
 }
 
-TEST_CASE("Axisymmetric: schemes and boundaries are checked for the formulation", "[formulation]") {
+TEST_CASE("Axisymmetric: the wall stiffness scales with the ring's radius", "[formulation]") {
   // The contact and wall stiffnesses scale with the ring's radius, so the penalty pressure and
   // the time scale sqrt(m/k) are those of plane strain at every radius.
   boundary::RigidWalls<2, double, Axi> walls;

@@ -29,7 +29,7 @@ TEST_CASE("Taylor bar, axisymmetric, default spacing: final length and face diam
             << r.max_plastic_strain << ", T " << r.max_temperature_k << " K, closure "
             << r.energy_closure << ", particles " << r.particles << ", steps " << r.steps);
   REQUIRE(r.health_failure.empty());
-  // Measured 26.537 mm (-0.01%) and 10.909 mm (-2.2%).
+  // Measured 26.535 mm (-0.02%) and 10.912 mm (-2.2%).
   CHECK(std::abs(r.final_length_m / L_ref - 1) < 0.02);
   CHECK(std::abs(r.face_diameter_m / D_ref - 1) < 0.04);
   // The impact energy (336 J) is accounted for: kinetic + internal + wall springs, 5e-4 measured.
@@ -61,7 +61,7 @@ TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing, b
   // Mass of the quarter lattice times 4 against the cylinder (the lattice's staircase edge).
   CHECK(d3.energies.front().kinetic == Approx(axi.energies.front().kinetic).epsilon(0.05));
   // Refinement 0.4 -> 0.2 mm moves both figures towards the reference (measured: length
-  // +0.31% -> -0.01%, face diameter -7.4% -> -2.2%).
+  // +0.26% -> -0.02%, face diameter -7.3% -> -2.2%; 3D at 0.4 mm 26.585 mm, 0.09% from r-z).
   const auto& fine = default_axisymmetric();
   CHECK(std::abs(fine.final_length_m / L_ref - 1) < std::abs(axi.final_length_m / L_ref - 1));
   CHECK(std::abs(fine.face_diameter_m / D_ref - 1) < std::abs(axi.face_diameter_m / D_ref - 1));

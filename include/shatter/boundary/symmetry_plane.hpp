@@ -64,7 +64,7 @@ class SymmetryPlanes {
       const bool axis = std::abs(u.normal[z]) < Real(1e-12) && u.point[r] == Real(0);
       const bool axial = std::abs(u.normal[r]) < Real(1e-12);
       require(axis || axial, "SymmetryPlanes (axisymmetric)", "plane normal's r component",
-              double(u.normal[0]),
+              double(u.normal[r]),
               "0 (a plane z = z0) or +-1 through r = 0 (the axis): no other plane is a symmetry");
     }
     planes_.push_back(u);

@@ -18,8 +18,9 @@ namespace shatter::formulation {
 /// The pair passes stay those of plane strain (sph/pair_rates.hpp) with these masses, as in
 /// the cylindrical SPH of Petschek & Libersky (1993, J. Comput. Phys. 109, 76-83), whose
 /// particle "mass" is the mass per radian r rho A. What makes that consistent here is the
-/// gradient correction: the corrected velocity gradient is exact for linear fields for any
-/// positive pair weights, so weights m_j / rho_i = r_j A_j give the r-z gradient of v, and the
+/// gradient correction: the corrected velocity gradient is exact for linear fields for any pair
+/// weights that leave M_i invertible, so weights m_j / rho_i = r_j A_j give the r-z gradient of
+/// v, and the
 /// correction absorbs the 1/r of the weights. The momentum pair force is the variational
 /// partner of that gradient (Bonet & Lok 1999), i.e. the weak form of the r-z divergence with
 /// the volume element r dr dz,
@@ -30,8 +31,8 @@ namespace shatter::formulation {
 ///   (continuity, strength and EOS then see the full 3D deformation);
 /// - the hoop stress term of the radial momentum equation, dv_r/dt += -sigma_tt / (rho r): the
 ///   variational force of the hoop stress power m sigma_tt v_r / (rho r), so the energy
-///   equation (which has sigma_tt D_tt) and the momentum equation close together. Axial momentum
-///   sum m v_z is conserved to round-off (pair forces are antisymmetric, the source is radial).
+///   equation (which has sigma_tt D_tt) and the momentum equation close together. The source is
+///   radial, so axial momentum sum m v_z is untouched by it (see below for the axis).
 ///
 /// The axis is a plane of symmetry r = 0 (boundary::SymmetryPlanes<2, Real, Axisymmetric> with
 /// the plane x = 0): mirror ghosts at -r give the particles near the axis a full neighbourhood,

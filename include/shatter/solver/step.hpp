@@ -254,18 +254,21 @@ template <Scheme S>
 void balance_axial_momentum(State<S>& st, const Policies<S>& pol) {
   constexpr int r = S::Formulation::radial, z = S::Formulation::axial;
   auto& ps = st.particles;
-  const double reach = S::Kernel::support;
+  // Within a kernel support of the axis: the particles with neighbours across it.
+  const auto near_axis = [&](std::size_t i) {
+    return double(ps.x[i][r]) < S::Kernel::support * double(ps.h[i]);
+  };
   double F = 0, M = 0;
   for (std::size_t i = 0; i < st.owned(); ++i) {
     F += double(ps.m[i]) * double(ps.a[i][z]);
-    if (double(ps.x[i][r]) < reach * double(ps.h[i])) M += double(ps.m[i]);
+    if (near_axis(i)) M += double(ps.m[i]);
   }
   F = pol.communication.sum(F);
   M = pol.communication.sum(M);
   if (!(M > 0)) return;
   const auto da = typename S::Real(F / M);
   for (std::size_t i = 0; i < st.owned(); ++i)
-    if (double(ps.x[i][r]) < reach * double(ps.h[i])) ps.a[i][z] -= da;
+    if (near_axis(i)) ps.a[i][z] -= da;
 }
 
 /// \brief Phase "forces": pair pass 2 from the stress factors of the last material update; the
