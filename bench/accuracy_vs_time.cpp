@@ -30,53 +30,116 @@ namespace sp = shatter::sph;
 
 namespace {
 
-template <int Dim, class K, class Corr, class Inter>
+template <int Dim, class K, class Corr, class Inter, class Visc>
 struct Scheme : shatter::SchemeDefaults<Dim> {
   using Kernel = K;
   using Correction = Corr;
   using Interaction = Inter;
+  using Viscosity = Visc;
 };
+
+/// One dissipation of the sweep: the Monaghan viscosity (alpha = beta = strength) or the Riemann
+/// dissipation (kappa = strength) with a limiter.
+struct Dissipation {
+  bool riemann = false;
+  double strength = 1.0;
+  sp::Limiter limiter = sp::Limiter::none;
+  double stress = 0.0;  ///< Riemann: scale of the strain-rate half
+  double floor = 0.0;   ///< Riemann: least fraction of the first-order dissipation
+  std::string label() const {
+    if (!riemann) return "monaghan";
+    std::string l = fmt::format("riemann-{}", sp::limiter_name(limiter));
+    if (stress != 0.0) l += fmt::format("-stress{:g}", stress);
+    if (floor != 0.0) l += fmt::format("-floor{:g}", floor);
+    return l;
+  }
+};
+
+/// Where each run's free-surface history goes (--histories; empty: nowhere).
+std::string history_dir;
 
 struct Row {
   int dim;
-  std::string kernel, correction, interaction;
-  double h_ratio, spacing, alpha;
+  std::string kernel, correction, interaction, dissipation;
+  double h_ratio, spacing, strength;
   std::size_t particles, steps;
-  double wall_s, l1;
+  double wall_s, l1, overshoot, energy;
 };
 
-template <int Dim, class K, class Corr, class Inter>
-Row run_one(const sc::FlyerPlateConfig& cfg) {
+template <int Dim, class K, class Corr, class Inter, class Visc>
+Row run_one(sc::FlyerPlateConfig cfg, const Dissipation& d) {
   const auto sic = shatter::material::make_elastic(3215.0, 449e9, 0.16);
-  const auto r = sc::run_flyer_plate<Scheme<Dim, K, Corr, Inter>>(cfg, sic);
-  return {Dim,       K::name,     Corr::name, Inter::name,   cfg.h_ratio,    cfg.spacing,
-          cfg.alpha, r.particles, r.steps,    r.wall_time_s, r.l1_difference};
+  cfg.alpha = cfg.beta = cfg.kappa = cfg.kappa_shear = d.strength;
+  cfg.limiter = d.limiter;
+  cfg.kappa_stress = d.stress;
+  cfg.dissipation_floor = d.floor;
+  const auto r = sc::run_flyer_plate<Scheme<Dim, K, Corr, Inter, Visc>>(cfg, sic);
+  if (!history_dir.empty()) {
+    std::vector<double> exact;
+    for (double t : r.time) exact.push_back(r.exact.velocity(t));
+    shatter::io::write_csv(fmt::format("{}/fsv_{}d_{}_{}_{}_h{:.2f}_{}_{:.2f}_s{:.4g}mm.csv",
+                                       history_dir, Dim, K::name, Corr::name, Inter::name,
+                                       cfg.h_ratio, d.label(), d.strength, cfg.spacing * 1e3),
+                           {"t_s", "free_surface_velocity_m_per_s", "exact_m_per_s"},
+                           {r.time, r.velocity, exact});
+  }
+  // Overshoot of the free-surface velocity above the impact velocity's plateau (v0 / 2 per
+  // side is the target's plateau of a one-material impact: the free surface moves at v0).
+  double vmax = 0;
+  for (double v : r.velocity) vmax = std::max(vmax, v);
+  const auto& e0 = r.energies.front();
+  const auto& e1 = r.energies.back();
+  const double energy = (e1.total() - e0.total()) / e0.total();
+  return {Dim,
+          K::name,
+          Corr::name,
+          Inter::name,
+          d.label(),
+          cfg.h_ratio,
+          cfg.spacing,
+          d.strength,
+          r.particles,
+          r.steps,
+          r.wall_time_s,
+          r.l1_difference,
+          vmax / cfg.velocity - 1.0,
+          energy};
 }
 
-template <int Dim, class K>
-void by_policies(const sc::FlyerPlateConfig& cfg, bool all_policies, std::vector<Row>& rows) {
+template <int Dim, class K, class Visc>
+void by_policies(const sc::FlyerPlateConfig& cfg, const Dissipation& d, bool all_policies,
+                 std::vector<Row>& rows) {
   auto add = [&](Row r) {
     fmt::print(
-        "{}D {:13s} {:17s} {:5s} h/s {:.2f} alpha {:.2f} spacing {:.4g} mm: {:6d} "
-        "particles {:5d} steps {:7.3f} s  L1 {:.4f}\n",
-        r.dim, r.kernel, r.correction, r.interaction, r.h_ratio, r.alpha, r.spacing * 1e3,
-        r.particles, r.steps, r.wall_s, r.l1);
+        "{}D {:13s} {:17s} {:5s} {:18s} h/s {:.2f} strength {:.2f} spacing {:.4g} mm: {:6d} "
+        "particles {:5d} steps {:7.3f} s  L1 {:.4f}  overshoot {:+.4f}  energy {:+.2e}\n",
+        r.dim, r.kernel, r.correction, r.interaction, r.dissipation, r.h_ratio, r.strength,
+        r.spacing * 1e3, r.particles, r.steps, r.wall_s, r.l1, r.overshoot, r.energy);
     std::fflush(stdout);
     rows.push_back(r);
   };
-  add(run_one<Dim, K, sp::RandlesLibersky, sp::FixedConnectivity>(cfg));
+  add(run_one<Dim, K, sp::RandlesLibersky, sp::FixedConnectivity, Visc>(cfg, d));
   if (!all_policies) return;
-  add(run_one<Dim, K, sp::NoCorrection, sp::FixedConnectivity>(cfg));
-  add(run_one<Dim, K, sp::RandlesLibersky, sp::AllNeighbours>(cfg));
-  add(run_one<Dim, K, sp::NoCorrection, sp::AllNeighbours>(cfg));
+  add(run_one<Dim, K, sp::NoCorrection, sp::FixedConnectivity, Visc>(cfg, d));
+  add(run_one<Dim, K, sp::RandlesLibersky, sp::AllNeighbours, Visc>(cfg, d));
+  add(run_one<Dim, K, sp::NoCorrection, sp::AllNeighbours, Visc>(cfg, d));
+}
+
+template <int Dim, class K>
+void by_dissipation(const sc::FlyerPlateConfig& cfg, const Dissipation& d, bool all,
+                    std::vector<Row>& rows) {
+  if (d.riemann)
+    by_policies<Dim, K, sp::RiemannDissipation>(cfg, d, all, rows);
+  else
+    by_policies<Dim, K, sp::MonaghanViscosity>(cfg, d, all, rows);
 }
 
 template <int Dim>
-void by_kernel(const std::string& k, const sc::FlyerPlateConfig& cfg, bool all,
-               std::vector<Row>& rows) {
-  if (k == sk::CubicSpline::name) by_policies<Dim, sk::CubicSpline>(cfg, all, rows);
-  if (k == sk::WendlandC2::name) by_policies<Dim, sk::WendlandC2>(cfg, all, rows);
-  if (k == sk::WendlandC4::name) by_policies<Dim, sk::WendlandC4>(cfg, all, rows);
+void by_kernel(const std::string& k, const sc::FlyerPlateConfig& cfg, const Dissipation& d,
+               bool all, std::vector<Row>& rows) {
+  if (k == sk::CubicSpline::name) by_dissipation<Dim, sk::CubicSpline>(cfg, d, all, rows);
+  if (k == sk::WendlandC2::name) by_dissipation<Dim, sk::WendlandC2>(cfg, d, all, rows);
+  if (k == sk::WendlandC4::name) by_dissipation<Dim, sk::WendlandC4>(cfg, d, all, rows);
 }
 
 template <int Dim>
@@ -131,41 +194,108 @@ const Row* fastest_within(const std::vector<Row>& rows, int dim, double target) 
   return best;
 }
 
+/// "monaghan:A" (alpha = beta = A) or "riemann:K:LIMITER" (kappa = K).
+Dissipation parse_dissipation(const std::string& s) {
+  Dissipation d;
+  const auto c1 = s.find(':');
+  const std::string kind = s.substr(0, c1);
+  if (kind != "monaghan" && kind != "riemann")
+    throw CLI::ValidationError("--dissipation",
+                               "'" + s + "': expected monaghan:A or riemann:K:LIMITER");
+  d.riemann = kind == "riemann";
+  if (c1 == std::string::npos)
+    throw CLI::ValidationError("--dissipation", "'" + s + "': the strength is missing");
+  const auto c2 = s.find(':', c1 + 1);
+  try {
+    d.strength = std::stod(s.substr(c1 + 1, c2 == std::string::npos ? s.npos : c2 - c1 - 1));
+  } catch (const std::exception&) {
+    throw CLI::ValidationError("--dissipation", "'" + s + "': the strength is not a number");
+  }
+  if (d.riemann) {
+    if (c2 == std::string::npos)
+      throw CLI::ValidationError("--dissipation", "'" + s + "': the limiter is missing");
+    const auto c3 = s.find(':', c2 + 1);
+    try {
+      d.limiter = sp::limiter_from(s.substr(c2 + 1, c3 == s.npos ? s.npos : c3 - c2 - 1));
+      const auto c4 = c3 == s.npos ? s.npos : s.find(':', c3 + 1);
+      if (c3 != s.npos) d.stress = std::stod(s.substr(c3 + 1, c4 == s.npos ? s.npos : c4 - c3 - 1));
+      if (c4 != s.npos) d.floor = std::stod(s.substr(c4 + 1));
+    } catch (const shatter::Error& e) {
+      throw CLI::ValidationError("--dissipation", e.what());
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("--dissipation", "'" + s + "': the stress scale is not a number");
+    }
+  }
+  return d;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Run time against error for the flyer-plate impact (shatter bench)."};
   std::string out = "out/bench";
-  bool smoke = false, quick = false, spall_only = false;
+  bool smoke = false, quick = false, spall_only = false, no_spall = false;
   int threads = 1;
   std::vector<int> dims{1, 2};
+  std::vector<std::string> dissipations{"monaghan:0.5", "monaghan:1", "riemann:1:none",
+                                        "riemann:1:minmod", "riemann:1:van-leer"};
+  std::vector<std::string> kernels{"cubic-spline", "wendland-c2", "wendland-c4"};
+  std::vector<double> h_ratios{1.0, 1.2, 1.5};
+  std::vector<int> levels_1d{8, 16, 32, 64};
+  std::vector<double> spacings_2d{2e-4, 1.414e-4, 1e-4, 0.707e-4};
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--dim", dims, "Dimensions to sweep")->check(CLI::IsMember({1, 2}));
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  app.add_option("--dissipation", dissipations,
+                 "Dissipations to sweep: monaghan:A (alpha = beta = A) or riemann:K:LIMITER[:S] "
+                 "(kappa = K; limiter none, minmod, van-leer, mc or superbee; strain-rate "
+                 "scale S, default 0; first-order floor F: riemann:K:LIMITER:S:F)")
+      ->capture_default_str();
+  app.add_option("--kernel", kernels, "Kernels to sweep")
+      ->check(CLI::IsMember({"cubic-spline", "wendland-c2", "wendland-c4"}))
+      ->capture_default_str();
+  app.add_option("--h-ratio", h_ratios, "h / spacing values to sweep")
+      ->check(CLI::Range(0.6, 4.0))
+      ->capture_default_str();
+  app.add_option("--levels-1d", levels_1d, "1D: particles through the flyer")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  app.add_option("--spacing-2d", spacings_2d, "2D: spacings [m]")
+      ->check(CLI::Range(1e-5, 1e-3))
+      ->capture_default_str();
   app.add_flag("--quick", quick, "Two spacings and the default kernel only (2D)");
   app.add_flag("--smoke", smoke, "One tiny run of each dimension (CI smoke test)");
   app.add_flag("--spall-only", spall_only,
                "Only the JH-1 spall self-convergence (spall_convergence.csv)");
+  app.add_flag("--no-spall", no_spall, "Skip the JH-1 spall self-convergence");
+  app.add_option("--histories", history_dir,
+                 "Write each run's free-surface velocity and the exact one to DIR/fsv_*.csv");
   CLI11_PARSE(app, argc, argv);
+  std::vector<Dissipation> diss;
+  try {
+    for (const auto& d : dissipations) diss.push_back(parse_dissipation(d));
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  }
   if (spall_only) dims.clear();
   shatter::set_thread_count(threads);
   std::filesystem::create_directories(out);
+  if (!history_dir.empty()) std::filesystem::create_directories(history_dir);
 
-  const std::vector<std::string> kernels{"cubic-spline", "wendland-c2", "wendland-c4"};
   std::vector<Row> rows;
   for (int dim : dims) {
     sc::FlyerPlateConfig cfg;
     std::vector<double> spacings;
     if (dim == 1) {
       cfg.end_time = 1.6e-6;  // past 6w/C_l
-      for (int n : {8, 16, 32, 64}) spacings.push_back(cfg.flyer_thickness / n);
+      for (int n : levels_1d) spacings.push_back(cfg.flyer_thickness / n);
     } else {
       cfg.flyer_thickness = 2e-3;
       cfg.target_thickness = 4e-3;
       cfg.width = 20e-3;
       cfg.end_time = 0.9e-6;
       cfg.l1_window = 0.845e-6;
-      spacings = {2e-4, 1.414e-4, 1e-4, 0.707e-4};
+      spacings = spacings_2d;
     }
     if (smoke) spacings = {dim == 1 ? cfg.flyer_thickness / 4 : 5e-4};
     if (quick && dim == 2) spacings = {2e-4, 1e-4};
@@ -173,63 +303,73 @@ int main(int argc, char** argv) {
       cfg.spacing = s;
       for (const auto& k : kernels) {
         if ((smoke || (quick && dim == 2)) && k != "wendland-c2") continue;
-        for (double hr : {1.0, 1.2, 1.5}) {
+        for (double hr : h_ratios) {
           if (smoke && hr != 1.2) continue;
-          for (double alpha : {0.5, 1.0}) {
-            if (smoke && alpha != 1.0) continue;
+          for (const auto& d : diss) {
+            if (smoke && d.strength != 1.0) continue;
             cfg.h_ratio = hr;
-            cfg.alpha = alpha;
-            cfg.beta = alpha;
             // The finest 2D level only for the default policies (the others cost minutes).
-            const bool all = !(dim == 2 && s < 0.9e-4);
+            const bool all = !(dim == 2 && s < 0.9e-4) && !smoke;
             if (dim == 1)
-              by_kernel<1>(k, cfg, all, rows);
+              by_kernel<1>(k, cfg, d, all, rows);
             else
-              by_kernel<2>(k, cfg, all, rows);
+              by_kernel<2>(k, cfg, d, all, rows);
           }
         }
       }
     }
   }
-  std::vector<std::vector<double>> cols(9);
+  std::vector<std::vector<double>> cols(12);
   std::vector<std::string> labels;
   for (const auto& r : rows) {
     for (auto [i, v] : {std::pair{0, double(r.dim)},
                         {1, r.h_ratio},
-                        {2, r.alpha},
+                        {2, r.strength},
                         {3, r.spacing},
                         {4, double(r.particles)},
                         {5, double(r.steps)},
                         {6, r.wall_s},
                         {7, r.particles * double(r.steps) / r.wall_s},
-                        {8, r.l1}})
+                        {8, r.l1},
+                        {9, r.overshoot},
+                        {10, r.energy},
+                        {11, r.dissipation.starts_with("riemann") ? 1.0 : 0.0}})
       cols[i].push_back(v);
-    labels.push_back(fmt::format("{}|{}|{}", r.kernel, r.correction, r.interaction));
+    labels.push_back(
+        fmt::format("{}|{}|{}|{}", r.kernel, r.correction, r.interaction, r.dissipation));
   }
-  // The text column (kernel|correction|interaction) goes to a side file; CSV stays numeric.
+  // The text column (kernel|correction|interaction|dissipation) goes to a side file; CSV stays
+  // numeric.
   if (!spall_only)
     shatter::io::write_csv(out + "/accuracy_vs_time.csv",
-                           {"dim", "h_ratio", "alpha_beta", "spacing_m", "particles", "steps",
-                            "wall_s", "particle_steps_per_s", "l1_error"},
+                           {"dim", "h_ratio", "dissipation_strength", "spacing_m", "particles",
+                            "steps", "wall_s", "particle_steps_per_s", "l1_error",
+                            "overshoot_fraction", "energy_change_fraction", "riemann"},
                            cols);
   if (FILE* f =
           spall_only ? nullptr : std::fopen((out + "/accuracy_vs_time_labels.txt").c_str(), "w")) {
-    fmt::print(f, "kernel|correction|interaction, one line per row of accuracy_vs_time.csv\n");
+    fmt::print(f,
+               "kernel|correction|interaction|dissipation, one line per row of "
+               "accuracy_vs_time.csv\n");
     for (const auto& l : labels) fmt::print(f, "{}\n", l);
     std::fclose(f);
   }
   for (int dim : dims)
-    for (double target : {0.02, 0.05}) {
+    for (double target : {0.02, 0.035, 0.05}) {
       const Row* b = fastest_within(rows, dim, target);
       if (b)
         fmt::print(
-            "{}D fastest with L1 <= {:.0f}%: {} {} {} h/s {:.2f} alpha=beta {:.2f} "
+            "{}D fastest with L1 <= {:.1f}%: {} {} {} {} h/s {:.2f} strength {:.2f} "
             "spacing {:.4g} mm: {:.3f} s, L1 {:.4f}\n",
-            dim, 100 * target, b->kernel, b->correction, b->interaction, b->h_ratio, b->alpha,
-            b->spacing * 1e3, b->wall_s, b->l1);
+            dim, 100 * target, b->kernel, b->correction, b->interaction, b->dissipation, b->h_ratio,
+            b->strength, b->spacing * 1e3, b->wall_s, b->l1);
       else
-        fmt::print("{}D: no run reached L1 <= {:.0f}%\n", dim, 100 * target);
+        fmt::print("{}D: no run reached L1 <= {:.1f}%\n", dim, 100 * target);
     }
+  if (no_spall) {
+    fmt::print("wrote {}/accuracy_vs_time.csv\n", out);
+    return 0;
+  }
 
   // JH-1 spall: pullback and spall-plane position against the finest run (self-convergence).
   std::vector<std::vector<double>> sc_cols(7);

@@ -87,8 +87,12 @@ struct FlyerPlateConfig {
   double h_ratio = 1.2;                ///< smoothing length / spacing
   double end_time = 3.5e-6;            ///< [s]
   double alpha = 1.0, beta = 1.0;      ///< Monaghan viscosity
-  double cfl = 0.3;                    ///< Courant number
-  double contact_kappa = 1.0;          ///< penalty contact stiffness factor
+  /// Riemann dissipation (schemes with Viscosity = sph::RiemannDissipation): impedance scales
+  /// on the normal and tangential jumps and the reconstruction's limiter.
+  double kappa = 1.0, kappa_shear = 1.0, kappa_stress = 0.0, dissipation_floor = 0.0;
+  sph::Limiter limiter = sph::Limiter::minmod;
+  double cfl = 0.3;            ///< Courant number
+  double contact_kappa = 1.0;  ///< penalty contact stiffness factor
   /// End of the L1 window [s]; 0 selects min(end time, 6w/C_l, arrival of the edge release on
   /// the centre line in 2D and 3D).
   double l1_window = 0.0;
@@ -114,6 +118,9 @@ struct FlyerPlateConfig {
     require_positive(w, "end time", end_time, "s");
     require(alpha >= 0, w, "alpha", alpha, "[0, inf)");
     require(beta >= 0, w, "beta", beta, "[0, inf)");
+    require(kappa >= 0, w, "kappa", kappa, "[0, inf)");
+    require(kappa_shear >= 0, w, "kappa (shear)", kappa_shear, "[0, inf)");
+    require(kappa_stress >= 0, w, "kappa (stress)", kappa_stress, "[0, inf)");
     require(cfl > 0 && cfl <= 1, w, "cfl", cfl, "(0, 1]");
     require_positive(w, "contact kappa", contact_kappa);
   }
@@ -218,7 +225,12 @@ struct FlyerPlateEstimate {
 /// The policies of scheme S set from the configuration.
 template <class S>
 void configure(Simulation<S>& sim, const FlyerPlateConfig& cfg) {
-  if constexpr (S::Viscosity::enabled) sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
+  if constexpr (sph::is_pairwise<typename S::Viscosity>) {
+    sim.viscosity =
+        sph::RiemannDissipation(cfg.kappa, cfg.kappa_shear, cfg.limiter, 0.5, cfg.kappa_stress);
+    sim.viscosity.floor = cfg.dissipation_floor;
+  } else if constexpr (S::Viscosity::enabled)
+    sim.viscosity = sph::MonaghanViscosity(cfg.alpha, cfg.beta);
   if constexpr (S::Contact::enabled) sim.contact = typename S::Contact(cfg.contact_kappa);
   sim.integrator = time::Leapfrog(cfg.cfl);
 }

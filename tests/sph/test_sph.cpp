@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Unit tests of the pair passes: gradient reproduction, conservation of momentum and energy by
-// the semi-discrete equations, viscosity closed form, correction fallback, and both passes with
-// pseudo-spring factors 0 < f < 1 against sums written out here from the formulation.
+// the semi-discrete equations, viscosity closed form, correction fallback, both passes with
+// pseudo-spring factors 0 < f < 1 against sums written out here from the formulation, and the
+// Riemann dissipation (closed form, conservation, reconstruction of linear fields, limiters).
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "shatter/sph/correction.hpp"
 #include "shatter/sph/hourglass.hpp"
 #include "shatter/sph/pair_rates.hpp"
+#include "shatter/sph/riemann.hpp"
 #include "shatter/sph/viscosity.hpp"
 
 using namespace shatter;
@@ -875,4 +877,204 @@ TEST_CASE("A particle's own floor bounds its correction gain, continuously", "[s
   CHECK(C(1, 1) == Approx(10.0));
   CHECK(corr.invert(Mat<2>(0.2 * M0), 8, C));  // 0.13 and 0.16: above the cap, exact
   CHECK(C(0, 0) == Approx(1.0 / 0.13));
+}
+
+namespace {
+/// Pass 2 twice, without and with dissipation `visc`: the dissipation's accelerations (the
+/// difference) and its heating rates de_i [W/kg].
+template <int Dim, class Visc>
+void dissipation_only(Particles<Dim>& ps, const neighbour::PairList& pl, const Visc& visc,
+                      sph::PairInputs<Dim, double> in, std::vector<Vec<Dim>>& da,
+                      std::vector<double>& de) {
+  std::vector<SymMat<Dim>> C;
+  std::vector<Mat<Dim>> A;
+  de.assign(ps.size(), 0.0);
+  std::vector<double> de0(ps.size(), 0.0);
+  sph::force_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C, sph::NoViscosity{}, A,
+                                      sph::StoreHeating<double>{de0.data()});
+  const auto a0 = ps.a;
+  sph::force_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C, visc, A,
+                                      sph::StoreHeating<double>{de.data()}, sph::UnitWeights{}, in);
+  da.resize(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) da[i] = ps.a[i] - a0[i];
+}
+}  // namespace
+
+TEST_CASE("Limiters: the TVD functions phi(r) of Sweby (1984) and LeVeque (2002, sec. 6.12)",
+          "[sph][riemann]") {
+  using sph::Limiter;
+  struct Row {
+    Limiter l;
+    std::array<double, 6> phi;  // at r = -1, 0, 0.5, 1, 2, 3
+  };
+  const std::array<double, 6> r{-1, 0, 0.5, 1, 2, 3};
+  for (const Row& row :
+       {Row{Limiter::none, {0, 0, 0, 0, 0, 0}}, Row{Limiter::minmod, {0, 0, 0.5, 1, 1, 1}},
+        Row{Limiter::van_leer, {0, 0, 2.0 / 3.0, 1, 4.0 / 3.0, 1.5}},
+        Row{Limiter::mc, {0, 0, 0.75, 1, 1.5, 2}}, Row{Limiter::superbee, {0, 0, 1, 1, 2, 2}}}) {
+    INFO(sph::limiter_name(row.l));
+    for (std::size_t k = 0; k < r.size(); ++k) CHECK(sph::limit(row.l, r[k]) == Approx(row.phi[k]));
+    CHECK(sph::limiter_from(sph::limiter_name(row.l)) == row.l);
+  }
+  CHECK_THROWS_AS(sph::limiter_from("vanleer"), Error);
+  CHECK_THROWS_AS(sph::RiemannDissipation(-1.0, 1.0, Limiter::none), ParameterError);
+}
+
+TEST_CASE(
+    "Riemann dissipation, first order: the acoustic pair flux by hand, on receding and "
+    "sliding pairs too",
+    "[sph][riemann]") {
+  // The pair of the Monaghan test above: closing at 50 m/s. First order (no limiter), momentum
+  // part only: a_0 = kappa m_1 / (rho_0 rho_1) Z_p (v_01 . e) e W', Z_p = rho_bar c_bar,
+  // e = x_01 / r; heat de_0 = -kappa/2 m_1 / (rho_0 rho_1) Z_p (v_01 . e)^2 W' (Parshikov &
+  // Medin 2002; low-dissipation-notes.md, step A).
+  Particles<1> ps;
+  ps.resize(2);
+  ps.x[0] = Vec<1>(0.0), ps.x[1] = Vec<1>(0.8e-3);
+  ps.v[0] = Vec<1>(25.0), ps.v[1] = Vec<1>(-25.0);
+  ps.m[0] = 2.0, ps.m[1] = 1.5;
+  ps.rho[0] = 2000, ps.rho[1] = 2200;
+  ps.h[0] = 0.6e-3, ps.h[1] = 0.8e-3;
+  ps.c[0] = 4000, ps.c[1] = 5000;
+  neighbour::PairList pl;
+  pl.offset = {0, 1, 2};
+  pl.index = {1, 0};
+  const double r = 0.8e-3, h = 0.7e-3, kappa = 0.8;
+  const double Wp = dw_wendland_c2<1>(r, h);  // dW/dr < 0
+  const double Zp = 2100.0 * 4500.0;
+  const sph::RiemannDissipation visc(kappa, 1.0, sph::Limiter::none, 0.5, 0.0);
+  std::vector<Vec<1>> da;
+  std::vector<double> de;
+  dissipation_only(ps, pl, visc, {}, da, de);
+  const double dn = -50.0;  // v_01 . e, e = x_01 / r = -1
+  CHECK(Wp < 0);
+  CHECK(da[0][0] == Approx(kappa * 1.5 / (2000 * 2200.0) * Zp * dn * -1.0 * Wp).epsilon(1e-13));
+  CHECK(da[1][0] == Approx(-kappa * 2.0 / (2000 * 2200.0) * Zp * dn * -1.0 * Wp).epsilon(1e-13));
+  CHECK(da[0][0] < 0);  // decelerates particle 0
+  CHECK(de[0] == Approx(-0.5 * kappa * 1.5 / (2000 * 2200.0) * Zp * dn * dn * Wp).epsilon(1e-13));
+  CHECK(de[0] > 0);
+  // It is Monaghan's linear term with alpha = kappa r / h: a_0 = -m_1 Pi grad_0 W with
+  // Pi = -alpha c_bar mu / rho_bar, mu = h v_01 . x_01 / r^2 (eta = 0 here, hence 1e-2).
+  const double alpha = kappa * r / h, mu = h * 50.0 * -r / (r * r);
+  CHECK(da[0][0] == Approx(-1.5 * (-alpha * 4500 * mu / 2100) * (-Wp)).epsilon(2e-2));
+  // Receding: the same force reversed (release waves are damped too; Monaghan's is 0 there).
+  ps.v[0] = Vec<1>(-25.0), ps.v[1] = Vec<1>(25.0);
+  std::vector<Vec<1>> da2;
+  dissipation_only(ps, pl, visc, {}, da2, de);
+  CHECK(da2[0][0] == Approx(-da[0][0]).epsilon(1e-13));
+  CHECK(de[0] > 0);
+
+  // 2D, sliding: v_01 normal to x_01. Monaghan's term sees v_01 . x_01 = 0 and does nothing;
+  // the tangential jump gets Z_s = rho_bar c_s_bar: a_0 = shear m_1 / (rho_0 rho_1) Z_s v_01 W'.
+  Particles<2> p2;
+  p2.resize(2);
+  p2.x[0] = Vec<2>(0, 0), p2.x[1] = Vec<2>(0.8e-3, 0);
+  p2.v[0] = Vec<2>(0, 10), p2.v[1] = Vec<2>(0, -10);
+  for (int i = 0; i < 2; ++i) {
+    p2.m[i] = 1.0, p2.rho[i] = 2000, p2.h[i] = 0.7e-3, p2.c[i] = 4000;
+  }
+  const std::vector<double> cs{2500, 2300};
+  const double Wp2 = dw_wendland_c2<2>(r, h);
+  std::vector<Vec<2>> db;
+  dissipation_only(p2, pl, sph::RiemannDissipation(1.0, 0.7, sph::Limiter::none, 0.5, 0.0),
+                   {nullptr, cs.data(), nullptr}, db, de);
+  CHECK(db[0][0] == Approx(0.0).margin(1e-12));
+  CHECK(db[0][1] == Approx(0.7 / (2000.0 * 2000) * 2000 * 2400 * 20.0 * Wp2).epsilon(1e-13));
+  CHECK(db[0][1] < 0);  // opposes the sliding
+  CHECK(db[1][1] == Approx(-db[0][1]).epsilon(1e-13));
+  std::vector<Vec<2>> dm;
+  dissipation_only(p2, pl, sph::MonaghanViscosity(1.0, 1.0), {}, dm, de);
+  CHECK(dm[0].norm() == 0.0);
+}
+
+TEST_CASE(
+    "Riemann dissipation conserves momentum, and its heat balances its work exactly, "
+    "strain-rate half and limiters included",
+    "[sph][riemann]") {
+  // A jittered 2D block with random velocities and stresses: sum m da = 0, and
+  // sum m v . da + sum m de = 0 (the heat, plus the power the stress will do on the
+  // dissipative strain rate, balances the work of the dissipative forces), to round-off.
+  auto ps = block<2>(6, 1e-3, 1.2, 0.2);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> cs(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.v[i] = Vec<2>(30 * u(rng), 30 * u(rng));
+    Mat3<double> sg;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b <= a; ++b) sg(a, b) = sg(b, a) = 1e8 * u(rng);
+    ps.S[i] = Particles<2>::Stress::from(deviator(sg));
+    ps.p[i] = 5e7 * u(rng);
+    ps.c[i] = 5000 * (1 + 0.1 * u(rng));
+    cs[i] = 3000 * (1 + 0.1 * u(rng));
+  }
+  const auto pl = pairs_within(ps, 2.4e-3);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
+  std::vector<float> damage(ps.size(), 0.0f);
+  for (std::size_t i = 0; i < ps.size(); i += 5) damage[i] = 0.8f;  // first order there
+  for (auto lim : {sph::Limiter::none, sph::Limiter::minmod, sph::Limiter::superbee})
+    for (double stress : {0.0, 1.0}) {
+      INFO(sph::limiter_name(lim) << ", stress " << stress);
+      std::vector<SymMat<2>> Dd(ps.size());
+      sph::PairInputs<2, double> in{L.data(), cs.data(), damage.data(),
+                                    stress > 0 ? Dd.data() : nullptr};
+      std::vector<Vec<2>> da;
+      std::vector<double> de;
+      dissipation_only(ps, pl, sph::RiemannDissipation(1.0, 1.0, lim, 0.5, stress), in, da, de);
+      Vec<2> P = Vec<2>::Zero(), Pabs = Vec<2>::Zero();
+      double work = 0, heat = 0, scale = 0;
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        P += ps.m[i] * da[i];
+        Pabs += ps.m[i] * da[i].cwiseAbs();
+        work += ps.m[i] * ps.v[i].dot(da[i]);
+        heat += ps.m[i] * de[i];
+        scale += ps.m[i] * std::abs(de[i]);
+        if (stress == 0) CHECK(de[i] >= 0);  // momentum part alone: heat >= 0 per particle
+      }
+      CHECK(work < 0);  // it dissipates
+      CHECK(std::abs(P[0]) < 1e-13 * Pabs[0]);
+      CHECK(std::abs(P[1]) < 1e-13 * Pabs[1]);
+      CHECK(std::abs(work + heat) < 1e-12 * scale);
+      if (stress > 0) {
+        double dmax = 0;
+        for (const auto& d : Dd) dmax = std::max(dmax, d.matrix().cwiseAbs().maxCoeff());
+        CHECK(dmax > 0);
+      }
+    }
+}
+
+TEST_CASE(
+    "Riemann dissipation with reconstruction leaves a linear velocity field alone; the "
+    "first-order flux does not",
+    "[sph][riemann]") {
+  // v = A x + b on a regular 2D lattice, free surfaces included: the corrected gradient is
+  // exact everywhere, so every pair's predicted jump L x_ij equals v_ij, r = 1, phi(1) = 1 and
+  // the reconstructed jump is 0 (the second-order property that lowers the dissipation).
+  auto ps = block<2>(7, 1e-3, 1.2, 0.0);
+  const Mat<2> A = test_matrix<2>() * 1e3;  // [1/s]
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.v[i] = A * ps.x[i] + Vec<2>(3.0, -2.0);
+  std::vector<double> cs(ps.size(), 60.0);
+  const auto pl = pairs_within(ps, 2.4e-3);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> L;
+  sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
+  auto largest = [&](sph::Limiter lim, const Mat<2>* Lp) {
+    std::vector<Vec<2>> da;
+    std::vector<double> de;
+    dissipation_only(ps, pl, sph::RiemannDissipation(1.0, 1.0, lim, 0.5, 0.0),
+                     {Lp, cs.data(), nullptr}, da, de);
+    double amax = 0;
+    for (const auto& a : da) amax = std::max(amax, a.norm());
+    return amax;
+  };
+  const double first = largest(sph::Limiter::none, L.data());
+  CHECK(first > 0);
+  for (auto lim :
+       {sph::Limiter::minmod, sph::Limiter::van_leer, sph::Limiter::mc, sph::Limiter::superbee}) {
+    INFO(sph::limiter_name(lim));
+    CHECK(largest(lim, L.data()) < 1e-10 * first);
+    CHECK(largest(lim, nullptr) == Approx(first));  // no gradients: first order
+  }
 }

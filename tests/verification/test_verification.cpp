@@ -20,6 +20,9 @@ namespace {
 struct Elastic1 : SchemeDefaults<1> {};
 struct Elastic2 : SchemeDefaults<2> {};
 struct Elastic3 : SchemeDefaults<3> {};
+struct Riemann1 : SchemeDefaults<1> {
+  using Viscosity = sph::RiemannDissipation;
+};
 // SiC of the chapter (section 7.4): rho 3215 kg/m^3, E 449 GPa, nu 0.16.
 constexpr double rho_sic = 3215.0, E_sic = 449e9, nu_sic = 0.16;
 const auto sic = material::make_elastic(rho_sic, E_sic, nu_sic);
@@ -101,6 +104,39 @@ TEST_CASE("1D flyer plate converges to the exact elastic pulse", "[verification]
   const double order = std::log2(l1[1] / l1[2]);
   CHECK(order > 0.4);
   CHECK(order < 1.2);
+}
+
+TEST_CASE("1D flyer plate with the Riemann dissipation: reconstruction sharpens the pulse",
+          "[verification]") {
+  // sph::RiemannDissipation (acoustic pair flux, Z_p = rho c_l) against the exact pulse. First
+  // order it is Monaghan's linear term with alpha = kappa r/h, so it converges as the Monaghan
+  // viscosity does (order ~0.5); with minmod reconstruction of the velocity jump (the corrected
+  // gradient's prediction, low-dissipation-notes.md step B) smooth parts of the history lose
+  // their dissipation and the error falls faster. Measured (L1 at 8/16/32/64 particles):
+  // first order 0.137/0.096/0.068/0.048, minmod 0.102/0.066/0.042/0.027 (order 0.64).
+  cases::FlyerPlateConfig cfg;
+  cfg.end_time = 1.6e-6;
+  std::vector<double> first, muscl;
+  for (int n : {16, 32}) {
+    cfg.spacing = cfg.flyer_thickness / n;
+    const auto ex = exact_pulse(cfg, cl_sic);
+    for (auto lim : {sph::Limiter::none, sph::Limiter::minmod}) {
+      cfg.limiter = lim;
+      const auto r = cases::run_flyer_plate<Riemann1>(cfg, sic);
+      const double err = l1_against(r, ex, 6 * ex.w / ex.cl);
+      INFO(n << " particles, limiter " << sph::limiter_name(lim) << ": L1 " << err << ", peak "
+             << r.peak_velocity << " m/s");
+      check_single_run(r, cfg);
+      // The elastic run conserves total energy (the dissipation's work is its heat).
+      CHECK(max_energy_error(r.energies) < 0.01);
+      (lim == sph::Limiter::none ? first : muscl).push_back(err);
+    }
+  }
+  // Reconstruction cuts the error by more than a third at both spacings, and converges faster.
+  CHECK(muscl[0] < 0.75 * first[0]);
+  CHECK(muscl[1] < 0.70 * first[1]);
+  CHECK(std::log2(muscl[0] / muscl[1]) > std::log2(first[0] / first[1]) + 0.05);
+  CHECK(muscl[1] < 0.05);
 }
 
 TEST_CASE("2D plane-strain flyer plate converges on the centre line", "[verification]") {

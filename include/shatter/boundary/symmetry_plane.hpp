@@ -146,12 +146,14 @@ class SymmetryPlanes {
 
   /// \brief Ghost stress, pressure, density, sound speed, energy (after the material update), and
   /// the mirror images of per-particle tensors the pair passes read: stress factors A and
-  /// correction matrices C (pass `nullptr` when the scheme has none), damage, and velocity
-  /// gradients L (R L R; hourglass control).
+  /// correction matrices C (pass `nullptr` when the scheme has none), damage, velocity
+  /// gradients L (R L R; hourglass control, the Riemann dissipation's slopes) and shear wave
+  /// speeds (the Riemann dissipation's shear impedance).
   template <class Correction = std::vector<SymMat<Dim, Real>>>
   void mirror_stress(Particles<Dim, Real>& ps, std::vector<MatD>* A = nullptr,
                      Correction* C = nullptr, std::vector<float>* damage = nullptr,
-                     std::vector<MatD>* L = nullptr) const {
+                     std::vector<MatD>* L = nullptr,
+                     std::vector<Real>* shear_speed = nullptr) const {
     for (std::size_t k = 0; k < source_.size(); ++k) {
       const std::size_t g = owned_ + k, i = source_[k];
       const VecD& n = planes_[plane_[k]].normal;
@@ -173,6 +175,7 @@ class SymmetryPlanes {
       if (C && C->size() == ps.size()) (*C)[g] = SymMat<Dim, Real>::from(r * (*C)[i].matrix() * r);
       if (damage && damage->size() == ps.size()) (*damage)[g] = (*damage)[i];
       if (L && L->size() == ps.size()) (*L)[g] = r * (*L)[i] * r;
+      if (shear_speed && shear_speed->size() == ps.size()) (*shear_speed)[g] = (*shear_speed)[i];
     }
   }
 

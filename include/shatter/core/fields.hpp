@@ -41,9 +41,21 @@ template <class... A>
 struct Join<List<A...>> {
   using type = List<A...>;
 };
+// A tag two policies both declare (the velocity gradient of the hourglass control and of the
+// Riemann dissipation) is stored once.
+template <class L, class... T>
+struct Append {
+  using type = L;
+};
+template <class... A, class T, class... Rest>
+struct Append<List<A...>, T, Rest...> {
+  using type =
+      typename Append<std::conditional_t<(std::is_same_v<A, T> || ...), List<A...>, List<A..., T>>,
+                      Rest...>::type;
+};
 template <class... A, class... B, class... Rest>
 struct Join<List<A...>, List<B...>, Rest...> {
-  using type = typename Join<List<A..., B...>, Rest...>::type;
+  using type = typename Join<typename Append<List<A...>, B...>::type, Rest...>::type;
 };
 template <class P>
 struct FieldsOf {
@@ -95,6 +107,8 @@ SHATTER_FIELD(StressFactor, "stress_factor", "m^5/(kg s^2)", particle, Mat<Dim, 
 SHATTER_FIELD(PlasticWork, "plastic_work", "J/kg", particle, Real);
 SHATTER_FIELD(ViscousHeat, "viscous_heat", "J/kg", particle, Real);
 SHATTER_FIELD(VelocityGradient, "velocity_gradient", "1/s", particle, Mat<Dim, Real>);
+SHATTER_FIELD(ShearSpeed, "shear_wave_speed", "m/s", particle, Real);
+SHATTER_FIELD(DissipativeStrainRate, "dissipative_strain_rate", "1/s", particle, SymMat<Dim, Real>);
 SHATTER_FIELD(Damage, "damage", "", particle, float);
 // Pseudo-spring state (bond/pseudo_spring.hpp).
 SHATTER_FIELD(SpringFactor, "spring_factor", "", entry, std::uint16_t);

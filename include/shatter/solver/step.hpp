@@ -132,6 +132,8 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
   if (wp.size() != n) wp.resize(n, Real(0));
   if constexpr (State<S>::template has<field::VelocityGradient>)
     st.template get<field::VelocityGradient>().resize(n);
+  if constexpr (State<S>::template has<field::ShearSpeed>)
+    st.template get<field::ShearSpeed>().resize(n);
   std::size_t fallbacks = 0;
   auto update = [&](auto& g, const neighbour::PairList& pairs, auto w) {
     return parallel_count<std::size_t>(g.begin, g.end, [&](std::size_t i) {
@@ -150,8 +152,18 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
       pt.S = ps.S[i].matrix();
       pt.p = ps.p[i];
       auto& state = g.state[i - g.begin];
+      // The Riemann dissipation's strain rate, from the last force pass (sph/riemann.hpp): the
+      // stress update sees it; its power was booked with that pass's heat.
+      [[maybe_unused]] Mat3<Real> Dd3 = Mat3<Real>::Zero();
+      if constexpr (State<S>::template has<field::DissipativeStrainRate>) {
+        const auto& Dd = st.template get<field::DissipativeStrainRate>();
+        if (Dd.size() > i) Dd3.template topLeftCorner<dim, dim>() = Dd[i].matrix();
+      }
       const Mat3<Real> L3 = S::Formulation::velocity_gradient(L, ps.x[i], ps.v[i]);
-      material::step_point(g.model, L3, dt, pt, state, /*stress_power=*/false);
+      if constexpr (State<S>::template has<field::DissipativeStrainRate>)
+        material::step_point(g.model, Mat3<Real>(L3 + Dd3), dt, pt, state, /*stress_power=*/false);
+      else
+        material::step_point(g.model, L3, dt, pt, state, /*stress_power=*/false);
       if constexpr (std::decay_t<decltype(g.model)>::has_damage) {
         // Failed material dilates by opening between particles (its springs open), not inside
         // them: once a failed particle's pressure is 0 (it carries no hydrostatic tension), its
@@ -168,7 +180,8 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
       // with the densities the forces of this configuration use: pass 1's G_i has 1/rho_i of
       // the step's start, pass 2's stress factor 1/rho_i^2 of its end, so
       // sum m v . a = -sum m sigma : L rho_start / rho_end^2 exactly.
-      pt.e += Real(0.5) * dt * pt.stress().cwiseProduct(pt.D).sum() * ps.rho[i] / (pt.rho * pt.rho);
+      pt.e += Real(0.5) * dt * pt.stress().cwiseProduct(Mat3<Real>(pt.D - Dd3)).sum() * ps.rho[i] /
+              (pt.rho * pt.rho);
       ps.rho[i] = pt.rho;
       ps.e[i] = pt.e;
       ps.S[i] = Particles<dim, Real>::Stress::from(pt.S);
@@ -179,7 +192,9 @@ std::size_t velocity_gradient_and_material(State<S>& st, const Policies<S>& pol,
         st.template get<field::Damage>()[i] = float(g.model.damage(state));
       if constexpr (S::Correction::enabled) st.template get<field::Correction>()[i] = Ci;
       if constexpr (State<S>::template has<field::VelocityGradient>)
-        st.template get<field::VelocityGradient>()[i] = L;  // the hourglass control reads it
+        st.template get<field::VelocityGradient>()[i] = L;  // hourglass control, dissipation
+      if constexpr (State<S>::template has<field::ShearSpeed>)
+        st.template get<field::ShearSpeed>()[i] = std::sqrt(Real(g.model.shear_modulus()) / pt.rho);
       A[i] = sph::stress_factor<typename S::Correction>(ps, i, Ci);
       return ok ? 0 : 1;
     });
@@ -287,17 +302,33 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
   }
   ();
   const auto& A = st.template get<field::StressFactor>();
+  // What a pair-form dissipation reads besides the particle set (sph/riemann.hpp).
+  sph::PairInputs<S::dim, Real> in;
+  if constexpr (sph::is_pairwise<typename S::Viscosity>) {
+    in.L = st.template get<field::VelocityGradient>().data();
+    in.shear_speed = st.template get<field::ShearSpeed>().data();
+    if constexpr (State<S>::template has<field::Damage>)
+      if (st.template get<field::Damage>().size() == ps.size())
+        in.damage = st.template get<field::Damage>().data();
+    auto& Dd = st.template get<field::DissipativeStrainRate>();
+    if (pol.viscosity.stress > 0) {
+      Dd.resize(ps.size());
+      in.strain_rate = Dd.data();
+    } else {
+      Dd.clear();
+    }
+  }
   auto pass = [&](std::size_t begin, std::size_t end, const neighbour::PairList& pairs, auto w) {
     if constexpr (State<S>::template has<field::ViscousHeat>) {
       auto& heat = st.template get<field::ViscousHeat>();
       if (heat.size() != ps.size()) heat.resize(ps.size(), Real(0));
       sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
           begin, end, ps, pairs, C, pol.viscosity, A,
-          detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, w);
+          detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, w, in);
     } else {
       sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
           begin, end, ps, pairs, C, pol.viscosity, A, sph::AddHeating<Real>{ps.e.data(), dt_heat},
-          w);
+          w, in);
     }
   };
   if constexpr (S::Interaction::per_body) {
@@ -380,8 +411,14 @@ void boundary_refresh(State<S>& st, Policies<S>& pol) {
       else
         return static_cast<std::vector<Mat<S::dim, typename S::Real>>*>(nullptr);
     }();
+    auto* cs = [&] {
+      if constexpr (State<S>::template has<field::ShearSpeed>)
+        return &st.template get<field::ShearSpeed>();
+      else
+        return static_cast<std::vector<typename S::Real>*>(nullptr);
+    }();
     pol.boundaries.mirror_stress(st.particles, &st.template get<field::StressFactor>(), C, damage,
-                                 L);
+                                 L, cs);
   }
 }
 

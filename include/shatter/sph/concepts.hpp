@@ -18,11 +18,25 @@ concept Correction = requires {
 /// Pa m^3/kg^2 * kg/m^3]: the term added to sigma_i/rho_i^2 + sigma_j/rho_j^2 in the momentum
 /// equation (as -Pi_ij I). `pi(v_ij . x_ij, r_ij^2, h_ij, c_ij, rho_ij)` returns it; `enabled` =
 /// false for NoViscosity.
+///
+/// A pair-form dissipation (`pairwise` = true, sph::RiemannDissipation) instead acts on the
+/// whole velocity jump of a pair with the pair's impedances and the particles' velocity
+/// gradients: the force pass calls its `pair(...)` (sph/riemann.hpp).
 template <class V>
-concept Viscosity = requires(const V& v, double d) {
+concept Viscosity = requires {
   { V::enabled } -> std::convertible_to<bool>;
   { V::name } -> std::convertible_to<const char*>;
-  { v.pi(d, d, d, d, d) } -> std::convertible_to<double>;
+}
+&&(
+    requires(const V& v, double d) {
+      { v.pi(d, d, d, d, d) } -> std::convertible_to<double>;
+    } ||
+    requires { requires V::pairwise; });
+
+/// \brief Whether V is a pair-form dissipation (see Viscosity).
+template <class V>
+inline constexpr bool is_pairwise = requires {
+  requires V::pairwise;
 };
 
 /// \brief Hourglass (zero-energy mode) control for the fixed stencil (see sph/hourglass.hpp).

@@ -32,6 +32,7 @@
 #include "shatter/neighbour/pair_list.hpp"
 #include "shatter/sph/concepts.hpp"
 #include "shatter/sph/pair_factor.hpp"
+#include "shatter/sph/riemann.hpp"
 
 namespace shatter::sph {
 
@@ -218,13 +219,14 @@ inline Mat<Dim, Real> stress_factor(const Particles<Dim, Real>& ps, std::size_t 
 /// handed to `heat(i, de_i)` (StoreHeating or AddHeating).
 ///
 /// This overload runs over the particles [begin, end) only (rows of one body, e.g. with a list
-/// per body: sph::PerBody).
+/// per body: sph::PerBody). A pair-form dissipation (sph::RiemannDissipation) reads `in`: the
+/// velocity gradients, shear wave speeds and damage of every particle.
 template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
           class Weights = UnitWeights>
 void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps,
                      const neighbour::PairList& pairs, const std::vector<SymMat<Dim, Real>>& C,
                      const Visc& visc, const std::vector<Mat<Dim, Real>>& A, Heat heat,
-                     Weights weights = {}) {
+                     Weights weights = {}, PairInputs<Dim, Real> in = {}) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
   parallel_for(begin, end, [&](std::size_t i) {
@@ -232,33 +234,93 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
     const Real rhoi = ps.rho[i];
     const M& Ai = A[i];
     M Ci = M::Identity();
-    if constexpr (Corr::enabled && Visc::enabled) Ci = C[i].matrix();
+    if constexpr (Corr::enabled && Visc::enabled && !is_pairwise<Visc>) Ci = C[i].matrix();
     V acc = V::Zero();
     Real q = 0;
-    detail::for_each_pair<K>(ps, pairs, weights, i,
-                             [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
-                               const V g = s * xij;
-                               const Real fm = f * ps.m[j];
-                               acc.noalias() += fm * ((Ai + A[j]) * g);
-                               if constexpr (Visc::enabled) {
-                                 // |m_j|: dissipative for the ghosts of an r-z axis too, which
-                                 // weigh -m (formulation/axisymmetric.hpp); m_j > 0 otherwise.
-                                 const Real fma = std::abs(fm);
-                                 const V vij = vi - ps.v[j];
-                                 const Real vx = vij.dot(xij);
-                                 if (vx < Real(0)) {
-                                   const Real pij =
-                                       visc.pi(vx, r * r, hij, Real(0.5) * (ps.c[i] + ps.c[j]),
-                                               Real(0.5) * (rhoi + ps.rho[j]));
-                                   V gbar = g;
-                                   if constexpr (Corr::enabled)
-                                     gbar = Real(0.5) * (Ci + C[j].matrix()) * g;
-                                   acc.noalias() -= fma * pij * gbar;
-                                   q += Real(0.5) * fma * pij * vij.dot(gbar);
-                                 }
-                               }
-                             });
+    [[maybe_unused]] bool slope_i = true;
+    [[maybe_unused]] M sigma_i, Ld;
+    if constexpr (is_pairwise<Visc>) {
+      slope_i = !in.damage || double(in.damage[i]) < visc.first_order_damage;
+      if (in.strain_rate) {
+        sigma_i = ps.stress(i);
+        Ld.setZero();
+      }
+    }
+    detail::for_each_pair<K>(
+        ps, pairs, weights, i,
+        [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
+          const V g = s * xij;
+          const Real fm = f * ps.m[j];
+          acc.noalias() += fm * ((Ai + A[j]) * g);
+          if constexpr (is_pairwise<Visc>) {
+            // Pair means of density and wave speeds: Z_ij = Z_ji.
+            const Real rho = Real(0.5) * (rhoi + ps.rho[j]);
+            const Real Zp0 = rho * Real(0.5) * (ps.c[i] + ps.c[j]);
+            const Real Zs0 = in.shear_speed
+                                 ? rho * Real(0.5) * (in.shear_speed[i] + in.shear_speed[j])
+                                 : Real(0);
+            const Real Zp = Real(visc.kappa) * Zp0;
+            const Real Zs = Real(visc.shear) * Zs0;
+            const bool slope_j = !in.damage || double(in.damage[j]) < visc.first_order_damage;
+            const V e = xij / r;
+            const V vij = vi - ps.v[j];
+            const Real dn = vij.dot(e);
+            V dt = vij - dn * e;
+            if constexpr (Dim == 1) dt.setZero();
+            Real fn, ft;
+            visc.fractions(e, dn, dt, in.L ? in.L + i : nullptr, in.L ? in.L + j : nullptr, xij,
+                           slope_i, slope_j, fn, ft);
+            // |m_j| as below; W' = s r <= 0, uncorrected.
+            const Real fma = std::abs(fm);
+            const Real Wp = s * r;
+            const Real coef = fma * Wp / (rhoi * ps.rho[j]);
+            acc.noalias() += coef * ((Zp * fn * dn) * e + (Zs * ft) * dt);
+            q -= Real(0.5) * coef * (Zp * fn * dn * dn + Zs * ft * dt.squaredNorm());
+            if (in.strain_rate) {
+              // The traction jump tau = (sigma_i - sigma_j) e over the
+              // impedances: the strain-rate half of the acoustic flux.
+              const V tau = (sigma_i - ps.stress(j)) * e;
+              const Real tn = tau.dot(e);
+              V tt = tau - tn * e;
+              if constexpr (Dim == 1) tt.setZero();
+              const Real yn = fn * Real(visc.stress) / Zp0;
+              V u = (yn * tn) * e;
+              Real pw = yn * tn * tn;
+              if (Zs0 > Real(0)) {  // no shear traction jump in a fluid
+                const Real yt = ft * Real(visc.stress) / Zs0;
+                u.noalias() += yt * tt;
+                pw += yt * tt.squaredNorm();
+              }
+              Ld.noalias() += (fma / ps.rho[j] * Wp) * u * e.transpose();
+              q -= Real(0.5) * coef * pw;
+            }
+          } else if constexpr (Visc::enabled) {
+            // |m_j|: dissipative for the ghosts of an r-z axis too, which
+            // weigh -m (formulation/axisymmetric.hpp); m_j > 0 otherwise.
+            const Real fma = std::abs(fm);
+            const V vij = vi - ps.v[j];
+            const Real vx = vij.dot(xij);
+            if (vx < Real(0)) {
+              const Real pij = visc.pi(vx, r * r, hij, Real(0.5) * (ps.c[i] + ps.c[j]),
+                                       Real(0.5) * (rhoi + ps.rho[j]));
+              V gbar = g;
+              if constexpr (Corr::enabled) gbar = Real(0.5) * (Ci + C[j].matrix()) * g;
+              acc.noalias() -= fma * pij * gbar;
+              q += Real(0.5) * fma * pij * vij.dot(gbar);
+            }
+          }
+        });
     ps.a[i] = acc;
+    if constexpr (is_pairwise<Visc>) {
+      if (in.strain_rate) {
+        // The strain rate the next material update adds, and now the power its stress will do
+        // on it (sigma : D_d / rho <= 0 in sum, the strain energy it removes), so the heat above
+        // and this balance exactly.
+        const SymMat<Dim, Real> D = SymMat<Dim, Real>::from(Real(0.5) * (Ld + Ld.transpose()));
+        in.strain_rate[i] = D;
+        q += sigma_i.cwiseProduct(D.matrix()).sum() / rhoi;
+      }
+    }
     heat(i, q);
   });
 }
@@ -268,8 +330,9 @@ template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
           class Weights = UnitWeights>
 void force_pair_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                      const std::vector<SymMat<Dim, Real>>& C, const Visc& visc,
-                     const std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {}) {
-  force_pair_pass<K, Corr>(std::size_t(0), ps.size(), ps, pairs, C, visc, A, heat, weights);
+                     const std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {},
+                     PairInputs<Dim, Real> in = {}) {
+  force_pair_pass<K, Corr>(std::size_t(0), ps.size(), ps, pairs, C, visc, A, heat, weights, in);
 }
 
 /// \brief Pass 2: stress factors A (scratch, one Dim x Dim matrix per particle, kept by the
@@ -279,13 +342,14 @@ template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
           class Weights = UnitWeights>
 void force_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs, const Corr& /*corr*/,
                 const std::vector<SymMat<Dim, Real>>& C, const Visc& visc,
-                std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {}) {
+                std::vector<Mat<Dim, Real>>& A, Heat heat, Weights weights = {},
+                PairInputs<Dim, Real> in = {}) {
   const std::size_t n = ps.size();
   A.resize(n);
   const SymMat<Dim, Real> I = SymMat<Dim, Real>::identity();
   parallel_for(0, n,
                [&](std::size_t i) { A[i] = stress_factor<Corr>(ps, i, Corr::enabled ? C[i] : I); });
-  force_pair_pass<K, Corr>(ps, pairs, C, visc, A, heat, weights);
+  force_pair_pass<K, Corr>(ps, pairs, C, visc, A, heat, weights, in);
 }
 
 }  // namespace shatter::sph
