@@ -1046,7 +1046,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "Riemann dissipation with reconstruction leaves a linear velocity field alone; the "
+    "Riemann dissipation with reconstruction leaves a linear velocity field alone, the "
     "first-order flux does not",
     "[sph][riemann]") {
   // v = A x + b on a regular 2D lattice, free surfaces included: the corrected gradient is
