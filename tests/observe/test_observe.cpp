@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -18,6 +19,7 @@
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/io/csv.hpp"
+#include "shatter/material/presets.hpp"
 #include "shatter/material/strength/elastic.hpp"
 #include "shatter/neighbour/brute_force.hpp"
 #include "shatter/neighbour/concepts.hpp"
@@ -372,6 +374,59 @@ TEST_CASE("Observers reject bad parameters by name, value and range", "[observe]
   CHECK_THROWS_WITH(sample_now(sim, thin), Catch::Contains("FaceProbe: probe particles = 0"));
 }
 
+namespace {
+/// The text of a whole file.
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The numbers of DataArray `name` of a .vtp file (binary appended or ASCII), as doubles, read
+/// the way a VTK reader does: the XML head up to <AppendedData>, then the array's UInt64 byte
+/// count and values at its offset after the underscore. Empty if there is no such array.
+std::vector<double> vtp_array(const std::string& file, const std::string& name) {
+  const std::size_t appended = file.find("<AppendedData encoding=\"raw\">");
+  const std::string head = file.substr(0, appended);
+  const std::size_t at = head.find("Name=\"" + name + "\"");
+  if (at == std::string::npos) return {};
+  const std::size_t open = head.rfind("<DataArray", at), close = head.find('>', at);
+  const std::string tag = head.substr(open, close - open);
+  const auto attribute = [&](const std::string& key) {
+    const std::size_t k = tag.find(" " + key + "=\"") + key.size() + 3;
+    return tag.substr(k, tag.find('"', k) - k);
+  };
+  const bool integer = attribute("type") == "Int64";
+  std::vector<double> out;
+  if (attribute("format") == "ascii") {
+    std::istringstream in(head.substr(close + 1, head.find("</DataArray>", close) - close - 1));
+    for (double v; in >> v;) out.push_back(v);
+    return out;
+  }
+  REQUIRE(attribute("format") == "appended");
+  REQUIRE(appended != std::string::npos);
+  const std::size_t data = file.find('_', appended) + 1;
+  const std::size_t offset = std::stoul(attribute("offset"));
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, file.data() + data + offset, 8);  // the host is little-endian (x86)
+  REQUIRE(data + offset + 8 + bytes <= file.size());
+  for (std::uint64_t k = 0; k < bytes / 8; ++k) {
+    const char* p = file.data() + data + offset + 8 + 8 * k;
+    if (integer) {
+      std::int64_t v = 0;
+      std::memcpy(&v, p, 8);
+      out.push_back(double(v));
+    } else {
+      double v = 0;
+      std::memcpy(&v, p, 8);
+      out.push_back(v);
+    }
+  }
+  return out;
+}
+}  // namespace
+
 TEST_CASE("VTK snapshots carry every per-particle field of the registry, without ghosts",
           "[observe]") {
   struct Half : SchemeDefaults<2> {
@@ -387,18 +442,83 @@ TEST_CASE("VTK snapshots carry every per-particle field of the registry, without
   sim.run(3 * 1e-9, vtk);
   REQUIRE(vtk.written() == 2);                    // start and end
   REQUIRE(sim.particles().size() > sim.owned());  // there are ghosts
-  std::ifstream in(dir / "block_0001.vtp");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
+  const std::string s = read_text(dir / "block_0001.vtp");
   CHECK(s.find("NumberOfPoints=\"" + std::to_string(sim.owned()) + "\"") != std::string::npos);
   for (const char* name :
        {"velocity", "acceleration", "mass", "density", "smoothing_length", "internal_energy",
         "pressure", "sound_speed", "body", "id", "plastic_work", "viscous_heat", "stress",
-        "von_mises", "damage", "intact_springs"})
+        "von_mises", "plastic_strain", "damage", "intact_springs"})
     CHECK(s.find(std::string("Name=\"") + name + "\"") != std::string::npos);
-  CHECK(s.find("Name=\"stress\" NumberOfComponents=\"6\"") != std::string::npos);
+  CHECK(s.find("Name=\"stress\" NumberOfComponents=\"6\" ComponentName0=\"xx\"") !=
+        std::string::npos);
+  CHECK(s.find("type=\"Int64\" Name=\"id\"") != std::string::npos);
+  CHECK(s.find("type=\"Int64\" Name=\"body\"") != std::string::npos);
   CHECK(s.find("Name=\"position\"") == std::string::npos);  // those are the points
+  CHECK(s.find("version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"") !=
+        std::string::npos);
+  // The stress the end frame holds is the state's sigma = S - p I, to the last bit.
+  const auto sigma = vtp_array(s, "stress");
+  REQUIRE(sigma.size() == 6 * sim.owned());
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    const Mat3<double> S = sim.particles().S[i].matrix().cast<double>();
+    const double p = double(sim.particles().p[i]);
+    CHECK(sigma[6 * i] == S(0, 0) - p);
+    CHECK(sigma[6 * i + 2] == S(2, 2) - p);
+    CHECK(sigma[6 * i + 3] == S(0, 1));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("VTK binary and ASCII snapshots hold the state's values exactly", "[observe]") {
+  struct Steel : SchemeDefaults<2> {
+    using Materials = material::Set<material::JohnsonCook<material::MieGruneisen<double>>>;
+  };
+  Simulation<Steel> sim;
+  sim.add_body(scene::box_body<2>("rod", Vec<2>(0, 0), Vec<2>(6e-4, 4e-4), 1e-4, Vec<2>(-30, 5)),
+               material::presets::steel4340_jc());
+  sim.initialise();
+  // A plastic strain that differs per particle, so a mix-up of order or field shows.
+  solver::for_each_group(sim.groups(), [&](auto& g) {
+    for (std::size_t i = g.begin; i < g.end; ++i)
+      g.state[i - g.begin].eps_p = 1e-3 * double(sim.particles().id[i]) + 1.0 / 3.0;
+  });
+  const auto dir = std::filesystem::temp_directory_path() / "shatter_test_vtk_formats";
+  std::filesystem::create_directories(dir);
+  observe::VtkSnapshots binary(dir.string(), "bin", 1.0);
+  observe::VtkSnapshots ascii(dir.string(), "txt", 1.0, io::VtkFormat::ascii);
+  sample_now(sim, binary, ascii);
+  const std::string b = read_text(dir / "bin_0000.vtp"), a = read_text(dir / "txt_0000.vtp");
+  CHECK(b.find("format=\"ascii\"") == std::string::npos);
+  CHECK(a.find("<AppendedData") == std::string::npos);
+  // The file ends with the appended block's closing tags right after the last array.
+  CHECK(b.substr(b.size() - 28) == "\n</AppendedData>\n</VTKFile>\n");
+  const auto& ps = sim.particles();
+  const std::size_t n = sim.owned();
+  for (const auto* file : {&b, &a}) {
+    const auto id = vtp_array(*file, "id"), body = vtp_array(*file, "body");
+    const auto eps = vtp_array(*file, "plastic_strain"), h = vtp_array(*file, "smoothing_length");
+    const auto x = vtp_array(*file, "Points"), v = vtp_array(*file, "velocity");
+    REQUIRE(id.size() == n);
+    REQUIRE(eps.size() == n);
+    REQUIRE(x.size() == 3 * n);
+    REQUIRE(v.size() == 3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      CHECK(id[i] == double(ps.id[i]));
+      CHECK(body[i] == 0);
+      CHECK(eps[i] == 1e-3 * double(ps.id[i]) + 1.0 / 3.0);
+      CHECK(h[i] == double(ps.h[i]));
+      CHECK(x[3 * i] == double(ps.x[i][0]));
+      CHECK(x[3 * i + 2] == 0);
+      CHECK(v[3 * i + 1] == 5);
+    }
+    // One vertex cell per point.
+    const auto offsets = vtp_array(*file, "offsets");
+    REQUIRE(offsets.size() == n);
+    CHECK(offsets.back() == double(n));
+  }
+  CHECK_THROWS_WITH(io::write_vtp((dir / "bad.vtp").string(), {0, 0, 0, 1, 0, 0},
+                                  {io::PointField("mass", 1, {1.0})}),
+                    Catch::Contains("field mass has 1 values for 2 points of 1 components"));
   std::filesystem::remove_all(dir);
 }
 

@@ -1,9 +1,20 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // VTK XML PolyData (.vtp) particle snapshots and the .pvd series ParaView opens as an animation.
+//
+// Binary files are VTK XML format version 1.0 with every array in one raw appended block:
+// `<AppendedData encoding="raw">`, an underscore, then per array a UInt64 byte count
+// (header_type="UInt64") followed by the values, little-endian whatever the host; each
+// DataArray's `offset` counts bytes from the first byte after the underscore to its header.
+// ASCII files carry the same arrays inline, each number in the shortest text that reads back to
+// the same double, so both forms hold identical values.
 #include <fmt/format.h>
 
+#include <bit>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,51 +23,148 @@
 
 namespace shatter::io {
 
-/// \brief A named per-point field: 1 component (scalar) or 3 (vector).
+/// \brief A named per-point field: 1 component (scalar), 3 (vector), 6 (symmetric tensor in
+/// VTK's order xx, yy, zz, xy, yz, xz) or any other count. Floating-point data go in `values`
+/// (written as Float64); integer data (ids, indices) in `integers` with `integer` set (written
+/// as Int64, so ids above 2^53 stay exact). Optional component names (ParaView shows them in
+/// place of 0, 1, 2, ...).
 struct PointField {
+  PointField() = default;
+  PointField(std::string name_, int components_, std::vector<double> values_ = {})
+      : name(std::move(name_)), components(components_), values(std::move(values_)) {}
+  /// \brief An integer field (written as Int64).
+  static PointField integral(std::string name, int components,
+                             std::vector<std::int64_t> values = {}) {
+    PointField f(std::move(name), components);
+    f.integer = true;
+    f.integers = std::move(values);
+    return f;
+  }
+
   std::string name;
   int components = 1;
-  std::vector<double> values;  ///< size = points * components
+  std::vector<double> values;  ///< size = points * components, unless `integer`
+  bool integer = false;
+  std::vector<std::int64_t> integers;        ///< size = points * components, if `integer`
+  std::vector<std::string> component_names;  ///< empty, or one per component
+
+  std::size_t size() const { return integer ? integers.size() : values.size(); }
 };
 
-/// \brief Writes points (x, y, z; pad lower dimensions with 0) and fields as an ASCII .vtp file
-/// with one vertex cell per point.
+/// \brief Binary (raw appended, the default: compact, exact, fast to read) or ASCII (readable).
+enum class VtkFormat { binary, ascii };
+
+namespace detail {
+/// Appends `v` to `out` little-endian, byte by byte on a big-endian host.
+template <class T>
+void put_le(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big)
+    for (std::size_t k = 0; k < sizeof(T) / 2; ++k) std::swap(b[k], b[sizeof(T) - 1 - k]);
+  out.append(b, sizeof(T));
+}
+
+/// One array of a .vtp file: its XML attributes and its numbers.
+struct VtpArray {
+  std::string attributes;  ///< type, Name, NumberOfComponents, component names
+  const std::vector<double>* reals = nullptr;
+  const std::vector<std::int64_t>* ints = nullptr;
+};
+
+inline std::string array_attributes(const PointField& f) {
+  std::string a = fmt::format("type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"",
+                              f.integer ? "Int64" : "Float64", f.name, f.components);
+  for (std::size_t k = 0; k < f.component_names.size(); ++k)
+    a += fmt::format(" ComponentName{}=\"{}\"", k, f.component_names[k]);
+  return a;
+}
+}  // namespace detail
+
+/// \brief Writes points (x, y, z; pad lower dimensions with 0) and fields as a .vtp file with
+/// one vertex cell per point: binary appended (default) or ASCII. Throws shatter::Error if a
+/// field's size does not match the points or the file cannot be written.
 inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
-                      const std::vector<PointField>& fields) {
+                      const std::vector<PointField>& fields, VtkFormat format = VtkFormat::binary) {
   const std::size_t n = xyz.size() / 3;
-  for (const auto& f : fields)
-    if (f.values.size() != n * std::size_t(f.components))
-      throw Error(fmt::format("write_vtp {}: field {} has {} values for {} points", path, f.name,
-                              f.values.size(), n));
-  std::FILE* out = std::fopen(path.c_str(), "w");
-  if (!out) throw Error(fmt::format("cannot open {} for writing", path));
-  fmt::print(out,
-             "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-             "byte_order=\"LittleEndian\">\n<PolyData>\n<Piece NumberOfPoints=\"{}\" "
-             "NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
-             "NumberOfPolys=\"0\">\n<Points>\n<DataArray type=\"Float64\" "
-             "NumberOfComponents=\"3\" format=\"ascii\">\n",
-             n, n);
-  for (std::size_t i = 0; i < n; ++i)
-    fmt::print(out, "{:.9g} {:.9g} {:.9g}\n", xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-  fmt::print(out, "</DataArray>\n</Points>\n<PointData>\n");
   for (const auto& f : fields) {
-    fmt::print(out,
-               "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" "
-               "format=\"ascii\">\n",
-               f.name, f.components);
-    for (std::size_t k = 0; k < f.values.size(); ++k)
-      fmt::print(out, "{:.7g}{}", f.values[k], (k + 1) % std::size_t(f.components) ? " " : "\n");
-    fmt::print(out, "</DataArray>\n");
+    if (f.components < 1 || f.size() != n * std::size_t(f.components))
+      throw Error(fmt::format("write_vtp {}: field {} has {} values for {} points of {} components",
+                              path, f.name, f.size(), n, f.components));
+    if (!f.component_names.empty() && f.component_names.size() != std::size_t(f.components))
+      throw Error(fmt::format("write_vtp {}: field {} has {} component names for {} components",
+                              path, f.name, f.component_names.size(), f.components));
   }
-  fmt::print(out,
-             "</PointData>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-             "format=\"ascii\">\n");
-  for (std::size_t i = 0; i < n; ++i) fmt::print(out, "{}\n", i);
-  fmt::print(out, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-  for (std::size_t i = 0; i < n; ++i) fmt::print(out, "{}\n", i + 1);
-  fmt::print(out, "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-  if (std::fclose(out) != 0) throw Error(fmt::format("error while writing {}", path));
+  std::vector<std::int64_t> connectivity(n), offsets(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    connectivity[i] = std::int64_t(i);
+    offsets[i] = std::int64_t(i + 1);  // end of each vertex cell (format 1.0: no leading 0)
+  }
+  // In file order: the point fields, the points, the vertex cells.
+  std::vector<detail::VtpArray> arrays;
+  for (const auto& f : fields)
+    arrays.push_back({detail::array_attributes(f), f.integer ? nullptr : &f.values,
+                      f.integer ? &f.integers : nullptr});
+  const std::size_t first_cell_array = arrays.size() + 1;
+  arrays.push_back({"type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"", &xyz, nullptr});
+  arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", nullptr, &connectivity});
+  arrays.push_back({"type=\"Int64\" Name=\"offsets\"", nullptr, &offsets});
+
+  const bool binary = format == VtkFormat::binary;
+  const auto count = [&](const detail::VtpArray& a) {
+    return a.reals ? a.reals->size() : a.ints->size();
+  };
+  std::uint64_t offset = 0;  // of the next array in the appended block
+  const auto element = [&](std::size_t k) {
+    const auto& a = arrays[k];
+    if (binary) {
+      std::string e =
+          fmt::format("<DataArray {} format=\"appended\" offset=\"{}\"/>\n", a.attributes, offset);
+      offset += 8 + 8 * std::uint64_t(count(a));  // header, then 8-byte values
+      return e;
+    }
+    std::string s = fmt::format("<DataArray {} format=\"ascii\">\n", a.attributes);
+    for (std::size_t i = 0; i < count(a); ++i) {
+      if (a.reals)
+        fmt::format_to(std::back_inserter(s), "{}", (*a.reals)[i]);
+      else
+        fmt::format_to(std::back_inserter(s), "{}", (*a.ints)[i]);
+      s += (i + 1) % 16 && i + 1 < count(a) ? ' ' : '\n';
+    }
+    return s + "</DataArray>\n";
+  };
+  std::string xml = fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n<Piece "
+      "NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"0\">\n<PointData>\n",
+      n, n);
+  for (std::size_t k = 0; k + 1 < first_cell_array; ++k) xml += element(k);
+  xml += "</PointData>\n<Points>\n" + element(first_cell_array - 1) + "</Points>\n<Verts>\n";
+  xml += element(first_cell_array);  // one call per statement: the calls number the offsets
+  xml += element(first_cell_array + 1);
+  xml += "</Verts>\n</Piece>\n</PolyData>\n";
+  if (binary) xml += "<AppendedData encoding=\"raw\">\n_";
+
+  std::FILE* out = std::fopen(path.c_str(), "wb");
+  if (!out) throw Error(fmt::format("cannot open {} for writing", path));
+  bool ok = std::fwrite(xml.data(), 1, xml.size(), out) == xml.size();
+  if (binary) {
+    // One array at a time, so a large snapshot needs no second copy of all its data.
+    std::string block;
+    for (const auto& a : arrays) {
+      block.clear();
+      detail::put_le(block, std::uint64_t(8 * count(a)));
+      if (a.reals)
+        for (double v : *a.reals) detail::put_le(block, v);
+      else
+        for (std::int64_t v : *a.ints) detail::put_le(block, v);
+      ok = ok && std::fwrite(block.data(), 1, block.size(), out) == block.size();
+    }
+    ok = ok && std::fputs("\n</AppendedData>\n", out) >= 0;
+  }
+  ok = ok && std::fputs("</VTKFile>\n", out) >= 0;
+  if (std::fclose(out) != 0 || !ok) throw Error(fmt::format("error while writing {}", path));
 }
 
 /// \brief A .pvd collection: (time, file) pairs, written once at the end.

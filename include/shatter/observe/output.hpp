@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -21,22 +22,37 @@
 namespace shatter::observe {
 
 /// \brief Writes DIR/PREFIX_NNNN.vtp every `interval` seconds of simulated time (and at the
-/// start and end), and DIR/PREFIX.pvd at the end. Fields: every per-particle array of the state
-/// registry (solver::for_each_array; velocity [m/s], density [kg/m^3], pressure [Pa], plastic
-/// work [J/kg], ...: scalars and Dim-vectors as they are, padded to 3 components), the Cauchy
-/// stress sigma = S - p I [Pa, tension positive] as six components xx, yy, zz, xy, yz, xz (VTK's
-/// symmetric-tensor order), von_mises [Pa], damage [-] (the model's), intact_springs (the
-/// particle's summed spring factors over its springs at t = 0; 1 without bonds). Ghosts of
-/// symmetry planes are not written.
+/// start and end), and DIR/PREFIX.pvd at the end; binary appended by default, ASCII on request
+/// (io::write_vtp). Ghosts of symmetry planes are not written. The point arrays, SI units:
+///
+/// | array | unit | what |
+/// |---|---|---|
+/// | every per-particle array of the state registry (solver::for_each_array) | the tag's | scalars
+/// as they are, Dim-vectors padded to 3 components, integers (`id`, `body`, `initial_springs`) as
+/// Int64: `velocity` [m/s], `acceleration` [m/s^2], `mass` [kg, per m in 2D, per m^2 in 1D, per rad
+/// in r-z], `density` [kg/m^3], `smoothing_length` [m], `internal_energy` [J/kg], `pressure` [Pa,
+/// compression positive], `sound_speed` [m/s], `plastic_work` and `viscous_heat` [J/kg], `id`
+/// (creation id, stable across re-sorts), `body` (index in the scene) | | `stress` | Pa | Cauchy
+/// stress sigma = S - p I, tension positive, symmetric: 6 components xx, yy, zz, xy, yz, xz (VTK's
+/// order; all six also in 1D and 2D) | | `von_mises` | Pa | sqrt(3/2 S:S) | | `plastic_strain` | -
+/// | the model's equivalent plastic strain (0 for models without) | | `damage` | - | the model's
+/// damage in [0, 1] (0 for models without) | | `intact_springs` | - | the particle's summed spring
+/// factors over its springs at t = 0 (1 without bonds) |
 class VtkSnapshots {
  public:
-  VtkSnapshots(std::string dir, std::string prefix, double interval)
-      : dir_(std::move(dir)), prefix_(std::move(prefix)), interval_(interval) {
+  VtkSnapshots(std::string dir, std::string prefix, double interval,
+               io::VtkFormat format = io::VtkFormat::binary)
+      : dir_(std::move(dir)), prefix_(std::move(prefix)), interval_(interval), format_(format) {
     require_positive("VtkSnapshots", "interval", interval, "s");
   }
   /// \brief ... or at the first step at or after each of `times` [s] (and at the start and end).
-  VtkSnapshots(std::string dir, std::string prefix, std::vector<double> times)
-      : dir_(std::move(dir)), prefix_(std::move(prefix)), interval_(0), times_(std::move(times)) {
+  VtkSnapshots(std::string dir, std::string prefix, std::vector<double> times,
+               io::VtkFormat format = io::VtkFormat::binary)
+      : dir_(std::move(dir)),
+        prefix_(std::move(prefix)),
+        interval_(0),
+        format_(format),
+        times_(std::move(times)) {
     std::sort(times_.begin(), times_.end());
     next_ = times_.empty() ? std::numeric_limits<double>::infinity() : times_.front();
   }
@@ -73,21 +89,28 @@ class VtkSnapshots {
                     !std::is_same_v<Tag, field::Position> && !std::is_same_v<Tag, field::Damage> &&
                     !std::is_same_v<Tag, field::StressFactor>) {  // pass 2's scratch
         if (a.size() < n) return;  // not filled yet (before the first material update)
-        if constexpr (std::is_arithmetic_v<T>) {
-          io::PointField f{Tag::label, 1, {}};
+        if constexpr (std::is_integral_v<T>) {
+          auto f = io::PointField::integral(Tag::label, 1);
+          f.integers.reserve(n);
+          for (std::size_t i = 0; i < n; ++i) f.integers.push_back(std::int64_t(a[i]));
+          fields.push_back(std::move(f));
+        } else if constexpr (std::is_arithmetic_v<T>) {
+          io::PointField f(Tag::label, 1);
           f.values.reserve(n);
           for (std::size_t i = 0; i < n; ++i) f.values.push_back(double(a[i]));
           fields.push_back(std::move(f));
         } else if constexpr (std::is_same_v<T, Vec<dim, typename Sim::Real>>) {
-          io::PointField f{Tag::label, 3, std::vector<double>(3 * n, 0.0)};
+          io::PointField f(Tag::label, 3, std::vector<double>(3 * n, 0.0));
           for (std::size_t i = 0; i < n; ++i)
             for (int k = 0; k < dim; ++k) f.values[3 * i + k] = double(a[i][k]);
           fields.push_back(std::move(f));
         }
       }
     });
-    io::PointField sigma{"stress", 6, {}}, vm{"von_mises", 1, {}}, dmg{"damage", 1, {}},
-        springs{"intact_springs", 1, {}};
+    io::PointField sigma("stress", 6), vm("von_mises", 1), eps("plastic_strain", 1),
+        dmg("damage", 1), springs("intact_springs", 1);
+    sigma.component_names = {"xx", "yy", "zz", "xy", "yz", "xz"};
+    sigma.values.reserve(6 * n);
     const auto d = sim.damage_field();
     const auto f = sim.intact_fraction();
     for (std::size_t i = 0; i < n; ++i) {
@@ -99,9 +122,15 @@ class VtkSnapshots {
       dmg.values.push_back(double(d[i]));
       springs.values.push_back(double(f[i]));
     }
-    for (auto* extra : {&sigma, &vm, &dmg, &springs}) fields.push_back(std::move(*extra));
+    eps.values.assign(n, 0.0);
+    solver::for_each_group(sim.groups(), [&](const auto& g) {
+      if constexpr (requires { g.model.plastic_strain(g.state[0]); })
+        for (std::size_t i = g.begin; i < g.end && i < n; ++i)
+          eps.values[i] = double(g.model.plastic_strain(g.state[i - g.begin]));
+    });
+    for (auto* extra : {&sigma, &vm, &eps, &dmg, &springs}) fields.push_back(std::move(*extra));
     const std::string name = fmt::format("{}_{:04d}.vtp", prefix_, series_.size());
-    io::write_vtp(dir_ + "/" + name, xyz, fields);
+    io::write_vtp(dir_ + "/" + name, xyz, fields, format_);
     series_.add(double(sim.time()), name);
     last_ = double(sim.time());
     if (times_.empty()) {
@@ -114,7 +143,9 @@ class VtkSnapshots {
   }
 
   std::string dir_, prefix_;
-  double interval_, next_ = 0, last_ = -1;
+  double interval_;
+  io::VtkFormat format_;
+  double next_ = 0, last_ = -1;
   std::vector<double> times_;
   std::size_t next_time_ = 0;
   io::PvdSeries series_;
