@@ -19,6 +19,7 @@
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/symmetry_plane.hpp"
 #include "shatter/io/csv.hpp"
+#include "shatter/io/json.hpp"
 #include "shatter/material/presets.hpp"
 #include "shatter/material/strength/elastic.hpp"
 #include "shatter/neighbour/brute_force.hpp"
@@ -520,6 +521,26 @@ TEST_CASE("VTK binary and ASCII snapshots hold the state's values exactly", "[ob
                                   {io::PointField("mass", 1, {1.0})}),
                     Catch::Contains("field mass has 1 values for 2 points of 1 components"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("JSON records escape every control character and are written atomically", "[observe]") {
+  io::JsonObject o;
+  o.set("argv", std::vector<std::string>{"flyer_plate", "--out", "a\tb\"c\\d\n\x01"})
+      .set("empty", io::JsonObject())
+      .set("nan", std::nan(""));
+  CHECK(o.str() ==
+        "{\n  \"argv\": [\"flyer_plate\", \"--out\", \"a\\tb\\\"c\\\\d\\n\\u0001\"],\n"
+        "  \"empty\": {},\n  \"nan\": null\n}");
+  const auto dir = std::filesystem::temp_directory_path() / "shatter_test_json";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "run.json";
+  o.write(path.string());
+  io::JsonObject().set("second", true).write(path.string());  // replaces the first
+  CHECK(read_text(path) == "{\n  \"second\": true\n}\n");
+  CHECK(!std::filesystem::exists(dir / "run.json.tmp"));
+  std::filesystem::remove_all(dir);
+  CHECK_THROWS_WITH(o.write((dir / "missing" / "run.json").string()),
+                    Catch::Contains("cannot open"));
 }
 
 // Fragments and the conoid (observe/fragments.hpp): fragments of cut lattices and simulations,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// A minimal writer for flat JSON summaries (numbers, strings, booleans, null, nested objects).
+// A minimal writer for JSON summaries (numbers, strings, booleans, null, nested objects, arrays).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -35,6 +35,12 @@ class JsonObject {
                        std::isfinite(v[k]) ? fmt::format("{:.10g}", v[k]) : "null");
     return raw(key, a + "]");
   }
+  /// An array of strings.
+  JsonObject& set(const std::string& key, const std::vector<std::string>& v) {
+    std::string a = "[";
+    for (std::size_t k = 0; k < v.size(); ++k) a += (k ? ", " : "") + quote(v[k]);
+    return raw(key, a + "]");
+  }
   /// An array of objects.
   JsonObject& set(const std::string& key, const std::vector<JsonObject>& v) {
     std::string a = "[";
@@ -43,6 +49,7 @@ class JsonObject {
   }
 
   std::string str(int indent = 0) const {
+    if (items_.empty()) return "{}";
     const std::string pad(2 * (indent + 1), ' '), end_pad(2 * indent, ' ');
     std::string s = "{\n";
     for (std::size_t k = 0; k < items_.size(); ++k)
@@ -50,11 +57,16 @@ class JsonObject {
                        k + 1 < items_.size() ? "," : "");
     return s + end_pad + "}";
   }
+  /// \brief Writes the object to `path` atomically: into `path`.tmp, then renamed over `path`,
+  /// so a reader (or a run killed mid-write) never sees half a file.
   void write(const std::string& path) const {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw Error(fmt::format("cannot open {} for writing", path));
+    const std::string tmp = path + ".tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "w");
+    if (!f) throw Error(fmt::format("cannot open {} for writing", tmp));
     fmt::print(f, "{}\n", str());
-    if (std::fclose(f) != 0) throw Error(fmt::format("error while writing {}", path));
+    if (std::fclose(f) != 0) throw Error(fmt::format("error while writing {}", tmp));
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw Error(fmt::format("cannot rename {} to {}", tmp, path));
   }
 
  private:
@@ -62,15 +74,32 @@ class JsonObject {
     items_.emplace_back(key, std::move(v));
     return *this;
   }
+  // JSON string escapes: quote, backslash and every control character.
   static std::string quote(const std::string& s) {
     std::string q = "\"";
     for (char c : s) {
-      if (c == '"' || c == '\\') q += '\\';
-      if (c == '\n') {
-        q += "\\n";
-        continue;
+      switch (c) {
+        case '"':
+          q += "\\\"";
+          break;
+        case '\\':
+          q += "\\\\";
+          break;
+        case '\n':
+          q += "\\n";
+          break;
+        case '\t':
+          q += "\\t";
+          break;
+        case '\r':
+          q += "\\r";
+          break;
+        default:
+          if (static_cast<unsigned char>(c) < 0x20)
+            q += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
+          else
+            q += c;
       }
-      q += c;
     }
     return q + "\"";
   }
