@@ -1,5 +1,90 @@
 # SPDX-License-Identifier: MIT
 # Each example lives in its own folder with its own CMakeLists.txt.
+
+# What each example's run.json records about its build (examples/common/run_record.hpp): the
+# checkout's commit at configure time ("unknown" outside a git checkout of this project), the
+# compiler, build type and flags. One small generated library, so that a new commit recompiles
+# one file; CMake configures again when HEAD moves (a commit, checkout or reset).
+set(SHATTER_GIT_COMMIT "unknown")
+set(SHATTER_GIT_DIRTY -1)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --show-toplevel
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE top
+                  RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  # Only this project's own checkout: a source tree unpacked inside another repository is not.
+  if(rc EQUAL 0 AND EXISTS "${top}")
+    file(REAL_PATH "${top}" top)
+    file(REAL_PATH "${PROJECT_SOURCE_DIR}" src)
+  endif()
+  if(rc EQUAL 0 AND top STREQUAL src)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${src}
+                    OUTPUT_VARIABLE commit RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE
+                    ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(SHATTER_GIT_COMMIT ${commit})
+      execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no
+                      WORKING_DIRECTORY ${src} OUTPUT_VARIABLE changes RESULT_VARIABLE rc
+                      ERROR_QUIET)
+      if(rc EQUAL 0 AND changes STREQUAL "")
+        set(SHATTER_GIT_DIRTY 0)
+      elseif(rc EQUAL 0)
+        set(SHATTER_GIT_DIRTY 1)
+      endif()
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir
+                      WORKING_DIRECTORY ${src} OUTPUT_VARIABLE git_dir
+                      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      foreach(f HEAD logs/HEAD)
+        if(EXISTS "${git_dir}/${f}")
+          set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${git_dir}/${f}")
+        endif()
+      endforeach()
+    endif()
+  endif()
+endif()
+set(SHATTER_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+set(SHATTER_BUILD_TYPE "${CMAKE_BUILD_TYPE}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}" SHATTER_CXX_FLAGS)
+string(REPLACE "\\" "\\\\" SHATTER_CXX_FLAGS "${SHATTER_CXX_FLAGS}")
+string(REPLACE "\"" "\\\"" SHATTER_CXX_FLAGS "${SHATTER_CXX_FLAGS}")
+if(SHATTER_NATIVE)
+  set(SHATTER_NATIVE_BOOL true)
+else()
+  set(SHATTER_NATIVE_BOOL false)
+endif()
+configure_file(common/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
+add_library(shatter_build_info STATIC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+target_include_directories(shatter_build_info PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# shatter_output_test(<example> <run> ARGS <arguments> [FOLDERS <subfolders>]
+#                     [CHECK_ARGS <arguments>]): runs the example with the arguments and --out
+# <its test folder>/<run>, then reads the output folders back (tests/observe/check_outputs.py:
+# run.json and every VTK frame, and what CHECK_ARGS asks for, where @OUT@ stands for the run's
+# folder); the folders are the run's own, or the given subfolders of it. Tests
+# example_<example>_<run> and ..._<run>_outputs, label example.
+function(shatter_output_test example run)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "ARGS;FOLDERS;CHECK_ARGS")
+  if(NOT SHATTER_BUILD_TESTS)
+    return()
+  endif()
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/test_out/${run})
+  set(folders ${dir})
+  if(arg_FOLDERS)
+    list(TRANSFORM arg_FOLDERS PREPEND ${dir}/ OUTPUT_VARIABLE folders)
+  endif()
+  list(TRANSFORM arg_CHECK_ARGS REPLACE "@OUT@" ${dir})
+  add_test(NAME example_${example}_${run} COMMAND ${example} ${arg_ARGS} --out ${dir})
+  add_test(NAME example_${example}_${run}_outputs
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/check_outputs.py ${folders}
+                   --commit ${SHATTER_GIT_COMMIT} ${arg_CHECK_ARGS})
+  set_tests_properties(example_${example}_${run} PROPERTIES FIXTURES_SETUP ${example}_${run})
+  set_tests_properties(example_${example}_${run}_outputs PROPERTIES FIXTURES_REQUIRED
+                                                                    ${example}_${run})
+  set_tests_properties(example_${example}_${run} example_${example}_${run}_outputs
+                       PROPERTIES LABELS example TIMEOUT 60)
+endfunction()
+
 file(GLOB example_dirs CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(d IN LISTS example_dirs)
   if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)

@@ -23,6 +23,7 @@
 
 #include <shatter/core/error.hpp>
 #include <shatter/io/json.hpp>
+#include <shatter/io/vtk.hpp>
 #include <shatter/solver/scheme.hpp>
 #include <shatter/version.hpp>
 
@@ -108,6 +109,19 @@ inline CLI::Validator whole_in(long lo, long hi) {
 /// otherwise take the next flag, e.g. "--out --dim 2" writing into a folder named "--dim").
 inline CLI::Validator given() {
   return CLI::Validator([](std::string& text) { return detail::missing_value(text); }, "");
+}
+
+/// \brief The --vtk-format option: binary (raw appended, the default) or ascii.
+inline CLI::Option* add_vtk_format_option(CLI::App& app, std::string& format) {
+  return app
+      .add_option("--vtk-format", format,
+                  "VTK snapshots: binary (raw appended, compact and exact) or ascii (readable)")
+      ->check(CLI::IsMember({"binary", "ascii"}))
+      ->capture_default_str();
+}
+/// \brief The VTK format that --vtk-format names.
+inline shatter::io::VtkFormat vtk_format(const std::string& format) {
+  return format == "ascii" ? shatter::io::VtkFormat::ascii : shatter::io::VtkFormat::binary;
 }
 
 /// Cores of this machine (at least 1).

@@ -16,6 +16,7 @@
 #include <shatter/version.hpp>
 
 #include "common/options.hpp"
+#include "common/run_record.hpp"
 #include "conoid/case.hpp"
 
 namespace sc = cases;
@@ -183,7 +184,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
 int main(int argc, char** argv) {
   sc::ConoidConfig cfg;
   std::string out = "out/conoid", backing = "both", edges = "free", half = "on",
-              formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6";
+              formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6",
+              vtk_format = "binary";
   double thick = 6e-3, thin = 3e-3;
   int threads = 0;
   CLI::App app{
@@ -244,6 +246,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--snapshots", snapshots, "Comma-separated snapshot and VTK times [s]")
       ->capture_default_str();
+  sc::add_vtk_format_option(app, vtk_format);
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0: all)")
       ->check(cases::threads_option())
@@ -270,9 +273,14 @@ int main(int argc, char** argv) {
       cfg.backing_thickness = hb;
       const std::string dir = out + "/" + label;
       std::filesystem::create_directories(dir);
+      sc::write_run_json(dir, app, argc, argv,
+                         io::JsonObject()
+                             .set("backing", label)
+                             .set("backing_thickness_m", hb)
+                             .set("snapshots_s", cfg.snapshots));
       fmt::print("{} backing ({:g} mm):\n", label, hb * 1e3);
       shatter::observe::Progress progress(cfg.end_time, 5.0);
-      shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots);
+      shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots, sc::vtk_format(vtk_format));
       const auto r =
           cfg.axisymmetric
               ? sc::run_conoid<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>(

@@ -15,6 +15,7 @@
 #include <shatter/version.hpp>
 
 #include "common/options.hpp"
+#include "common/run_record.hpp"
 #include "deep_target/case.hpp"
 
 namespace sc = cases;
@@ -153,7 +154,8 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
 int main(int argc, char** argv) {
   sc::DeepTargetConfig cfg;
   std::string out = "out/deep_target", damage = "on", half = "on", failed_pairs = "on",
-              formulation = "plane-strain", snapshots = "5e-6,8e-6,10e-6,20e-6";
+              formulation = "plane-strain", snapshots = "5e-6,8e-6,10e-6,20e-6",
+              vtk_format = "binary";
   int threads = 0;
   CLI::App app{
       "Deep SiC target hit by a deformable 4340 steel strip (chapter section 7.5, fig. 7.13), "
@@ -237,6 +239,7 @@ int main(int argc, char** argv) {
   app.add_option("--cfl", cfg.cfl, "Courant number")
       ->check(cases::in_range(1e-3, 1.0))
       ->capture_default_str();
+  sc::add_vtk_format_option(app, vtk_format);
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0: all)")
       ->check(cases::threads_option())
@@ -254,9 +257,10 @@ int main(int argc, char** argv) {
     cfg.validate();
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
+    sc::write_run_json(out, app, argc, argv, io::JsonObject().set("snapshots_s", cfg.snapshots));
     ob::Progress progress(cfg.end_time, 5.0);
     std::vector<double> vtk_times = cfg.snapshots;
-    ob::VtkSnapshots vtk(out, "deep_target", vtk_times);
+    ob::VtkSnapshots vtk(out, "deep_target", vtk_times, sc::vtk_format(vtk_format));
     const auto r =
         cfg.axisymmetric
             ? sc::run_deep_target<sc::DeepTargetScheme<shatter::kernel::WendlandC2,

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 add_executable(flyer_plate main.cpp)
-target_link_libraries(flyer_plate PRIVATE shatter::cases CLI11::CLI11)
+target_link_libraries(flyer_plate PRIVATE shatter::cases shatter_build_info CLI11::CLI11)
 if(NOT SHATTER_BUILD_TESTS)
   return()
 endif()
@@ -50,12 +50,24 @@ print('summaries ok')")
 # The plots check themselves (plot.py: legend outside the axes, no gaps between 2D markers).
 flyer_test(plot_1d ${py} ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${out}/1d_on ${out}/1d_off)
 flyer_test(plot_2d ${py} ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${out}/2d_on ${out}/2d_off)
+# The output folders (issue 14, item 3), read back by Python's standard library alone: run.json
+# in each, with the commit CMake configured at; every VTK frame well-formed binary appended data
+# with the promised arrays; an ASCII twin of the 1D run holds bit-identical values; the last 2D
+# frame equals final_state.csv.
+flyer_test(1d_ascii flyer_plate --dim 1 --end-time 2e-6 --vtk-format ascii --out ${out}/1d_ascii)
+flyer_test(outputs ${py} ${PROJECT_SOURCE_DIR}/tests/observe/check_outputs.py ${out}/1d_on
+           ${out}/1d_off ${out}/2d_on ${out}/early ${out}/two ${out}/3d ${out}/1d_ascii
+           --commit ${SHATTER_GIT_COMMIT} --ascii-twin ${out}/1d_on ${out}/1d_ascii
+           --final-state ${out}/2d_on)
+expect(outputs "the last frame matches final_state.csv")
 set_tests_properties(example_flyer_plate_1d_on example_flyer_plate_1d_off
                      example_flyer_plate_2d_on example_flyer_plate_2d_off
                      example_flyer_plate_no_arrival example_flyer_plate_two_materials
+                     example_flyer_plate_3d example_flyer_plate_1d_ascii
                      PROPERTIES FIXTURES_SETUP flyer_runs)
 set_tests_properties(example_flyer_plate_summary example_flyer_plate_plot_1d
-                     example_flyer_plate_plot_2d PROPERTIES FIXTURES_REQUIRED flyer_runs)
+                     example_flyer_plate_plot_2d example_flyer_plate_outputs
+                     PROPERTIES FIXTURES_REQUIRED flyer_runs)
 
 # Command-line errors: a readable message, never CLI11's 309-digit bound.
 flyer_test(bad_spacing flyer_plate --spacing -1e-4)

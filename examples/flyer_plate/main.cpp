@@ -24,6 +24,7 @@
 #include <shatter/version.hpp>
 
 #include "common/options.hpp"
+#include "common/run_record.hpp"
 #include "flyer_plate/case.hpp"
 
 namespace sc = cases;
@@ -36,6 +37,7 @@ struct Options {
   sc::FlyerPlateConfig cfg;
   std::string material = "sic-jh1", flyer_material, target_material;  // empty: --material
   std::string kernel = "wendland-c2", out = "out/flyer_plate", damage = "on", dim = "2";
+  std::string vtk_format = "binary";
   int threads = 0;
   double rho = 3215.0, E = 449e9, nu = 0.16;  // SiC (chapter section 7.4)
   double snapshot_interval = 0.25e-6;
@@ -268,7 +270,8 @@ int by_material(const Options& o) {
   shatter::Simulation<S> sim;
   const sc::PlateMaterials mats = add_bodies(sim, o.cfg);
   ob::Progress progress(o.cfg.end_time);
-  ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval);
+  ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval,
+                             sc::vtk_format(o.vtk_format));
   const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots);
   return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>());
 }
@@ -366,6 +369,7 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot-interval", o.snapshot_interval, "VTK snapshot interval [s]")
       ->check(sc::positive("s"))
       ->capture_default_str();
+  sc::add_vtk_format_option(app, o.vtk_format);
   app.add_option("--out", o.out, "Output directory")->check(sc::given())->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (0: all)")
       ->check(sc::threads_option())
@@ -383,6 +387,7 @@ int main(int argc, char** argv) {
     o.cfg.validate(o.dim == "axisymmetric" ? 2 : std::stoi(o.dim));
     std::filesystem::create_directories(o.out);
     shatter::set_thread_count(o.threads);
+    sc::write_run_json(o.out, app, argc, argv);
     return by_dim(o);
   });
 }

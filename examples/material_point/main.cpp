@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "common/run_record.hpp"
 #include "shatter/material/material_point.hpp"
 #include "shatter/material/presets.hpp"
 
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
     mat::validate(opt);
     mat::presets::visit_preset(preset, [&](const auto& model) {
       std::filesystem::create_directories(out);
+      cases::write_run_json(out, app, argc, argv,
+                            shatter::io::JsonObject().set("model", std::string(model.name())));
       const auto h = mat::drive(model, opt);
       auto csv = fmt::output_file((std::filesystem::path(out) / "material_point.csv").string());
       csv.print(

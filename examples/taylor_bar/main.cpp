@@ -16,6 +16,7 @@
 #include <shatter/version.hpp>
 
 #include "common/options.hpp"
+#include "common/run_record.hpp"
 #include "taylor_bar/case.hpp"
 
 namespace sc = cases;
@@ -121,7 +122,7 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
 
 int main(int argc, char** argv) {
   sc::TaylorConfig cfg;
-  std::string out = "out/taylor_bar";
+  std::string out = "out/taylor_bar", vtk_format = "binary";
   int threads = 0;
   double snapshot_interval = 10e-6;
   CLI::App app{
@@ -169,6 +170,7 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot-interval", snapshot_interval, "VTK snapshot interval [s]")
       ->check(CLI::Range(1e-9, 1.0))
       ->capture_default_str();
+  sc::add_vtk_format_option(app, vtk_format);
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0: all)")
       ->check(CLI::Range(0, 4096))
@@ -178,8 +180,9 @@ int main(int argc, char** argv) {
     cfg.validate();
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
+    sc::write_run_json(out, app, argc, argv);
     ob::Progress progress(cfg.end_time, 5.0);
-    ob::VtkSnapshots vtk(out, "taylor_bar", snapshot_interval);
+    ob::VtkSnapshots vtk(out, "taylor_bar", snapshot_interval, sc::vtk_format(vtk_format));
     const auto r = cfg.axisymmetric() ? sc::run_taylor_axisymmetric(cfg, progress, vtk)
                                       : sc::run_taylor_3d(cfg, progress, vtk);
     write_outputs(cfg, r, out, shatter::thread_count());
