@@ -1,14 +1,36 @@
 # SPDX-License-Identifier: MIT
 # Every bench/<name>.cpp is one benchmark program. Each also runs once at tiny size as a CTest
 # smoke test (label "bench"); no test asserts on time.
+#
+# The microbenchmarks use Google Benchmark (Debian: libbenchmark-dev): repetitions, statistics
+# and JSON output come from it. Only these programs depend on it, never the library's headers;
+# without it they are skipped and the application programs (throughput, accuracy_vs_time,
+# impact_throughput) still build.
+set(shatter_microbenchmarks kernel_eval neighbour_build pair_pass material_update)
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "shatter: Google Benchmark not found (Debian: libbenchmark-dev): skipping "
+                 "${shatter_microbenchmarks}")
+endif()
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src IN LISTS bench_sources)
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE shatter::cases CLI11::CLI11)
+  if(name IN_LIST shatter_microbenchmarks)
+    if(NOT benchmark_FOUND)
+      continue()
+    endif()
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE shatter::cases benchmark::benchmark)
+    # --smoke: the smallest sizes; each benchmark runs about one iteration.
+    set(smoke_args --smoke --benchmark_min_time=0.001)
+  else()
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE shatter::cases CLI11::CLI11)
+    set(smoke_args --smoke)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(SHATTER_BUILD_TESTS)
-    add_test(NAME bench_smoke_${name} COMMAND ${name} --smoke)
+    add_test(NAME bench_smoke_${name} COMMAND ${name} ${smoke_args})
     set_tests_properties(bench_smoke_${name} PROPERTIES LABELS bench)
   endif()
 endforeach()

@@ -1,30 +1,39 @@
 // SPDX-License-Identifier: MIT
-// Cell-list build + find on a jittered lattice (2D square, 3D cubic), at 1e4, 1e5 and 1e6
-// particles and 1 and 2 threads.
+// Cell-list build and build + find (Google Benchmark) on a jittered lattice (2D square, 3D
+// cubic), at 1e4, 1e5 and 1e6 particles and 1 and 2 OpenMP threads.
 //
-//   neighbour_build [--dim 2|3 ...] [--particles N ...] [--threads T ...] [--radius-factor F]
-//                   [--repeats R] [--smoke]
+//   neighbour_build [--dim=2,3] [--particles=1e4,1e5,1e6] [--threads=1,2] [--smoke]
+//                   [--benchmark_filter=REGEX] [--benchmark_repetitions=R]
+//                   [--benchmark_format=json] ...  (neighbour_build --help: benchmark's flags)
 //
-// The search radius is F lattice spacings (default 2.4: a kernel of support 2h with h = 1.2
-// spacings). "pairs" counts CSR entries, each pair stored from both sides as the solver's gather
-// loops use them; pairs/s is entries / (build + find) time. Best of R repeats.
-#include <fmt/format.h>
-#include <CLI/CLI.hpp>
+// Lattice spacing 1 [m], each point moved by up to 0.2 spacing per axis (seeded, so every run
+// sees the same cloud); search radius 2.4 spacings (a kernel of support 2h with h = 1.2
+// spacings). Benchmarks: build/<dim>d/particles:N/threads:T (binning and counting sort alone)
+// and build_find/... (one build and one find, as the driver does per rebuild; find's time is the
+// difference). "pairs" counts CSR entries, each pair stored from both sides as the solver's
+// gather loops use them; pairs_per_s is entries / (build + find) time. Wall-clock time (the find
+// runs on OpenMP threads). --smoke: 2,000 particles (a CI run, no timing meaning).
+#include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "microbench.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/neighbour/cell_list.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 
 namespace {
+
+constexpr double radius = 2.4;  // search radius [lattice spacings]
 
 /// Lattice of side round(N^(1/Dim)) with spacing 1 [m], each point moved by up to 0.2 spacing
 /// per axis (seeded, so every run sees the same cloud).
@@ -49,85 +58,89 @@ std::vector<shatter::Vec<Dim>> jittered_lattice(long n) {
   return x;
 }
 
-struct Timing {
-  double build_s = 1e300, find_s = 1e300, total_s = 1e300;
-  std::size_t pairs = 0;
-};
-
+/// The lattice of the last (Dim, n) asked for: benchmark calls a benchmark several times (to
+/// size its iteration count, and once per repetition), and the benchmarks of one lattice run
+/// one after the other, so it is built once.
 template <int Dim>
-Timing run(const std::vector<shatter::Vec<Dim>>& x, double r, int repeats) {
+const std::vector<shatter::Vec<Dim>>& lattice(long n) {
+  static long cached_n = -1;
+  static std::vector<shatter::Vec<Dim>> x;
+  if (cached_n != n) {
+    x = jittered_lattice<Dim>(n);
+    cached_n = n;
+  }
+  return x;
+}
+
+template <int Dim, bool Find>
+void neighbour_build(benchmark::State& state, long n, int threads) {
+  const auto& x = lattice<Dim>(n);
   const std::span<const shatter::Vec<Dim>> xs(x);
   const auto all = [](std::uint32_t, std::uint32_t, double) { return true; };
-  Timing best;
+  const int before = shatter::thread_count();
+  shatter::set_thread_count(threads);
   shatter::neighbour::CellList<Dim> cells;
   shatter::neighbour::PairList out;
-  for (int k = 0; k < repeats; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    cells.build(xs, r);
-    const auto t1 = std::chrono::steady_clock::now();
-    cells.find(xs, r, out, all);
-    const auto t2 = std::chrono::steady_clock::now();
-    const double b = std::chrono::duration<double>(t1 - t0).count();
-    const double f = std::chrono::duration<double>(t2 - t1).count();
-    best.build_s = std::min(best.build_s, b);
-    best.find_s = std::min(best.find_s, f);
-    best.total_s = std::min(best.total_s, b + f);
-    best.pairs = out.entries();
+  for (auto _ : state) {
+    cells.build(xs, radius);
+    if constexpr (Find) cells.find(xs, radius, out, all);
+    benchmark::ClobberMemory();
   }
-  return best;
+  state.counters["particles"] = double(x.size());
+  state.counters["threads"] = shatter::thread_count();
+  if constexpr (Find) {
+    const double pairs = double(out.entries());
+    state.counters["pairs"] = pairs;
+    state.counters["pairs_per_particle"] = pairs / double(x.size());
+    state.counters["pairs_per_s"] =
+        benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  }
+  shatter::set_thread_count(before);
 }
 
 template <int Dim>
-void bench_dim(const std::vector<long>& particles, const std::vector<int>& threads, double factor,
-               int repeats) {
-  for (const long n : particles) {
-    const auto x = jittered_lattice<Dim>(n);
-    for (const int t : threads) {
-      shatter::set_thread_count(t);
-      const Timing tm = run<Dim>(x, factor, repeats);
-      fmt::print("{:>3} {:>9} {:>7} {:>11} {:>8.1f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.3g}\n", Dim,
-                 x.size(), shatter::thread_count(), tm.pairs, double(tm.pairs) / x.size(),
-                 tm.build_s * 1e3, tm.find_s * 1e3, tm.total_s * 1e3, tm.pairs / tm.total_s);
-    }
-  }
+void register_dim(const std::vector<long>& particles, const std::vector<long>& threads) {
+  for (const long n : particles)
+    for (const int t : threads)
+      for (const bool find : {false, true}) {
+        const std::string name = std::string(find ? "build_find/" : "build/") +
+                                 std::to_string(Dim) + "d/particles:" + std::to_string(n) +
+                                 "/threads:" + std::to_string(t);
+        const auto run = [n, t, find](benchmark::State& st) {
+          if (find)
+            neighbour_build<Dim, true>(st, n, t);
+          else
+            neighbour_build<Dim, false>(st, n, t);
+        };
+        bench::with_min(benchmark::RegisterBenchmark(name.c_str(), run))
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+      }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Cell-list neighbour search: build + find on a jittered lattice"};
-  std::vector<int> dims{2, 3};
-  std::vector<long> particles{10'000, 100'000, 1'000'000};
-  std::vector<int> threads{1, 2};
-  double factor = 2.4;
-  int repeats = 3;
-  bool smoke = false;
-  app.add_option("--dim", dims, "dimensions to run")->check(CLI::IsMember({2, 3}));
-  app.add_option("--particles", particles, "particle counts (rounded to a full lattice)")
-      ->check(CLI::Range(1L, 50'000'000L));
-  app.add_option("--threads", threads, "thread counts")->check(CLI::Range(1, 1024));
-  app.add_option("--radius-factor", factor, "search radius in lattice spacings")
-      ->check(CLI::Range(0.1, 10.0));
-  app.add_option("--repeats", repeats, "timed repeats; the best is reported")
-      ->check(CLI::Range(1, 1000));
-  app.add_flag("--smoke", smoke, "tiny run for CI (no timing meaning)");
-  CLI11_PARSE(app, argc, argv);
-  if (smoke) {
-    particles = {2'000};
-    repeats = 1;
+  benchmark::Initialize(&argc, argv);
+  const bool smoke = bench::take_flag(argc, argv, "--smoke");
+  std::vector<long> particles, threads, dims;
+  try {
+    particles = bench::take_list(
+        argc, argv, "--particles",
+        smoke ? std::vector<long>{2'000} : std::vector<long>{10'000, 100'000, 1'000'000});
+    threads = bench::take_list(argc, argv, "--threads", {1, 2});
+    dims = bench::take_list(argc, argv, "--dim", {2, 3});
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "neighbour_build: %s\n", e.what());
+    return 2;
   }
-
-  const int before = shatter::thread_count();
-  fmt::print(
-      "cell list build + find, jittered lattice (spacing 1, jitter +-0.2), r = {} spacings,"
-      " best of {}\n",
-      factor, repeats);
-  fmt::print("{:>3} {:>9} {:>7} {:>11} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "dim", "particles",
-             "threads", "pairs", "pairs/i", "build [ms]", "find [ms]", "total [ms]", "pairs/s");
-  for (const int d : dims) {
-    if (d == 2) bench_dim<2>(particles, threads, factor, repeats);
-    if (d == 3) bench_dim<3>(particles, threads, factor, repeats);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  for (const long d : dims) {
+    if (d == 2) register_dim<2>(particles, threads);
+    if (d == 3) register_dim<3>(particles, threads);
   }
-  shatter::set_thread_count(before);
+  benchmark::AddCustomContext("lattice", "spacing 1, jitter +-0.2, radius 2.4 spacings");
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
   return 0;
 }

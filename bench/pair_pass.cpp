@@ -1,34 +1,40 @@
 // SPDX-License-Identifier: MIT
-// The two pair passes of a step alone -- sph::velocity_gradient_pass (correction matrices and
-// velocity gradients) and sph::force_pass (stress divergence and artificial viscosity) -- on a
-// square (2D) or cubic (3D) lattice block, with fixed connectivity or with all neighbours in the
-// kernel support, gradient correction on and off.
+// The two pair passes of a step alone (Google Benchmark) -- sph::velocity_gradient_pass
+// (correction matrices and velocity gradients) and sph::force_pass (stress divergence and
+// artificial viscosity) -- on a square (2D) or cubic (3D) lattice block, with fixed connectivity
+// or with all neighbours in the kernel support, gradient correction on and off.
 //
-//   pair_pass [--dim 2|3 ...] [--particles N ...] [--threads T ...] [--interaction fixed|all ...]
-//             [--order cell|random ...] [--repeats R] [--smoke]
+//   pair_pass [--dim=2,3] [--particles=1e4,1e5,1e6] [--threads=1,2] [--random-order] [--smoke]
+//             [--benchmark_filter=REGEX] [--benchmark_repetitions=R] [--benchmark_format=json]
+//             ...                                        (pair_pass --help: benchmark's flags)
 //
 // The lattice has spacing s = 0.1 mm and h = 1.2 s (Wendland C2, support 2h = 2.4 s). "fixed"
 // keeps the pairs within (sqrt(Dim) + 0.05) s -- the driver's FixedConnectivity default, 8 or 26
 // neighbours -- and "all" those within 2h (20 or 56 on the exact lattice). Particles are in
-// lattice order, which is cell order (as the driver sorts them), or with --order random in a
-// random permutation: the memory locality that the driver's re-sorting by cell restores. The pair
-// list is built with neighbour::CellList outside the timed region. "pairs" are CSR entries (each
-// pair stored from both sides, as the gather loops visit them): pairs/s = entries / pass time,
-// ns/pair its inverse. Best of R repeats; the two passes alternate so both see the same machine
-// load.
-#include <fmt/format.h>
-#include <CLI/CLI.hpp>
+// lattice order, which is cell order (as the driver sorts them); --random-order adds the same
+// blocks in a random permutation: the memory locality that the driver's re-sorting by cell
+// restores. The pair list is built with neighbour::CellList outside the timed region, once per
+// block. Benchmarks: <grad|force>/<dim>d/<fixed|all>/<cell|random>/corr_<on|off>/particles:N/
+// threads:T; one iteration is one pass. "pairs" are CSR entries (each pair stored from both
+// sides, as the gather loops visit them): counters pairs_per_s and s_per_pair (printed with SI
+// prefixes, e.g. 10.2n = 10.2 ns per pair). Wall-clock time (the passes run on OpenMP threads).
+// --smoke: 1,000 particles, both orders (a CI run, no timing meaning).
+#include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numeric>
 #include <random>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_common.hpp"
+#include "microbench.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/kernel/wendland_c2.hpp"
@@ -96,118 +102,129 @@ shatter::neighbour::PairList pairs_within(shatter::Particles<Dim>& ps, double r_
   return pairs;
 }
 
-struct PassTimes {
-  double grad_s = 1e300, force_s = 1e300;
+/// One benchmark's block and pair list.
+struct BlockKey {
+  long n;
+  bool all, random;
+  bool operator==(const BlockKey&) const = default;
 };
 
-template <class Corr, int Dim>
-PassTimes time_passes(shatter::Particles<Dim>& ps, const shatter::neighbour::PairList& pairs,
-                      int repeats) {
+/// The block and pair list of the last key asked for: benchmark calls a benchmark several times
+/// (to size its iteration count, and once per repetition), and the benchmarks of one block run
+/// one after the other, so each block is built once.
+template <int Dim>
+std::pair<shatter::Particles<Dim>*, const shatter::neighbour::PairList*> block(BlockKey key) {
+  static BlockKey cached{-1, false, false};
+  static shatter::Particles<Dim> ps;
+  static shatter::neighbour::PairList pairs;
+  if (!(cached == key)) {
+    ps = make_block<Dim>(key.n);
+    if (key.random) {
+      std::vector<std::uint32_t> perm(ps.size());
+      std::iota(perm.begin(), perm.end(), 0u);
+      std::shuffle(perm.begin(), perm.end(), std::mt19937(12345));
+      ps.permute(perm);
+    }
+    // Fixed connectivity: the driver's FixedConnectivity radius; all: the kernel support 2h.
+    const double r = key.all ? Kernel::support * h_ratio : std::sqrt(double(Dim)) + 0.05;
+    pairs = pairs_within<Dim>(ps, r, key.random);
+    cached = key;
+  }
+  return {&ps, &pairs};
+}
+
+template <class Corr, int Dim, bool Force>
+void pair_pass(benchmark::State& state, BlockKey key, int threads) {
+  auto [ps, pairs] = block<Dim>(key);
+  const int before = shatter::thread_count();
+  shatter::set_thread_count(threads);
   const Corr corr{};
   const shatter::sph::MonaghanViscosity visc{};
   std::vector<shatter::SymMat<Dim>> C;
   std::vector<shatter::Mat<Dim>> L, A;
-  std::vector<double> de(ps.size());
+  std::vector<double> de(ps->size());
   const shatter::sph::StoreHeating<double> heat{de.data()};
-  // Untimed warm-up: allocates C and touches every page once.
-  shatter::sph::velocity_gradient_pass<Kernel>(ps, pairs, corr, C, L);
-  shatter::sph::force_pass<Kernel>(ps, pairs, corr, C, visc, A, heat);
-  PassTimes best;
-  for (int k = 0; k < repeats; ++k) {
-    const bench::Stopwatch t0;
-    shatter::sph::velocity_gradient_pass<Kernel>(ps, pairs, corr, C, L);
-    best.grad_s = std::min(best.grad_s, t0.seconds());
-    const bench::Stopwatch t1;
-    shatter::sph::force_pass<Kernel>(ps, pairs, corr, C, visc, A, heat);
-    best.force_s = std::min(best.force_s, t1.seconds());
+  // Untimed warm-up: allocates C, L and A, touches every page once, and gives the force pass
+  // its correction matrices.
+  shatter::sph::velocity_gradient_pass<Kernel>(*ps, *pairs, corr, C, L);
+  shatter::sph::force_pass<Kernel>(*ps, *pairs, corr, C, visc, A, heat);
+  for (auto _ : state) {
+    if constexpr (Force)
+      shatter::sph::force_pass<Kernel>(*ps, *pairs, corr, C, visc, A, heat);
+    else
+      shatter::sph::velocity_gradient_pass<Kernel>(*ps, *pairs, corr, C, L);
+    benchmark::ClobberMemory();
   }
-  return best;
-}
-
-void print_row(int dim, std::size_t n, const std::string& inter, const std::string& order,
-               const char* corr, int threads, std::size_t entries, const char* pass, double s) {
-  fmt::print(
-      "{:>3} {:>9} {:>6} {:>6} {:>5} {:>7} {:>11} {:>7.1f} {:>6} {:>10.2f} {:>10.3g} {:>8.2f}\n",
-      dim, n, inter, order, corr, threads, entries, double(entries) / double(n), pass, s * 1e3,
-      double(entries) / s, s * 1e9 / double(entries));
+  const double entries = double(pairs->entries());
+  state.counters["particles"] = double(ps->size());
+  state.counters["threads"] = shatter::thread_count();
+  state.counters["pairs"] = entries;
+  state.counters["pairs_per_particle"] = entries / double(ps->size());
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(entries, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["s_per_pair"] = benchmark::Counter(
+      entries, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  shatter::set_thread_count(before);
 }
 
 template <int Dim>
-void bench_dim(const std::vector<long>& particles, const std::vector<int>& threads,
-               const std::vector<std::string>& interactions, const std::vector<std::string>& orders,
-               int repeats) {
-  for (const long n : particles) {
-    for (const auto& inter : interactions) {
-      for (const auto& order : orders) {
-        auto ps = make_block<Dim>(n);
-        if (order == "random") {
-          std::vector<std::uint32_t> perm(ps.size());
-          std::iota(perm.begin(), perm.end(), 0u);
-          std::shuffle(perm.begin(), perm.end(), std::mt19937(12345));
-          ps.permute(perm);
-        }
-        // Fixed connectivity: the driver's FixedConnectivity radius; all: the kernel support 2h.
-        const double r =
-            inter == "fixed" ? std::sqrt(double(Dim)) + 0.05 : Kernel::support * h_ratio;
-        const auto pairs = pairs_within<Dim>(ps, r, order == "random");
-        for (const int t : threads) {
-          shatter::set_thread_count(t);
-          const int tc = shatter::thread_count();
-          const auto on = time_passes<shatter::sph::RandlesLibersky>(ps, pairs, repeats);
-          const auto off = time_passes<shatter::sph::NoCorrection>(ps, pairs, repeats);
-          print_row(Dim, ps.size(), inter, order, "on", tc, pairs.entries(), "grad", on.grad_s);
-          print_row(Dim, ps.size(), inter, order, "on", tc, pairs.entries(), "force", on.force_s);
-          print_row(Dim, ps.size(), inter, order, "off", tc, pairs.entries(), "grad", off.grad_s);
-          print_row(Dim, ps.size(), inter, order, "off", tc, pairs.entries(), "force", off.force_s);
-        }
-      }
-    }
-  }
+void register_dim(const std::vector<long>& particles, const std::vector<long>& threads,
+                  const std::vector<bool>& orders) {
+  for (const long n : particles)
+    for (const bool all : {false, true})
+      for (const bool random : orders)
+        for (const long t : threads)
+          for (const bool corr : {true, false})
+            for (const bool force : {false, true}) {
+              const BlockKey key{n, all, random};
+              const std::string name =
+                  std::string(force ? "force/" : "grad/") + std::to_string(Dim) + "d/" +
+                  (all ? "all/" : "fixed/") + (random ? "random/" : "cell/") +
+                  (corr ? "corr_on" : "corr_off") + "/particles:" + std::to_string(n) +
+                  "/threads:" + std::to_string(t);
+              using On = shatter::sph::RandlesLibersky;
+              using Off = shatter::sph::NoCorrection;
+              const auto run = [key, t, corr, force](benchmark::State& st) {
+                const int threads = int(t);
+                if (corr && force) pair_pass<On, Dim, true>(st, key, threads);
+                if (corr && !force) pair_pass<On, Dim, false>(st, key, threads);
+                if (!corr && force) pair_pass<Off, Dim, true>(st, key, threads);
+                if (!corr && !force) pair_pass<Off, Dim, false>(st, key, threads);
+              };
+              bench::with_min(benchmark::RegisterBenchmark(name.c_str(), run))
+                  ->UseRealTime()
+                  ->Unit(benchmark::kMillisecond);
+            }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"SPH pair passes alone: velocity gradient (+ correction) and force, per pair"};
-  std::vector<int> dims{2, 3};
-  std::vector<long> particles{10'000, 100'000, 1'000'000};
-  std::vector<int> threads{1, 2};
-  std::vector<std::string> interactions{"fixed", "all"};
-  std::vector<std::string> orders{"cell"};
-  int repeats = 3;
-  bool smoke = false;
-  app.add_option("--dim", dims, "dimensions to run")->check(CLI::IsMember({2, 3}));
-  app.add_option("--particles", particles, "particle counts (rounded to a full lattice)")
-      ->check(CLI::Range(8L, 20'000'000L));
-  app.add_option("--threads", threads, "thread counts")->check(CLI::Range(1, 1024));
-  app.add_option("--interaction", interactions,
-                 "fixed: neighbours within (sqrt(dim) + 0.05) spacings; all: within 2h")
-      ->check(CLI::IsMember({"fixed", "all"}));
-  app.add_option("--order", orders,
-                 "cell: lattice order, as the driver sorts by cell; random: a random permutation")
-      ->check(CLI::IsMember({"cell", "random"}));
-  app.add_option("--repeats", repeats, "timed repeats; the best is reported")
-      ->check(CLI::Range(1, 1000));
-  app.add_flag("--smoke", smoke, "tiny run for CI (no timing meaning)");
-  CLI11_PARSE(app, argc, argv);
-  if (smoke) {
-    particles = {1'000};
-    orders = {"cell", "random"};
-    repeats = 1;
+  benchmark::Initialize(&argc, argv);
+  const bool smoke = bench::take_flag(argc, argv, "--smoke");
+  const bool random = bench::take_flag(argc, argv, "--random-order") || smoke;
+  std::vector<long> particles, threads, dims;
+  try {
+    particles = bench::take_list(
+        argc, argv, "--particles",
+        smoke ? std::vector<long>{1'000} : std::vector<long>{10'000, 100'000, 1'000'000});
+    threads = bench::take_list(argc, argv, "--threads", {1, 2});
+    dims = bench::take_list(argc, argv, "--dim", {2, 3});
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pair_pass: %s\n", e.what());
+    return 2;
   }
-
-  const int before = shatter::thread_count();
-  fmt::print(
-      "pair passes, lattice block, Wendland C2, h = {} spacings, Monaghan viscosity, "
-      "best of {}\n",
-      h_ratio, repeats);
-  fmt::print("{:>3} {:>9} {:>6} {:>6} {:>5} {:>7} {:>11} {:>7} {:>6} {:>10} {:>10} {:>8}\n", "dim",
-             "particles", "inter", "order", "corr", "threads", "pairs", "pairs/i", "pass",
-             "time [ms]", "pairs/s", "ns/pair");
-  for (const int d : dims) {
-    if (d == 2) bench_dim<2>(particles, threads, interactions, orders, repeats);
-    if (d == 3) bench_dim<3>(particles, threads, interactions, orders, repeats);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const std::vector<bool> orders =
+      random ? std::vector<bool>{false, true} : std::vector<bool>{false};
+  for (const long d : dims) {
+    if (d == 2) register_dim<2>(particles, threads, orders);
+    if (d == 3) register_dim<3>(particles, threads, orders);
   }
-  shatter::set_thread_count(before);
+  benchmark::AddCustomContext(
+      "block",
+      "spacing 0.1 mm, h = 1.2 spacings, Wendland C2, Monaghan viscosity alpha = beta = 1");
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
   return 0;
 }

@@ -9,6 +9,7 @@ packages=(
   build-essential g++ cmake       # compiler, make, CMake 3.25
   libeigen3-dev libfmt-dev        # the library's dependencies
   catch2                          # tests (v2.13)
+  libbenchmark-dev                # the microbenchmarks (Google Benchmark 1.7)
   libcli11-dev                    # command lines of the examples and benchmarks
   ccache                          # compiler cache, picked up by the top-level CMakeLists
   python3-matplotlib              # the examples' plot scripts (for /usr/bin/python3)
