@@ -68,6 +68,7 @@ void put_le(std::string& out, T v) {
 /// One array of a .vtp file: its XML attributes and its numbers.
 struct VtpArray {
   std::string attributes;  ///< type, Name, NumberOfComponents, component names
+  int components = 1;
   const std::vector<double>* reals = nullptr;
   const std::vector<std::int64_t>* ints = nullptr;
 };
@@ -103,12 +104,12 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
   // In file order: the point fields, the points, the vertex cells.
   std::vector<detail::VtpArray> arrays;
   for (const auto& f : fields)
-    arrays.push_back({detail::array_attributes(f), f.integer ? nullptr : &f.values,
+    arrays.push_back({detail::array_attributes(f), f.components, f.integer ? nullptr : &f.values,
                       f.integer ? &f.integers : nullptr});
   const std::size_t first_cell_array = arrays.size() + 1;
-  arrays.push_back({"type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"", &xyz, nullptr});
-  arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", nullptr, &connectivity});
-  arrays.push_back({"type=\"Int64\" Name=\"offsets\"", nullptr, &offsets});
+  arrays.push_back({"type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"", 3, &xyz, nullptr});
+  arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", 1, nullptr, &connectivity});
+  arrays.push_back({"type=\"Int64\" Name=\"offsets\"", 1, nullptr, &offsets});
 
   const bool binary = format == VtkFormat::binary;
   const auto count = [&](const detail::VtpArray& a) {
@@ -129,7 +130,7 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
         fmt::format_to(std::back_inserter(s), "{}", (*a.reals)[i]);
       else
         fmt::format_to(std::back_inserter(s), "{}", (*a.ints)[i]);
-      s += (i + 1) % 16 && i + 1 < count(a) ? ' ' : '\n';
+      s += (i + 1) % a.components ? ' ' : '\n';  // one point per line
     }
     return s + "</DataArray>\n";
   };
