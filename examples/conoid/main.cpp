@@ -69,6 +69,11 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
     for (std::size_t q = 0; q < row.size() && q < c.size(); ++q) c[q].push_back(row[q]);
   }
   io::write_csv(out + "/energies.csv", head, c);
+  // A fragment's mass as the model holds it: per metre of depth of the (half) model, or per
+  // radian of the rings (r-z).
+  const std::string mass_column = cfg.axisymmetric ? "mass_kg_per_rad"
+                                  : cfg.half       ? "mass_kg_per_m_half_model"
+                                                   : "mass_kg_per_m";
   std::vector<double> snap_t;
   for (const auto& s : r.snapshots) {
     const std::string t = sc::us_label(s.requested_s);
@@ -86,7 +91,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
                           {7, std::hypot(g.velocity[0], g.velocity[1])}})
         f[std::size_t(q)].push_back(v);
     io::write_csv(out + "/fragments_" + t + ".csv",
-                  {"body", "particles", "mass_kg_per_m_half_model", "centroid_x_m", "centroid_y_m",
+                  {"body", "particles", mass_column, "centroid_x_m", "centroid_y_m",
                    "velocity_x_m_per_s", "velocity_y_m_per_s", "speed_m_per_s"},
                   f);
     snap_t.push_back(s.time_s);
@@ -133,7 +138,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       o.set("time_s", snap.time_s).set("rows_used", snap.conoid.rows_used);
       set_optional(o, "half_angle_deg", snap.conoid.half_angle_deg);
       o.set("conoid_particles", snap.conoid.particles)
-          .set("conoid_mass_kg_per_m", snap.conoid.mass * f);
+          .set(cfg.axisymmetric ? "conoid_mass_kg" : "conoid_mass_kg_per_m",  // whole rings in r-z
+               snap.conoid.mass * f);
       by_time.push_back(o);
     }
     s.set("conoid_by_snapshot", by_time);
