@@ -112,7 +112,7 @@ def check_run_json(folder, commit):
     if commit and run["git_commit"] != commit:
         fail(f"{path}: git_commit {run['git_commit']} but the build was configured at {commit}")
     date = datetime.datetime.strptime(run["date_utc"], "%Y-%m-%dT%H:%M:%SZ")
-    age = datetime.datetime.utcnow() - date
+    age = datetime.datetime.now(datetime.timezone.utc).replace(tzinfo=None) - date
     if not datetime.timedelta(minutes=-5) <= age <= datetime.timedelta(days=1):
         fail(f"{path}: date_utc {run['date_utc']} is not today's run")
     argv = run["command_line"]
