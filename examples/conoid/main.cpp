@@ -16,6 +16,7 @@
 #include <shatter/version.hpp>
 
 #include "common/options.hpp"
+#include "common/run_record.hpp"
 #include "conoid/case.hpp"
 
 namespace sc = cases;
@@ -68,6 +69,11 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
     for (std::size_t q = 0; q < row.size() && q < c.size(); ++q) c[q].push_back(row[q]);
   }
   io::write_csv(out + "/energies.csv", head, c);
+  // A fragment's mass as the model holds it: per metre of depth of the (half) model, or per
+  // radian of the rings (r-z).
+  const std::string mass_column = cfg.axisymmetric ? "mass_kg_per_rad"
+                                  : cfg.half       ? "mass_kg_per_m_half_model"
+                                                   : "mass_kg_per_m";
   std::vector<double> snap_t;
   for (const auto& s : r.snapshots) {
     const std::string t = sc::us_label(s.requested_s);
@@ -85,7 +91,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
                           {7, std::hypot(g.velocity[0], g.velocity[1])}})
         f[std::size_t(q)].push_back(v);
     io::write_csv(out + "/fragments_" + t + ".csv",
-                  {"body", "particles", "mass_kg_per_m_half_model", "centroid_x_m", "centroid_y_m",
+                  {"body", "particles", mass_column, "centroid_x_m", "centroid_y_m",
                    "velocity_x_m_per_s", "velocity_y_m_per_s", "speed_m_per_s"},
                   f);
     snap_t.push_back(s.time_s);
@@ -132,7 +138,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       o.set("time_s", snap.time_s).set("rows_used", snap.conoid.rows_used);
       set_optional(o, "half_angle_deg", snap.conoid.half_angle_deg);
       o.set("conoid_particles", snap.conoid.particles)
-          .set("conoid_mass_kg_per_m", snap.conoid.mass * f);
+          .set(cfg.axisymmetric ? "conoid_mass_kg" : "conoid_mass_kg_per_m",  // whole rings in r-z
+               snap.conoid.mass * f);
       by_time.push_back(o);
     }
     s.set("conoid_by_snapshot", by_time);
@@ -183,7 +190,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
 int main(int argc, char** argv) {
   sc::ConoidConfig cfg;
   std::string out = "out/conoid", backing = "both", edges = "free", half = "on",
-              formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6";
+              formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6",
+              vtk_format = "binary";
   double thick = 6e-3, thin = 3e-3;
   int threads = 0;
   CLI::App app{
@@ -244,6 +252,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--snapshots", snapshots, "Comma-separated snapshot and VTK times [s]")
       ->capture_default_str();
+  sc::add_vtk_format_option(app, vtk_format);
   app.add_option("--out", out, "Output directory")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0: all)")
       ->check(cases::threads_option())
@@ -270,9 +279,14 @@ int main(int argc, char** argv) {
       cfg.backing_thickness = hb;
       const std::string dir = out + "/" + label;
       std::filesystem::create_directories(dir);
+      sc::write_run_json(dir, app, argc, argv,
+                         io::JsonObject()
+                             .set("backing", label)
+                             .set("backing_thickness_m", hb)
+                             .set("snapshots_s", cfg.snapshots));
       fmt::print("{} backing ({:g} mm):\n", label, hb * 1e3);
       shatter::observe::Progress progress(cfg.end_time, 5.0);
-      shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots);
+      shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots, sc::vtk_format(vtk_format));
       const auto r =
           cfg.axisymmetric
               ? sc::run_conoid<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>(
