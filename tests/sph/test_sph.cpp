@@ -533,6 +533,27 @@ double max_rel_diff(const V& got, const V& want) {
   }
   return diff / scale;
 }
+/// Two particles 0.8 mm apart in 1D, closing at 2 x 25 m/s, with unequal m, rho, h and c (so
+/// that the pair means matter).
+Particles<1> approaching_pair() {
+  Particles<1> ps;
+  ps.resize(2);
+  ps.x[0] = Vec<1>(0.0), ps.x[1] = Vec<1>(0.8e-3);
+  ps.v[0] = Vec<1>(25.0), ps.v[1] = Vec<1>(-25.0);
+  ps.m[0] = 2.0, ps.m[1] = 1.5;
+  ps.rho[0] = 2000, ps.rho[1] = 2200;
+  ps.h[0] = 0.6e-3, ps.h[1] = 0.8e-3;
+  ps.c[0] = 4000, ps.c[1] = 5000;
+  return ps;
+}
+
+/// The list of two particles that see each other.
+neighbour::PairList one_pair() {
+  neighbour::PairList pl;
+  pl.offset = {0, 1, 2};
+  pl.index = {1, 0};
+  return pl;
+}
 }  // namespace
 
 TEST_CASE("Two approaching particles: the force pass gives -m_j Pi_ij grad W, Pi by hand",
@@ -542,17 +563,8 @@ TEST_CASE("Two approaching particles: the force pass gives -m_j Pi_ij grad W, Pi
   // s = 0.8/1.4: mu = h v_01 x_01 / (r^2 + 0.01 h^2) = 0.7e-3 * 50 * -0.8e-3 / (0.64e-6 +
   // 0.0049e-6) = -43.42 m/s, Pi_01 = (-1 * 4500 * mu + 2 mu^2) / 2100 = 94.83 m^5/(kg s^2)...
   // all evaluated below from the written-out formula, not from sph::MonaghanViscosity.
-  Particles<1> ps;
-  ps.resize(2);
-  ps.x[0] = Vec<1>(0.0), ps.x[1] = Vec<1>(0.8e-3);
-  ps.v[0] = Vec<1>(25.0), ps.v[1] = Vec<1>(-25.0);
-  ps.m[0] = 2.0, ps.m[1] = 1.5;
-  ps.rho[0] = 2000, ps.rho[1] = 2200;
-  ps.h[0] = 0.6e-3, ps.h[1] = 0.8e-3;
-  ps.c[0] = 4000, ps.c[1] = 5000;
-  neighbour::PairList pl;
-  pl.offset = {0, 1, 2};
-  pl.index = {1, 0};
+  auto ps = approaching_pair();
+  const auto pl = one_pair();
   const double h = 0.7e-3, r = 0.8e-3, vx = 50.0 * -0.8e-3;
   const double mu = h * vx / (r * r + 0.01 * h * h);
   const double pi = (-1.0 * 4500 * mu + 2.0 * mu * mu) / 2100;
@@ -928,17 +940,8 @@ TEST_CASE(
   // part only: a_0 = kappa m_1 / (rho_0 rho_1) Z_p (v_01 . e) e W', Z_p = rho_bar c_bar,
   // e = x_01 / r; heat de_0 = -kappa/2 m_1 / (rho_0 rho_1) Z_p (v_01 . e)^2 W' (Parshikov &
   // Medin 2002; low-dissipation-notes.md, step A).
-  Particles<1> ps;
-  ps.resize(2);
-  ps.x[0] = Vec<1>(0.0), ps.x[1] = Vec<1>(0.8e-3);
-  ps.v[0] = Vec<1>(25.0), ps.v[1] = Vec<1>(-25.0);
-  ps.m[0] = 2.0, ps.m[1] = 1.5;
-  ps.rho[0] = 2000, ps.rho[1] = 2200;
-  ps.h[0] = 0.6e-3, ps.h[1] = 0.8e-3;
-  ps.c[0] = 4000, ps.c[1] = 5000;
-  neighbour::PairList pl;
-  pl.offset = {0, 1, 2};
-  pl.index = {1, 0};
+  auto ps = approaching_pair();
+  const auto pl = one_pair();
   const double r = 0.8e-3, h = 0.7e-3, kappa = 0.8;
   const double Wp = dw_wendland_c2<1>(r, h);  // dW/dr < 0
   const double Zp = 2100.0 * 4500.0;
