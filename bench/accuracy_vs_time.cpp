@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <shatter/bond/rules.hpp>
 #include <shatter/io/csv.hpp>
 #include <shatter/kernel/cubic_spline.hpp>
@@ -118,11 +119,21 @@ void by_policies(const sc::FlyerPlateConfig& cfg, const Dissipation& d, bool all
     std::fflush(stdout);
     rows.push_back(r);
   };
-  add(run_one<Dim, K, sp::RandlesLibersky, sp::FixedConnectivity, Visc>(cfg, d));
+  // A run the health check stops (a dissipation too strong for the time step) is reported and
+  // left out of the table.
+  auto run = [&](auto one) {
+    try {
+      add(one());
+    } catch (const shatter::HealthError& e) {
+      fmt::print("{}D {} {} h/s {:.2f} strength {:.2f} spacing {:.4g} mm: UNSTABLE ({})\n", Dim,
+                 K::name, d.label(), cfg.h_ratio, d.strength, cfg.spacing * 1e3, e.what());
+    }
+  };
+  run([&] { return run_one<Dim, K, sp::RandlesLibersky, sp::FixedConnectivity, Visc>(cfg, d); });
   if (!all_policies) return;
-  add(run_one<Dim, K, sp::NoCorrection, sp::FixedConnectivity, Visc>(cfg, d));
-  add(run_one<Dim, K, sp::RandlesLibersky, sp::AllNeighbours, Visc>(cfg, d));
-  add(run_one<Dim, K, sp::NoCorrection, sp::AllNeighbours, Visc>(cfg, d));
+  run([&] { return run_one<Dim, K, sp::NoCorrection, sp::FixedConnectivity, Visc>(cfg, d); });
+  run([&] { return run_one<Dim, K, sp::RandlesLibersky, sp::AllNeighbours, Visc>(cfg, d); });
+  run([&] { return run_one<Dim, K, sp::NoCorrection, sp::AllNeighbours, Visc>(cfg, d); });
 }
 
 template <int Dim, class K>
@@ -142,27 +153,35 @@ void by_kernel(const std::string& k, const sc::FlyerPlateConfig& cfg, const Diss
   if (k == sk::WendlandC4::name) by_dissipation<Dim, sk::WendlandC4>(cfg, d, all, rows);
 }
 
-template <int Dim>
+template <int Dim, class Visc = sp::MonaghanViscosity>
 struct Spall : shatter::SchemeDefaults<Dim> {
   using Materials =
       shatter::material::Set<shatter::material::JH1<shatter::material::Polynomial<double>>>;
   using Bonds = shatter::bond::PseudoSpring<shatter::bond::MeanDamage>;
+  using Viscosity = Visc;
 };
 
 /// JH-1 spall at 8 ... N particles through the flyer with the flyer_plate example's defaults
-/// (h/s 1.5, alpha = beta = 1); pullback and spall-plane position against the finest level.
-/// Appends dim, spacing, wall time, pullback, |error|, plane position, |error| to cols.
-template <int Dim>
-void spall_convergence(const std::vector<int>& levels, std::vector<std::vector<double>>& cols) {
+/// (h/s 1.5, alpha = beta = 1) or the Riemann dissipation `d`; pullback and spall-plane
+/// position against the finest level. Appends dim, spacing, wall time, pullback, |error|,
+/// plane position, |error|, riemann (0/1) to cols.
+template <int Dim, class Visc = sp::MonaghanViscosity>
+void spall_convergence(const std::vector<int>& levels, std::vector<std::vector<double>>& cols,
+                       const Dissipation& d = {}) {
   sc::FlyerPlateConfig cfg;
   cfg.h_ratio = 1.5;
   cfg.alpha = cfg.beta = 1.0;
+  cfg.kappa = cfg.kappa_shear = d.strength;
+  cfg.limiter = d.limiter;
+  cfg.kappa_stress = d.stress;
+  cfg.dissipation_floor = d.floor;
   // 1D to 2 us; 2D (50 mm wide) to 1.6 us, before the edge release reaches the centre line.
   cfg.end_time = Dim == 1 ? 2.0e-6 : 1.6e-6;
   std::vector<sc::FlyerPlateResult<Dim>> runs;
   for (int n : levels) {
     cfg.spacing = cfg.flyer_thickness / n;
-    runs.push_back(sc::run_flyer_plate<Spall<Dim>>(cfg, shatter::material::presets::sic_jh1()));
+    runs.push_back(
+        sc::run_flyer_plate<Spall<Dim, Visc>>(cfg, shatter::material::presets::sic_jh1()));
   }
   const auto& fine = runs.back();
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -170,18 +189,20 @@ void spall_convergence(const std::vector<int>& levels, std::vector<std::vector<d
     const double e_dv = std::abs(r.pullback.pullback() - fine.pullback.pullback());
     const double e_x = std::abs(r.spall_plane_position_m - fine.spall_plane_position_m);
     fmt::print(
-        "spall {}D {:3d} particles/flyer ({:7d} particles): {:7.3f} s  pullback {:.2f} m/s "
+        "spall {}D {} {:3d} particles/flyer ({:7d} particles): {:7.3f} s  pullback {:.2f} m/s "
         "(|d| {:.2f})  spall plane {:.3f} mm (|d| {:.3f})  broken springs {}  steps {}  "
         "contact searches {}\n",
-        Dim, levels[k], r.particles, r.wall_time_s, r.pullback.pullback(), e_dv,
-        r.spall_plane_position_m * 1e3, e_x * 1e3, r.broken_springs, r.steps, r.contact_searches);
+        Dim, sp::is_pairwise<Visc> ? d.label() : "monaghan", levels[k], r.particles, r.wall_time_s,
+        r.pullback.pullback(), e_dv, r.spall_plane_position_m * 1e3, e_x * 1e3, r.broken_springs,
+        r.steps, r.contact_searches);
     for (auto [i, v] : {std::pair{0, double(Dim)},
                         {1, cfg.flyer_thickness / levels[k]},
                         {2, r.wall_time_s},
                         {3, r.pullback.pullback()},
                         {4, e_dv},
                         {5, r.spall_plane_position_m},
-                        {6, e_x}})
+                        {6, e_x},
+                        {7, sp::is_pairwise<Visc> ? 1.0 : 0.0}})
       cols[i].push_back(v);
   }
 }
@@ -234,7 +255,7 @@ Dissipation parse_dissipation(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App app{"Run time against error for the flyer-plate impact (shatter bench)."};
   std::string out = "out/bench";
-  bool smoke = false, quick = false, spall_only = false, no_spall = false;
+  bool smoke = false, quick = false, spall_only = false, no_spall = false, default_only = false;
   int threads = 1;
   std::vector<int> dims{1, 2};
   std::vector<std::string> dissipations{"monaghan:0.5", "monaghan:1", "riemann:1:none",
@@ -268,6 +289,18 @@ int main(int argc, char** argv) {
   app.add_flag("--spall-only", spall_only,
                "Only the JH-1 spall self-convergence (spall_convergence.csv)");
   app.add_flag("--no-spall", no_spall, "Skip the JH-1 spall self-convergence");
+  std::string spall_dissipation;
+  std::vector<int> spall_levels_1d{8, 16, 32, 64, 128};
+  bool spall_2d = true;
+  app.add_option("--spall-dissipation", spall_dissipation,
+                 "Run the spall self-convergence again with this Riemann dissipation "
+                 "(riemann:K:LIMITER, as --dissipation)");
+  app.add_option("--spall-levels-1d", spall_levels_1d, "Spall, 1D: particles through the flyer")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  app.add_flag("!--no-spall-2d", spall_2d, "Skip the 2D spall self-convergence");
+  app.add_flag("--default-policies", default_only,
+               "Only the default correction and list (RL correction, fixed connectivity)");
   app.add_option("--histories", history_dir,
                  "Write each run's free-surface velocity and the exact one to DIR/fsv_*.csv");
   CLI11_PARSE(app, argc, argv);
@@ -309,7 +342,7 @@ int main(int argc, char** argv) {
             if (smoke && d.strength != 1.0) continue;
             cfg.h_ratio = hr;
             // The finest 2D level only for the default policies (the others cost minutes).
-            const bool all = !(dim == 2 && s < 0.9e-4) && !smoke;
+            const bool all = !(dim == 2 && s < 0.9e-4) && !smoke && !default_only;
             if (dim == 1)
               by_kernel<1>(k, cfg, d, all, rows);
             else
@@ -372,17 +405,34 @@ int main(int argc, char** argv) {
   }
 
   // JH-1 spall: pullback and spall-plane position against the finest run (self-convergence).
-  std::vector<std::vector<double>> sc_cols(7);
+  // With --spall-dissipation riemann:K:LIMITER the same levels again with that dissipation.
+  std::vector<std::vector<double>> sc_cols(8);
+  std::optional<Dissipation> sd;
+  if (!spall_dissipation.empty()) {
+    try {
+      sd = parse_dissipation(spall_dissipation);
+    } catch (const CLI::Error& e) {
+      return app.exit(e);
+    }
+    if (!sd->riemann) sd.reset();
+  }
   if (smoke) {
     spall_convergence<1>({8, 16}, sc_cols);
+    if (sd) spall_convergence<1, sp::RiemannDissipation>({8, 16}, sc_cols, *sd);
   } else {
-    spall_convergence<1>({8, 16, 32, 64, 128}, sc_cols);
-    spall_convergence<2>({8, 11, 16, 23, 32, 45, 64}, sc_cols);
+    spall_convergence<1>(spall_levels_1d, sc_cols);
+    if (sd) spall_convergence<1, sp::RiemannDissipation>(spall_levels_1d, sc_cols, *sd);
+    if (spall_2d) {
+      spall_convergence<2>({8, 11, 16, 23, 32, 45, 64}, sc_cols);
+      if (sd)
+        spall_convergence<2, sp::RiemannDissipation>({8, 11, 16, 23, 32, 45, 64}, sc_cols, *sd);
+    }
   }
-  shatter::io::write_csv(out + "/spall_convergence.csv",
-                         {"dim", "spacing_m", "wall_s", "pullback_m_per_s",
-                          "pullback_error_m_per_s", "spall_plane_position_m", "position_error_m"},
-                         sc_cols);
+  shatter::io::write_csv(
+      out + "/spall_convergence.csv",
+      {"dim", "spacing_m", "wall_s", "pullback_m_per_s", "pullback_error_m_per_s",
+       "spall_plane_position_m", "position_error_m", "riemann"},
+      sc_cols);
   if (!spall_only) fmt::print("wrote {}/accuracy_vs_time.csv\n", out);
   fmt::print("wrote {}/spall_convergence.csv\n", out);
   return 0;

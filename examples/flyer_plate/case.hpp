@@ -89,7 +89,7 @@ struct FlyerPlateConfig {
   double alpha = 1.0, beta = 1.0;      ///< Monaghan viscosity
   /// Riemann dissipation (schemes with Viscosity = sph::RiemannDissipation): impedance scales
   /// on the normal and tangential jumps and the reconstruction's limiter.
-  double kappa = 1.0, kappa_shear = 1.0, kappa_stress = 0.0, dissipation_floor = 0.0;
+  double kappa = 2.0, kappa_shear = 2.0, kappa_stress = 0.0, dissipation_floor = 0.0;
   sph::Limiter limiter = sph::Limiter::minmod;
   double cfl = 0.3;            ///< Courant number
   double contact_kappa = 1.0;  ///< penalty contact stiffness factor

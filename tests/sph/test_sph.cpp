@@ -894,18 +894,20 @@ TEST_CASE("A particle's own floor bounds its correction gain, continuously", "[s
 namespace {
 /// Pass 2 twice, without and with dissipation `visc`: the dissipation's accelerations (the
 /// difference) and its heating rates de_i [W/kg].
-template <int Dim, class Visc>
+/// Corrections C (pass 1 of `corr`) are used by the pass when given (the pair normalisation
+/// of the Riemann dissipation reads them); none by default.
+template <int Dim, class Visc, class Corr = sph::NoCorrection>
 void dissipation_only(Particles<Dim>& ps, const neighbour::PairList& pl, const Visc& visc,
                       sph::PairInputs<Dim, double> in, std::vector<Vec<Dim>>& da,
-                      std::vector<double>& de) {
-  std::vector<SymMat<Dim>> C;
+                      std::vector<double>& de, const std::vector<SymMat<Dim>>& C = {},
+                      Corr corr = {}) {
   std::vector<Mat<Dim>> A;
   de.assign(ps.size(), 0.0);
   std::vector<double> de0(ps.size(), 0.0);
-  sph::force_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C, sph::NoViscosity{}, A,
+  sph::force_pass<kernel::WendlandC2>(ps, pl, corr, C, sph::NoViscosity{}, A,
                                       sph::StoreHeating<double>{de0.data()});
   const auto a0 = ps.a;
-  sph::force_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C, visc, A,
+  sph::force_pass<kernel::WendlandC2>(ps, pl, corr, C, visc, A,
                                       sph::StoreHeating<double>{de.data()}, sph::UnitWeights{}, in);
   da.resize(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) da[i] = ps.a[i] - a0[i];
@@ -1079,5 +1081,51 @@ TEST_CASE(
     INFO(sph::limiter_name(lim));
     CHECK(largest(lim, L.data()) < 1e-10 * first);
     CHECK(largest(lim, nullptr) == Approx(first));  // no gradients: first order
+  }
+}
+
+TEST_CASE(
+    "Riemann dissipation on a corrected 1D lattice is the grid scheme: Godunov's flux at "
+    "kappa = 1, MUSCL with minmod, whatever the kernel width",
+    "[sph][riemann]") {
+  // Nine particles, spacing s, nearest neighbours (fixed connectivity), uniform rho and c. The
+  // pair normalisation gamma = e . (C_i + C_j)/2 e = 1 / (2 s^2 |W'(s)|) in the interior makes
+  // the first-order dissipation the Godunov (upwind) flux on the velocity,
+  //   a_i = kappa c / (2 s) (v_{i+1} - 2 v_i + v_{i-1}),
+  // and with minmod the MUSCL flux of a grid code (van Leer 1979): each face's jump
+  // d = v_{i+1} - v_i reduced to d max(0, 1 - (phi(r_L) + phi(r_R)) / 2), r_L, r_R the upwind
+  // ratios (v_i - v_{i-1}) / d and (v_{i+2} - v_{i+1}) / d. Written out here from the grid
+  // formulas, for two smoothing lengths (the result must not depend on h).
+  const double s = 1e-3, c = 5000, rho = 2000;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double h_ratio : {1.2, 1.5}) {
+    Particles<1> ps;
+    ps.resize(9);
+    for (std::size_t i = 0; i < 9; ++i) {
+      ps.x[i] = Vec<1>(double(i) * s);
+      ps.v[i] = Vec<1>(20 * u(rng));
+      ps.m[i] = rho * s, ps.rho[i] = rho, ps.h[i] = h_ratio * s, ps.c[i] = c;
+    }
+    const auto pl = pairs_within(ps, 1.05 * s);
+    std::vector<SymMat<1>> C;
+    std::vector<Mat<1>> L;
+    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::RandlesLibersky{}, C, L);
+    auto v = [&](std::size_t k) { return ps.v[k][0]; };
+    for (auto lim : {sph::Limiter::none, sph::Limiter::minmod}) {
+      INFO("h/s " << h_ratio << ", limiter " << sph::limiter_name(lim));
+      std::vector<Vec<1>> da;
+      std::vector<double> de;
+      dissipation_only(ps, pl, sph::RiemannDissipation(1.0, 1.0, lim), {L.data(), nullptr, nullptr},
+                       da, de, C, sph::RandlesLibersky{});
+      auto face = [&](std::size_t k) {  // the reconstructed jump across face k + 1/2
+        const double d = v(k + 1) - v(k);
+        if (lim == sph::Limiter::none || d == 0) return d;
+        const double rl = (v(k) - v(k - 1)) / d, rr = (v(k + 2) - v(k + 1)) / d;
+        return d * std::max(0.0, 1 - 0.5 * (std::clamp(rl, 0.0, 1.0) + std::clamp(rr, 0.0, 1.0)));
+      };
+      for (std::size_t i = 3; i <= 5; ++i)
+        CHECK(da[i][0] == Approx(c / (2 * s) * (face(i) - face(i - 1))).epsilon(1e-12));
+    }
   }
 }

@@ -108,15 +108,17 @@ TEST_CASE("1D flyer plate converges to the exact elastic pulse", "[verification]
 
 TEST_CASE("1D flyer plate with the Riemann dissipation: reconstruction sharpens the pulse",
           "[verification]") {
-  // sph::RiemannDissipation (acoustic pair flux, Z_p = rho c_l) against the exact pulse. First
-  // order it is Monaghan's linear term with alpha = kappa r/h, so it converges as the Monaghan
-  // viscosity does (order ~0.5); with minmod reconstruction of the velocity jump (the corrected
-  // gradient's prediction, low-dissipation-notes.md step B) smooth parts of the history lose
-  // their dissipation and the error falls faster. Measured (L1 at 8/16/32/64 particles):
-  // first order 0.137/0.096/0.068/0.048, minmod 0.102/0.066/0.042/0.027 (order 0.64).
+  // sph::RiemannDissipation (acoustic pair flux, kappa = 2: both characteristics upwinded)
+  // against the exact pulse, beside the Monaghan viscosity of the other tests (alpha = beta =
+  // 1). First order it converges at order 0.5 like any first-order dissipation; minmod
+  // reconstruction of the velocity jump from the corrected gradients (low-dissipation-notes.md,
+  // step B) takes the dissipation off the smooth parts of the history, and a linearly degenerate
+  // front then converges at p / (p + 1) = 2/3 (Banks, Aslam & Rider 2008). Measured, L1 at
+  // 8/16/32/64 particles: first order 0.215/0.155/0.110/0.078, minmod 0.114/0.072/0.045/0.028
+  // (order 0.67, overshoot 2.1/2.0/1.5/0.7 %), Monaghan 0.133/0.093/0.065/0.045.
   cases::FlyerPlateConfig cfg;
   cfg.end_time = 1.6e-6;
-  std::vector<double> first, muscl;
+  std::vector<double> first, muscl, monaghan;
   for (int n : {16, 32}) {
     cfg.spacing = cfg.flyer_thickness / n;
     const auto ex = exact_pulse(cfg, cl_sic);
@@ -129,14 +131,30 @@ TEST_CASE("1D flyer plate with the Riemann dissipation: reconstruction sharpens 
       check_single_run(r, cfg);
       // The elastic run conserves total energy (the dissipation's work is its heat).
       CHECK(max_energy_error(r.energies) < 0.01);
+      // No ringing: the peak stays within 5% above the plateau (issue target; measured 2%).
+      CHECK(r.peak_velocity < 1.05 * cfg.velocity);
       (lim == sph::Limiter::none ? first : muscl).push_back(err);
     }
+    monaghan.push_back(
+        l1_against(cases::run_flyer_plate<Elastic1>(cfg, sic), ex, 6 * ex.w / ex.cl));
   }
-  // Reconstruction cuts the error by more than a third at both spacings, and converges faster.
-  CHECK(muscl[0] < 0.75 * first[0]);
-  CHECK(muscl[1] < 0.70 * first[1]);
-  CHECK(std::log2(muscl[0] / muscl[1]) > std::log2(first[0] / first[1]) + 0.05);
-  CHECK(muscl[1] < 0.05);
+  // Reconstruction halves the first-order error, beats the Monaghan viscosity by a quarter at
+  // 16 and a third at 32 particles, and converges faster than both (order 0.68 measured here).
+  CHECK(muscl[0] < 0.55 * first[0]);
+  CHECK(muscl[1] < 0.50 * first[1]);
+  CHECK(muscl[0] < 0.85 * monaghan[0]);
+  CHECK(muscl[1] < 0.75 * monaghan[1]);
+  const double order = std::log2(muscl[0] / muscl[1]);
+  CHECK(order > 0.6);
+  CHECK(order > std::log2(monaghan[0] / monaghan[1]) + 0.1);
+  // A strength past the dissipation's own Courant limit (kappa c dt / s <= 1) runs: the step
+  // takes that limit (kappa 3 at h/s 1.5 blew up in 90 steps without it).
+  cfg.spacing = cfg.flyer_thickness / 16;
+  cfg.h_ratio = 1.5;
+  cfg.kappa = cfg.kappa_shear = 3.0;
+  const auto r = cases::run_flyer_plate<Riemann1>(cfg, sic);
+  check_single_run(r, cfg);
+  CHECK(r.peak_velocity < 1.05 * cfg.velocity);
 }
 
 TEST_CASE("2D plane-strain flyer plate converges on the centre line", "[verification]") {

@@ -310,6 +310,9 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
     if constexpr (State<S>::template has<field::Damage>)
       if (st.template get<field::Damage>().size() == ps.size())
         in.damage = st.template get<field::Damage>().data();
+    auto& rate = st.template get<field::DissipationRate>();
+    rate.resize(ps.size());
+    in.rate = rate.data();
     auto& Dd = st.template get<field::DissipativeStrainRate>();
     if (pol.viscosity.stress > 0) {
       Dd.resize(ps.size());
@@ -453,6 +456,18 @@ typename S::Real time_step(const State<S>& st, const Clock<typename S::Real>& cl
                            const Policies<S>& pol) {
   using Real = typename S::Real;
   Real dt = pol.integrator.stable_dt(st.particles);
+  if constexpr (sph::is_pairwise<typename S::Viscosity>) {
+    // The Riemann dissipation is explicit damping: stable for dt <= 1 / rate_i at every
+    // particle, rate_i the diagonal of its operator from the last force pass (sph/riemann.hpp;
+    // on a 1D lattice kappa c / s, the upwind scheme's Courant limit), kept at 0.9. It binds
+    // where kappa exceeds about 1 / (cfl h / s) and at corners, where the corrections make the
+    // pair normalisation large (measured: kappa 2.5 at h/s 1.5 and CFL 0.3 blew up in 90 steps
+    // without it, and a 2D corner at kappa 2, h/s 1.5 gained 100x the impact energy).
+    const auto& rate = st.template get<field::DissipationRate>();
+    const Real r = parallel_min<Real>(0, std::min(st.owned(), rate.size()), Real(0),
+                                      [&](std::size_t i) { return -rate[i]; });
+    if (r < Real(0)) dt = std::min(dt, Real(-0.9) / r);
+  }
   const Real springs = std::min(clock.contact_time, clock.boundary_time);
   if constexpr (S::Contact::enabled || S::Boundaries::enabled)
     dt = std::min(dt, Real(2) * Real(pol.integrator.cfl) * springs);

@@ -234,11 +234,15 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
     const Real rhoi = ps.rho[i];
     const M& Ai = A[i];
     M Ci = M::Identity();
-    if constexpr (Corr::enabled && Visc::enabled && !is_pairwise<Visc>) Ci = C[i].matrix();
+    if constexpr (Corr::enabled && Visc::enabled) Ci = C[i].matrix();
+    // The Riemann dissipation's pair normalisation reads M_i = C_i^-1.
+    [[maybe_unused]] M Mi;
+    if constexpr (Corr::enabled && is_pairwise<Visc>) Mi = Ci.inverse();
     V acc = V::Zero();
     Real q = 0;
     [[maybe_unused]] bool slope_i = true;
     [[maybe_unused]] M sigma_i, Ld;
+    [[maybe_unused]] Real rate = 0;
     if constexpr (is_pairwise<Visc>) {
       slope_i = !in.damage || double(in.damage[i]) < visc.first_order_damage;
       if (in.strain_rate) {
@@ -270,10 +274,14 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
             Real fn, ft;
             visc.fractions(e, dn, dt, in.L ? in.L + i : nullptr, in.L ? in.L + j : nullptr, xij,
                            slope_i, slope_j, fn, ft);
-            // |m_j| as below; W' = s r <= 0, uncorrected.
+            // |m_j| as below; W' = s r <= 0, times the pair's symmetric normalisation
+            // gamma = 2 / (e . M_i e + e . M_j e) (1 without correction), sph/riemann.hpp.
             const Real fma = std::abs(fm);
-            const Real Wp = s * r;
+            Real Wp = s * r;
+            if constexpr (Corr::enabled)
+              Wp *= Real(2) / (e.dot(Mi * e) + e.dot(M(C[j].matrix().inverse()) * e));
             const Real coef = fma * Wp / (rhoi * ps.rho[j]);
+            rate -= coef * std::max(Zp, Zs);
             acc.noalias() += coef * ((Zp * fn * dn) * e + (Zs * ft) * dt);
             q -= Real(0.5) * coef * (Zp * fn * dn * dn + Zs * ft * dt.squaredNorm());
             if (in.strain_rate) {
@@ -312,6 +320,7 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
         });
     ps.a[i] = acc;
     if constexpr (is_pairwise<Visc>) {
+      if (in.rate) in.rate[i] = rate;
       if (in.strain_rate) {
         // The strain rate the next material update adds, and now the power its stress will do
         // on it (sigma : D_d / rho <= 0 in sum, the strain energy it removes), so the heat above

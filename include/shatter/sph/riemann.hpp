@@ -13,10 +13,22 @@
 //   dv_i/dt += kappa sum_j m_j / (rho_i rho_j) [Z_p dn' e + Z_s dt'] W'_ij
 //   de_i/dt -= kappa/2 sum_j m_j / (rho_i rho_j) [Z_p dn' dn + Z_s dt' . dt] W'_ij   (>= 0)
 //
-// W'_ij = dW/dr <= 0, uncorrected, so the pair force is antisymmetric (momentum exact) and its
-// work goes into internal energy with a definite sign (the heat is >= 0 because
-// 0 <= dn'/dn <= 1 and likewise for dt). With dn' = dn (no reconstruction) this is a first-order
-// flux: Monaghan's linear term with alpha = kappa r / h, plus the shear damping that term lacks.
+// W'_ij = gamma_ij dW/dr <= 0 with the pair's normalisation gamma_ij = 2 / (e . M_i e +
+// e . M_j e), M = C^-1 the correction's moment matrix (gamma = 1 without correction). Symmetric in
+// i and j, so the pair force is antisymmetric (momentum exact) and its work goes into internal
+// energy with a definite sign (the heat is >= 0 because 0 <= dn'/dn <= 1 and likewise for dt).
+// gamma makes kappa mean the same whatever the kernel and h / spacing: M = sum_j V_j |W'| r e (x)
+// e, so on a 1D lattice gamma = 1 / M and kappa = 1 is exactly the dissipation of the Godunov flux
+// (Z/2 times the jump per face) on the velocity (tests/sph checks it against the grid formula), and
+// in 2D and 3D the same for an isotropic M. At a free surface or corner e . M e only loses the
+// missing neighbours' share, so gamma stays bounded (e . C e would not: C grows in the
+// directions M lacks, and a 2D corner at kappa 2 then blew up). That is half of what each
+// characteristic v +- sigma / Z needs when the dissipation acts on the momentum only (the
+// strain-rate half below is off by default): kappa = 2 upwinds both fully, and only then is the
+// limited scheme free of the ringing a central scheme has behind its fronts (measured on the
+// 1D flyer plate: overshoot 4-9% at kappa = 1, 1-3% at 2). With dn' = dn (no reconstruction)
+// this is a first-order flux: without correction, Monaghan's linear term with
+// alpha = kappa r / h, plus the shear damping that term lacks.
 //
 // Reconstruction (MUSCL, van Leer 1979): each particle's corrected velocity gradient L_k gives
 // the jump it predicts across the pair, delta_k = L_k x_ij (v(x_j) ~ v_k - L_k x_ij); on a 1D
@@ -118,6 +130,10 @@ struct PairInputs {
   /// Output: the dissipative strain rate D_d [1/s] of each row's particle (nullptr: none, the
   /// dissipation acts on the momentum only).
   SymMat<Dim, Real>* strain_rate = nullptr;
+  /// Output: each row's damping rate sum_j m_j / (rho_i rho_j) gamma |W'| max(Z_p, Z_s) [1/s]
+  /// (nullptr: none), the diagonal of the dissipation operator: explicit integration is stable
+  /// for dt <= 1 / rate (solver::time_step keeps 0.9 of it).
+  Real* rate = nullptr;
 };
 
 /// \brief Acoustic Riemann dissipation with limited reconstruction (see the top of this file).
@@ -127,15 +143,16 @@ struct RiemannDissipation {
   static constexpr bool enabled = true;
   static constexpr bool pairwise = true;  ///< the force pass calls pair(), not pi()
   static constexpr const char* name = "riemann";
-  using particle_fields = field::List<field::ViscousHeat, field::VelocityGradient,
-                                      field::ShearSpeed, field::DissipativeStrainRate>;
+  using particle_fields =
+      field::List<field::ViscousHeat, field::VelocityGradient, field::ShearSpeed,
+                  field::DissipationRate, field::DissipativeStrainRate>;
 
   /// Scales of the three parts of the acoustic flux (1: the linearised Riemann solution): the
   /// momentum dissipation of the normal jump (kappa rho c_l) and of the tangential jump
   /// (shear rho c_s), and the strain-rate dissipation of the traction jump (stress / (rho c_l)
   /// normal, stress / (rho c_s) tangential; 0: the dissipation acts on the momentum only).
-  double kappa = 1.0;
-  double shear = 1.0;
+  double kappa = 2.0;
+  double shear = 2.0;
   double stress = 0.0;
   Limiter limiter = Limiter::minmod;
   double first_order_damage = 0.5;  ///< damage at and above which a particle's slope is 0
