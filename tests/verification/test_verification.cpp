@@ -296,6 +296,39 @@ TEST_CASE("Flyer-plate spall: JH-1 with pseudo-springs, damage on and off", "[ve
 }
 
 namespace {
+struct SpallRiemann1 : SchemeDefaults<1> {
+  using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Viscosity = sph::RiemannDissipation;
+};
+}  // namespace
+
+TEST_CASE("Flyer-plate spall with the Riemann dissipation: pseudo-springs, failure and contact",
+          "[verification]") {
+  // The spall test above with sph::RiemannDissipation (kappa 2, minmod; first order at damaged
+  // particles): the dissipation works with failing springs, fragments in contact and the JH-1
+  // failed strength, and gives the same physics. Its sharper fronts do not raise the pullback
+  // toward the material point's 46 m/s: bench/accuracy_vs_time --spall-dissipation measures
+  // 34.0-34.7 m/s from 16 to 128 particles through the flyer (Monaghan: 35.5-37.2), so what
+  // fills the corner of the pullback V is not the front dissipation.
+  cases::FlyerPlateConfig cfg;
+  cfg.end_time = 2.0e-6;
+  const auto r = cases::run_flyer_plate<SpallRiemann1>(cfg, material::presets::sic_jh1());
+  const auto ex = exact_pulse(cfg, cl_jh1);
+  INFO("pullback " << r.pullback.pullback() << " m/s, plane " << r.spall_plane_position_m
+                   << " m, plateau " << r.pullback.plateau << " m/s");
+  CHECK(r.pullback.plateau == Approx(148.0).margin(1.5));
+  REQUIRE(std::isfinite(r.spall_plane_position_m));
+  CHECK(std::abs(r.spall_plane_position_m - 0.5 * ex.wt) < 0.05 * ex.wt);
+  CHECK(r.pullback.recovered);
+  const double dv_material_point = 2 * 0.903e9 / (rho_sic * cl_jh1);
+  CHECK(r.pullback.pullback() > 0.65 * dv_material_point);
+  CHECK(r.pullback.pullback() < 1.05 * dv_material_point);
+  const double p0 = r.momentum.front()[0];
+  for (const auto& p : r.momentum) CHECK(std::abs(p[0] - p0) < 1e-12 * std::abs(p0));
+}
+
+namespace {
 struct Spall2 : SchemeDefaults<2> {
   using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
   using Bonds = bond::PseudoSpring<bond::MeanDamage>;

@@ -13,22 +13,29 @@
 //   dv_i/dt += kappa sum_j m_j / (rho_i rho_j) [Z_p dn' e + Z_s dt'] W'_ij
 //   de_i/dt -= kappa/2 sum_j m_j / (rho_i rho_j) [Z_p dn' dn + Z_s dt' . dt] W'_ij   (>= 0)
 //
-// W'_ij = gamma_ij dW/dr <= 0 with the pair's normalisation gamma_ij = 2 / (e . M_i e +
-// e . M_j e), M = C^-1 the correction's moment matrix (gamma = 1 without correction). Symmetric in
-// i and j, so the pair force is antisymmetric (momentum exact) and its work goes into internal
-// energy with a definite sign (the heat is >= 0 because 0 <= dn'/dn <= 1 and likewise for dt).
-// gamma makes kappa mean the same whatever the kernel and h / spacing: M = sum_j V_j |W'| r e (x)
-// e, so on a 1D lattice gamma = 1 / M and kappa = 1 is exactly the dissipation of the Godunov flux
-// (Z/2 times the jump per face) on the velocity (tests/sph checks it against the grid formula), and
-// in 2D and 3D the same for an isotropic M. At a free surface or corner e . M e only loses the
-// missing neighbours' share, so gamma stays bounded (e . C e would not: C grows in the
-// directions M lacks, and a 2D corner at kappa 2 then blew up). That is half of what each
-// characteristic v +- sigma / Z needs when the dissipation acts on the momentum only (the
-// strain-rate half below is off by default): kappa = 2 upwinds both fully, and only then is the
-// limited scheme free of the ringing a central scheme has behind its fronts (measured on the
-// 1D flyer plate: overshoot 4-9% at kappa = 1, 1-3% at 2). With dn' = dn (no reconstruction)
-// this is a first-order flux: without correction, Monaghan's linear term with
-// alpha = kappa r / h, plus the shear damping that term lacks.
+// W'_ij = gamma_ij dW/dr <= 0, with the pair's normalisation gamma_ij = 2 / (e . M_i e +
+// e . M_j e), M = C^-1 the correction's moment matrix (gamma = 1 without correction). It is
+// symmetric in i and j, so the pair force is antisymmetric (momentum exact) and its work goes
+// into internal energy with a definite sign (the heat is >= 0 because 0 <= dn'/dn <= 1, and
+// likewise for dt).
+//
+// What kappa means. M = sum_j V_j |W'| r e (x) e, so on a 1D lattice gamma = 1 / M and kappa = 1
+// is exactly the Godunov flux's dissipation on the velocity (Z/2 times the jump per face;
+// tests/sph checks it against the grid formula), whatever the kernel and h / spacing; in 2D and
+// 3D the same for an isotropic M. That is half of what each characteristic v +- sigma / Z needs
+// when the dissipation acts on the momentum only (the strain-rate half below is off by
+// default): kappa = 2 upwinds both fully, and only then is the limited scheme free of the
+// ringing a central scheme has behind its fronts (1D flyer plate: overshoot 6-10% at kappa = 1,
+// under 2.5% at 2). At a free surface or corner e . M e only loses the missing neighbours'
+// share, so gamma stays bounded (e . C e would not: C grows in the directions M lacks, and a 2D
+// corner at kappa 2 blew up with it). With dn' = dn (no reconstruction) this is a first-order
+// flux: without correction, Monaghan's linear term with alpha = kappa r / h, plus the shear
+// damping that term lacks.
+//
+// Stability: the dissipation is explicit damping; solver::time_step keeps dt <= 0.9 / rate_i,
+// rate_i = sum_j m_j / (rho_i rho_j) gamma |W'| max(Z_p, Z_s) the diagonal of its operator
+// (kappa c / s on a 1D lattice, the upwind Courant limit; about twice that in 2D, where it
+// shortens the step below the CFL one at kappa 2).
 //
 // Reconstruction (MUSCL, van Leer 1979): each particle's corrected velocity gradient L_k gives
 // the jump it predicts across the pair, delta_k = L_k x_ij (v(x_j) ~ v_k - L_k x_ij); on a 1D
@@ -52,8 +59,9 @@
 // with the pass's heat, which it balances exactly:
 //   de_i/dt += sigma_i : D_d,i / rho_i - 1/2 sum_j m_j / (rho_i rho_j) W'_ij [fn tau_n^2 / Z_p
 //              + ft |tau_t|^2 / Z_s].
-// Measured on the 1D flyer plate it removes the ringing that reconstruction of the velocity
-// alone leaves behind the fronts, but it shifts the free-surface plateau by 2-4 % (the surface
+// Measured on the 1D flyer plate at kappa = 1 it removes the ringing that reconstruction leaves
+// behind the fronts (as kappa = 2 does without it), but it shifts the free-surface plateau by
+// 2-4 % (the surface
 // particle's one-sided traction jump: a free surface needs its own boundary flux, sigma* = 0,
 // which the pair sum does not give), so it stays an option until that boundary term exists.
 #include <algorithm>
