@@ -80,6 +80,15 @@ flyer_test(bad_threads flyer_plate --threads 1.5)
 expect(bad_threads "--threads: '1.5' is not a whole number")
 set_tests_properties(example_flyer_plate_bad_spacing example_flyer_plate_bad_velocity
                      example_flyer_plate_missing_value PROPERTIES FAIL_REGULAR_EXPRESSION "179769")
+# The Riemann dissipation from the command line: the elastic 1D pulse at 16 particles through
+# the flyer (bench/README.md: L1 0.072 with minmod, kappa 2; 0.093 with the Monaghan
+# viscosity), and its kernel restriction.
+flyer_test(riemann_1d flyer_plate --dim 1 --material elastic --end-time 1.6e-6
+           --dissipation riemann --out ${out}/riemann_1d)
+expect(riemann_1d "L1 difference from the elastic pulse 0\\.07[0-9]")
+flyer_test(riemann_kernel flyer_plate --dim 1 --dissipation riemann --kernel cubic-spline
+           --out ${out}/riemann_kernel)
+expect(riemann_kernel "--dissipation riemann is built with the Wendland C2 kernel only")
 # More threads than cores: accepted, with a warning.
 cmake_host_system_information(RESULT cores QUERY NUMBER_OF_LOGICAL_CORES)
 math(EXPR too_many "${cores} + 1")

@@ -37,6 +37,7 @@ struct Options {
   sc::FlyerPlateConfig cfg;
   std::string material = "sic-jh1", flyer_material, target_material;  // empty: --material
   std::string kernel = "wendland-c2", out = "out/flyer_plate", damage = "on", dim = "2";
+  std::string dissipation = "monaghan", limiter = "minmod";
   std::string vtk_format = "binary";
   int threads = 0;
   double rho = 3215.0, E = 449e9, nu = 0.16;  // SiC (chapter section 7.4)
@@ -49,10 +50,13 @@ struct Options {
 // each body's update runs on its concrete type, unused types cost an empty loop.
 // F: Cartesian (1D, plane strain, 3D) or r-z with the axis along x (--dim axisymmetric: disc
 // on disc, the axis y = 0 a symmetry plane).
-template <int Dim, class K, class F = shatter::formulation::Cartesian>
+// V: the Monaghan viscosity or the Riemann dissipation (--dissipation riemann).
+template <int Dim, class K, class F = shatter::formulation::Cartesian,
+          class V = shatter::sph::MonaghanViscosity>
 struct Scheme : shatter::SchemeDefaults<Dim> {
   using Kernel = K;
   using Formulation = F;
+  using Viscosity = V;
   using Contact = shatter::contact::BasicPenaltyContact<F>;
   using Boundaries = std::conditional_t<std::is_same_v<F, shatter::formulation::Cartesian>,
                                         shatter::boundary::None,
@@ -143,8 +147,11 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
   params.set("spacing_m", o.cfg.spacing)
       .set("h_ratio", o.cfg.h_ratio)
       .set("end_time_s", o.cfg.end_time)
+      .set("dissipation", o.dissipation)
       .set("alpha", o.cfg.alpha)
       .set("beta", o.cfg.beta)
+      .set("kappa", o.cfg.kappa)
+      .set("limiter", shatter::sph::limiter_name(o.cfg.limiter))
       .set("cfl", o.cfg.cfl)
       .set("contact_kappa", o.cfg.contact_kappa)
       .set("threads", shatter::thread_count())
@@ -247,9 +254,9 @@ void check_fits(const sc::FlyerPlateEstimate& est, int dim, double end_time) {
   std::fflush(stdout);
 }
 
-template <int Dim, class K, class F>
+template <int Dim, class K, class F, class V = shatter::sph::MonaghanViscosity>
 int by_material(const Options& o) {
-  using S = Scheme<Dim, K, F>;
+  using S = Scheme<Dim, K, F, V>;
   // The material types are known only inside visit_material; there the bodies are added and
   // nothing else, so the estimate and the run are compiled once per scheme.
   const auto add_bodies = [&](shatter::Simulation<S>& sim, const sc::FlyerPlateConfig& cfg) {
@@ -278,6 +285,10 @@ int by_material(const Options& o) {
 
 template <int Dim, class F = shatter::formulation::Cartesian>
 int by_kernel(const Options& o) {
+  // The Riemann dissipation's kappa is normalised by the corrections, so its results do not
+  // depend on the kernel (bench/README.md): it is compiled for the default kernel only.
+  if (o.dissipation == "riemann")
+    return by_material<Dim, shatter::kernel::WendlandC2, F, shatter::sph::RiemannDissipation>(o);
   if (o.kernel == "cubic-spline") return by_material<Dim, shatter::kernel::CubicSpline, F>(o);
   if (o.kernel == "wendland-c4") return by_material<Dim, shatter::kernel::WendlandC4, F>(o);
   return by_material<Dim, shatter::kernel::WendlandC2, F>(o);
@@ -359,6 +370,18 @@ int main(int argc, char** argv) {
   app.add_option("--beta", o.cfg.beta,
                  "Monaghan viscosity beta [default: 0.5 elastic, 1 with a failure model]")
       ->check(sc::non_negative());
+  app.add_option("--dissipation", o.dissipation,
+                 "Shock dissipation: monaghan (alpha, beta) or riemann (acoustic Riemann flux "
+                 "with limited reconstruction: kappa, limiter; Wendland C2 only)")
+      ->check(CLI::IsMember({"monaghan", "riemann"}))
+      ->capture_default_str();
+  app.add_option("--kappa", o.cfg.kappa,
+                 "Riemann dissipation: impedance scale (2 upwinds both characteristics)")
+      ->check(sc::in_range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--limiter", o.limiter, "Riemann dissipation: slope limiter")
+      ->check(CLI::IsMember({"none", "minmod", "van-leer", "mc", "superbee"}))
+      ->capture_default_str();
   app.add_option("--contact-kappa", o.cfg.contact_kappa,
                  "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
       ->check(sc::positive())
@@ -383,6 +406,16 @@ int main(int argc, char** argv) {
   const double visc = elastic ? 0.5 : 1.0;  // the same with damage off
   if (!app.count("--alpha")) o.cfg.alpha = visc;
   if (!app.count("--beta")) o.cfg.beta = visc;
+  o.cfg.kappa_shear = o.cfg.kappa;
+  o.cfg.limiter = shatter::sph::limiter_from(o.limiter);
+  if (o.dissipation == "riemann" && app.count("--kernel") && o.kernel != "wendland-c2") {
+    fmt::print(stderr,
+               "flyer_plate: --dissipation riemann is built with the Wendland C2 kernel only "
+               "(its results do not depend on the kernel), not --kernel {}\n",
+               o.kernel);
+    return 2;
+  }
+  if (o.dissipation == "riemann") o.kernel = "wendland-c2";
   return cases::guarded("flyer_plate", [&] {
     o.cfg.validate(o.dim == "axisymmetric" ? 2 : std::stoi(o.dim));
     std::filesystem::create_directories(o.out);
