@@ -459,10 +459,10 @@ typename S::Real time_step(const State<S>& st, const Clock<typename S::Real>& cl
   if constexpr (sph::is_pairwise<typename S::Viscosity>) {
     // The Riemann dissipation is explicit damping: stable for dt <= 1 / rate_i at every
     // particle, rate_i the diagonal of its operator from the last force pass (sph/riemann.hpp;
-    // on a 1D lattice kappa c / s, the upwind scheme's Courant limit), kept at 0.9. It binds
-    // where kappa exceeds about 1 / (cfl h / s) and at corners, where the corrections make the
-    // pair normalisation large (measured: kappa 2.5 at h/s 1.5 and CFL 0.3 blew up in 90 steps
-    // without it, and a 2D corner at kappa 2, h/s 1.5 gained 100x the impact energy).
+    // on a 1D lattice kappa c / s, the upwind scheme's Courant limit), kept at 0.9. In 1D it
+    // binds where kappa exceeds about 1 / (cfl h / s) (measured: kappa 2.5 at h/s 1.5 and CFL
+    // 0.3 blew up in 90 steps without it); in 2D it is the sufficient (Gershgorin) bound, about
+    // half the CFL step at kappa 2 and some 1.7x below the interior's own limit.
     const auto& rate = st.template get<field::DissipationRate>();
     const Real r = parallel_min<Real>(0, std::min(st.owned(), rate.size()), Real(0),
                                       [&](std::size_t i) { return -rate[i]; });
