@@ -108,6 +108,7 @@ SHATTER_FIELD(PlasticWork, "plastic_work", "J/kg", particle, Real);
 SHATTER_FIELD(ViscousHeat, "viscous_heat", "J/kg", particle, Real);
 SHATTER_FIELD(VelocityGradient, "velocity_gradient", "1/s", particle, Mat<Dim, Real>);
 SHATTER_FIELD(ShearSpeed, "shear_wave_speed", "m/s", particle, Real);
+SHATTER_FIELD(MomentMatrix, "moment_matrix", "", particle, SymMat<Dim, Real>);
 SHATTER_FIELD(DissipationRate, "dissipation_rate", "1/s", particle, Real);
 SHATTER_FIELD(DissipativeStrainRate, "dissipative_strain_rate", "1/s", particle, SymMat<Dim, Real>);
 SHATTER_FIELD(Damage, "damage", "", particle, float);

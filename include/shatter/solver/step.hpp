@@ -306,6 +306,11 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
   sph::PairInputs<S::dim, Real> in;
   if constexpr (sph::is_pairwise<typename S::Viscosity>) {
     in.L = st.template get<field::VelocityGradient>().data();
+    if constexpr (S::Correction::enabled) {
+      auto& moment = st.template get<field::MomentMatrix>();
+      sph::moment_matrices(C, moment);
+      in.moment = moment.data();
+    }
     in.shear_speed = st.template get<field::ShearSpeed>().data();
     if constexpr (State<S>::template has<field::Damage>)
       if (st.template get<field::Damage>().size() == ps.size())

@@ -24,6 +24,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "shatter/core/error.hpp"
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
 #include "shatter/core/types.hpp"
@@ -229,15 +230,17 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
                      Weights weights = {}, PairInputs<Dim, Real> in = {}) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
+  if constexpr (Corr::enabled && is_pairwise<Visc>)
+    if (!in.moment)
+      throw Error(
+          "force_pair_pass: the Riemann dissipation with a correction needs the moment "
+          "matrices (PairInputs::moment, sph::moment_matrices)");
   parallel_for(begin, end, [&](std::size_t i) {
     const V vi = ps.v[i];
     const Real rhoi = ps.rho[i];
     const M& Ai = A[i];
     M Ci = M::Identity();
     if constexpr (Corr::enabled && Visc::enabled) Ci = C[i].matrix();
-    // The Riemann dissipation's pair normalisation reads M_i = C_i^-1.
-    [[maybe_unused]] M Mi;
-    if constexpr (Corr::enabled && is_pairwise<Visc>) Mi = Ci.inverse();
     V acc = V::Zero();
     Real q = 0;
     [[maybe_unused]] bool slope_i = true;
@@ -279,7 +282,7 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
             const Real fma = std::abs(fm);
             Real Wp = s * r;
             if constexpr (Corr::enabled)
-              Wp *= Real(2) / (e.dot(Mi * e) + e.dot(M(C[j].matrix().inverse()) * e));
+              Wp *= Real(2) / (e.dot(in.moment[i].matrix() * e) + e.dot(in.moment[j].matrix() * e));
             const Real coef = fma * Wp / (rhoi * ps.rho[j]);
             rate -= coef * std::max(Zp, Zs);
             acc.noalias() += coef * ((Zp * fn * dn) * e + (Zs * ft) * dt);
@@ -358,6 +361,13 @@ void force_pass(Particles<Dim, Real>& ps, const neighbour::PairList& pairs, cons
   const SymMat<Dim, Real> I = SymMat<Dim, Real>::identity();
   parallel_for(0, n,
                [&](std::size_t i) { A[i] = stress_factor<Corr>(ps, i, Corr::enabled ? C[i] : I); });
+  std::vector<SymMat<Dim, Real>> moment;
+  if constexpr (Corr::enabled && is_pairwise<Visc>) {
+    if (!in.moment) {
+      moment_matrices(C, moment);
+      in.moment = moment.data();
+    }
+  }
   force_pair_pass<K, Corr>(ps, pairs, C, visc, A, heat, weights, in);
 }
 

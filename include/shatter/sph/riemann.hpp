@@ -68,9 +68,11 @@
 #include <cmath>
 #include <cstdint>
 #include <string_view>
+#include <vector>
 
 #include "shatter/core/error.hpp"
 #include "shatter/core/fields.hpp"
+#include "shatter/core/parallel.hpp"
 #include "shatter/core/types.hpp"
 
 namespace shatter::sph {
@@ -142,7 +144,19 @@ struct PairInputs {
   /// (nullptr: none), the diagonal of the dissipation operator: explicit integration is stable
   /// for dt <= 1 / rate (solver::time_step keeps 0.9 of it).
   Real* rate = nullptr;
+  /// The corrections' moment matrices M = C^-1 (moment_matrices), for the pair normalisation;
+  /// required with a correction.
+  const SymMat<Dim, Real>* moment = nullptr;
 };
+
+/// \brief M_i = C_i^-1 for every particle [dimensionless]: the moment matrices the Riemann
+/// dissipation's pair normalisation reads, formed once per particle rather than once per pair.
+template <int Dim, class Real>
+void moment_matrices(const std::vector<SymMat<Dim, Real>>& C, std::vector<SymMat<Dim, Real>>& M) {
+  M.resize(C.size());
+  parallel_for(0, C.size(),
+               [&](std::size_t i) { M[i] = SymMat<Dim, Real>::from(C[i].matrix().inverse()); });
+}
 
 /// \brief Acoustic Riemann dissipation with limited reconstruction (see the top of this file).
 /// Fields: the cumulative heat (energy budget), the velocity gradient of pass 1 (the slopes)
@@ -153,7 +167,7 @@ struct RiemannDissipation {
   static constexpr const char* name = "riemann";
   using particle_fields =
       field::List<field::ViscousHeat, field::VelocityGradient, field::ShearSpeed,
-                  field::DissipationRate, field::DissipativeStrainRate>;
+                  field::MomentMatrix, field::DissipationRate, field::DissipativeStrainRate>;
 
   /// Scales of the three parts of the acoustic flux (1: the linearised Riemann solution): the
   /// momentum dissipation of the normal jump (kappa rho c_l) and of the tangential jump
