@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <sstream>
@@ -62,6 +63,29 @@ inline std::vector<long> take_list(int& argc, char** argv, const std::string& na
   }
   argc = kept;
   return fallback;
+}
+
+/// \brief The sweep of a pair-loop microbenchmark: --particles, --threads, --dim.
+struct Sweep {
+  std::vector<long> particles, threads, dims;
+};
+
+/// \brief Takes --particles (`smoke_particles` with --smoke, else 1e4, 1e5, 1e6), --threads
+/// (1, 2) and --dim (2, 3) from the arguments; prints the error naming `program` and returns
+/// false on a malformed list.
+inline bool take_sweep(int& argc, char** argv, const char* program, bool smoke,
+                       long smoke_particles, Sweep& s) {
+  try {
+    s.particles = take_list(
+        argc, argv, "--particles",
+        smoke ? std::vector<long>{smoke_particles} : std::vector<long>{10'000, 100'000, 1'000'000});
+    s.threads = take_list(argc, argv, "--threads", {1, 2});
+    s.dims = take_list(argc, argv, "--dim", {2, 3});
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return false;
+  }
+  return true;
 }
 
 /// \brief Adds the "min" statistic (with --benchmark_repetitions): the fastest repetition.

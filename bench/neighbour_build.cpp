@@ -123,17 +123,9 @@ void register_dim(const std::vector<long>& particles, const std::vector<long>& t
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   const bool smoke = bench::take_flag(argc, argv, "--smoke");
-  std::vector<long> particles, threads, dims;
-  try {
-    particles = bench::take_list(
-        argc, argv, "--particles",
-        smoke ? std::vector<long>{2'000} : std::vector<long>{10'000, 100'000, 1'000'000});
-    threads = bench::take_list(argc, argv, "--threads", {1, 2});
-    dims = bench::take_list(argc, argv, "--dim", {2, 3});
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "neighbour_build: %s\n", e.what());
-    return 2;
-  }
+  bench::Sweep sweep;
+  if (!bench::take_sweep(argc, argv, "neighbour_build", smoke, 2'000, sweep)) return 2;
+  const auto& [particles, threads, dims] = sweep;
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   for (const long d : dims) {
     if (d == 2) register_dim<2>(particles, threads);

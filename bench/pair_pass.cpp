@@ -203,17 +203,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   const bool smoke = bench::take_flag(argc, argv, "--smoke");
   const bool random = bench::take_flag(argc, argv, "--random-order") || smoke;
-  std::vector<long> particles, threads, dims;
-  try {
-    particles = bench::take_list(
-        argc, argv, "--particles",
-        smoke ? std::vector<long>{1'000} : std::vector<long>{10'000, 100'000, 1'000'000});
-    threads = bench::take_list(argc, argv, "--threads", {1, 2});
-    dims = bench::take_list(argc, argv, "--dim", {2, 3});
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pair_pass: %s\n", e.what());
-    return 2;
-  }
+  bench::Sweep sweep;
+  if (!bench::take_sweep(argc, argv, "pair_pass", smoke, 1'000, sweep)) return 2;
+  const auto& [particles, threads, dims] = sweep;
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const std::vector<bool> orders =
       random ? std::vector<bool>{false, true} : std::vector<bool>{false};
