@@ -52,12 +52,12 @@ def main():
         fw = [float(rows[i]["wall_s"]) for i in front]
         fe = [float(rows[i]["l1_error"]) for i in front]
         ax.plot(fw, fe, "k-", lw=1.2, label="Pareto front")
-        print(f"{dim}D Pareto front (wall s, L1, spacing mm, h/s, alpha=beta, policies):")
+        print(f"{dim}D Pareto front (wall s, L1, spacing mm, h/s, alpha=beta or kappa, policies):")
         for i in front:
             r = rows[i]
             print(f"  {float(r['wall_s']):8.3f}  {float(r['l1_error']):.4f}  "
                   f"{float(r['spacing_m']) * 1e3:.4g}  {float(r['h_ratio']):.2f}  "
-                  f"{float(r['alpha_beta']):.2f}  {labels[i]}")
+                  f"{float(r['dissipation_strength']):.2f}  {labels[i]}")
         for target in (0.02, 0.05):
             ax.axhline(target, color="0.6", ls=":", lw=1)
         ax.set_xscale("log")
