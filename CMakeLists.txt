@@ -62,6 +62,10 @@ if(PROJECT_IS_TOP_LEVEL)
   add_library(shatter::cases ALIAS shatter_cases)
   target_include_directories(shatter_cases INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/examples)
   target_link_libraries(shatter_cases INTERFACE shatter_dev)
+  # Scene and material files (examples/common/scene_file.hpp, material_file.hpp) are JSON, read
+  # with Debian's nlohmann-json3: a dependency of the examples' layer, never of the core headers.
+  find_package(nlohmann_json 3.11 REQUIRED)
+  target_link_libraries(shatter_cases INTERFACE nlohmann_json::nlohmann_json)
   if(SHATTER_BUILD_EXAMPLES OR SHATTER_BUILD_BENCH)
     find_package(CLI11 REQUIRED)
   endif()

@@ -11,6 +11,7 @@ packages=(
   catch2                          # tests (v2.13)
   libbenchmark-dev                # the microbenchmarks (Google Benchmark 1.7)
   libcli11-dev                    # command lines of the examples and benchmarks
+  nlohmann-json3-dev              # scene and material files of the examples (JSON)
   ccache                          # compiler cache, picked up by the top-level CMakeLists
   python3-matplotlib              # the examples' plot scripts (for /usr/bin/python3)
   clang-format                    # the format check in .ci/run
