@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -111,13 +112,30 @@ inline CLI::Validator given() {
   return CLI::Validator([](std::string& text) { return detail::missing_value(text); }, "");
 }
 
+/// \brief A value as text that reads back to the same value: for a double the shortest such
+/// text (fmt's "{}"), where CLI11's default text keeps six significant digits.
+template <class T>
+std::string exact_text(const T& v) {
+  if constexpr (std::is_floating_point_v<T>)
+    return fmt::format("{}", v);
+  else
+    return CLI::detail::to_string(v);
+}
+/// \brief app.add_option(name, v, help) with its default captured exactly (exact_text), so that
+/// --help, run.json and the scene files (--dump-defaults, scene.json) hold the value the program
+/// runs with, digit for digit.
+template <class T>
+CLI::Option* option(CLI::App& app, const std::string& name, T& v, const std::string& help) {
+  return app.add_option(name, v, help)
+      ->default_function([&v] { return exact_text(v); })
+      ->capture_default_str();
+}
+
 /// \brief The --vtk-format option: binary (raw appended, the default) or ascii.
 inline CLI::Option* add_vtk_format_option(CLI::App& app, std::string& format) {
-  return app
-      .add_option("--vtk-format", format,
-                  "VTK snapshots: binary (raw appended, compact and exact) or ascii (readable)")
-      ->check(CLI::IsMember({"binary", "ascii"}))
-      ->capture_default_str();
+  return option(app, "--vtk-format", format,
+                "VTK snapshots: binary (raw appended, compact and exact) or ascii (readable)")
+      ->check(CLI::IsMember({"binary", "ascii"}));
 }
 /// \brief The VTK format that --vtk-format names.
 inline shatter::io::VtkFormat vtk_format(const std::string& format) {

@@ -3,6 +3,7 @@
 // run.json: the record every example writes into each output folder before it runs, so that
 // the folder says what produced it. Keys:
 //
+// clang-format off
 // | key | what |
 // |---|---|
 // | `program` | the program's file name (argv[0] without its folder) |
@@ -13,14 +14,17 @@
 // | `command_line` | argv, every argument as given |
 // | `working_directory`, `output_directory` | absolute paths |
 // | `date_utc` | when the run started, ISO 8601, e.g. "2026-12-17T18:09:09Z" |
-// | `host`, `cores`, `threads` | the machine's name and cores, and the OpenMP threads the run uses
-// | | `options` | every command-line option with the value the program runs with (given, default,
-// or resolved after parsing, e.g. a viscosity that depends on the material): numbers, booleans for
-// flags, text; keyed by the long name without dashes | | `config` | what the program adds about
-// this folder's run (e.g. which backing), or {} |
+// | `host`, `cores`, `threads` | the machine's name and cores, and the OpenMP threads the run uses |
+// | `options` | every command-line option with the value the program runs with (given, default, or resolved after parsing, e.g. a viscosity that depends on the material): numbers, booleans for flags, text; keyed by the long name without dashes |
+// | `scene_file` | the scene file given with --scene (absolute), or null |
+// | `config` | what the program adds about this folder's run (e.g. which backing), or {} |
+// clang-format on
 //
-// Values the program did not receive as text are printed by CLI11 with six significant digits;
-// the exact values are in `command_line` and in summary.json's parameters.
+// Programs with scene files (common/scene_file.hpp) also write scene.json beside it: the run as a
+// scene, every option at the value the program runs with, which --scene or shatter_run replays.
+//
+// Defaults added with cases::option (common/options.hpp) are written exactly (the shortest text
+// that reads back to the same double); others as CLI11 prints them (six significant digits).
 #include <unistd.h>
 
 #include <algorithm>
@@ -39,6 +43,7 @@
 #include <shatter/version.hpp>
 
 #include "common/build_info.hpp"
+#include "common/scene_file.hpp"
 
 namespace cases {
 
@@ -155,9 +160,15 @@ inline void write_run_json(const std::string& dir, CLI::App& app, int argc, char
       .set("host", std::string(host))
       .set("cores", int(std::max(1u, std::thread::hardware_concurrency())))
       .set("threads", shatter::thread_count())
-      .set("options", options_json(app))
-      .set("config", config);
+      .set("options", options_json(app));
+  if (const auto scene = scene_path(app))
+    r.set("scene_file", *scene);
+  else
+    r.set_null("scene_file");
+  r.set("config", config);
   r.write((fs::path(dir) / "run.json").string());
+  if (std::dynamic_pointer_cast<SceneFile>(app.get_config_formatter()))
+    write_effective_scene(dir, app);
 }
 
 }  // namespace cases

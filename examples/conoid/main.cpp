@@ -17,6 +17,7 @@
 
 #include "common/options.hpp"
 #include "common/run_record.hpp"
+#include "common/scene_file.hpp"
 #include "conoid/case.hpp"
 
 namespace sc = cases;
@@ -180,6 +181,13 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       .set("half_model", cfg.half)
       .set("formulation", cfg.axisymmetric ? "axisymmetric" : "plane-strain")
       .set("cfl", cfg.cfl)
+      .set("h_ratio", cfg.h_ratio)
+      .set("alpha", cfg.alpha)
+      .set("beta", cfg.beta)
+      .set("hourglass", cfg.hourglass)
+      .set("max_gain_growth", cfg.max_gain_growth)
+      .set("contact_kappa", cfg.contact_kappa)
+      .set("damage", cfg.damage)
       .set("threads", shatter::thread_count());
   s.set("parameters", p);
   s.write(out + "/summary.json");
@@ -189,7 +197,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
 
 int main(int argc, char** argv) {
   sc::ConoidConfig cfg;
-  std::string out = "out/conoid", backing = "both", edges = "free", half = "on",
+  std::string out = "out/conoid", backing = "both", edges = "free", half = "on", damage = "on",
               formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6",
               vtk_format = "binary";
   double thick = 6e-3, thin = 3e-3;
@@ -201,11 +209,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> presets;
   for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
   auto num = [&](const char* name, double& v, const char* what) {
-    app.add_option(name, v, what)->check(cases::positive())->capture_default_str();
+    sc::option(app, name, v, what)->check(cases::positive());
   };
-  app.add_option("--backing", backing, "Which backings to run")
-      ->check(CLI::IsMember({"thick", "thin", "both"}))
-      ->capture_default_str();
+  sc::option(app, "--backing", backing, "Which backings to run")
+      ->check(CLI::IsMember({"thick", "thin", "both"}));
   num("--tile-thickness", cfg.tile_thickness, "SiC tile thickness [m]");
   num("--thick-backing", thick, "Thick backing [m]");
   num("--thin-backing", thin, "Thin backing [m]");
@@ -217,55 +224,61 @@ int main(int argc, char** argv) {
   num("--end-time", cfg.end_time, "End time [s]");
   num("--interface-strength", cfg.interface_strength, "Interface tensile strength [Pa]");
   num("--interface-shear-strength", cfg.interface_shear_strength, "Interface shear strength [Pa]");
-  app.add_option("--interface-fracture-energy", cfg.interface_fracture_energy,
-                 "Interface fracture energy [J/m^2] (0: breaks at onset)")
-      ->check(cases::non_negative())
-      ->capture_default_str();
+  sc::option(app, "--interface-fracture-energy", cfg.interface_fracture_energy,
+             "Interface fracture energy [J/m^2] (0: breaks at onset)")
+      ->check(cases::non_negative());
   for (auto [opt, v] : {std::pair{"--projectile-material", &cfg.projectile_material},
                         {"--tile-material", &cfg.tile_material},
                         {"--backing-material", &cfg.backing_material}})
-    app.add_option(opt, *v, "Material preset")
-        ->check(CLI::IsMember(presets))
-        ->capture_default_str();
-  app.add_option("--interface-friction", cfg.interface_friction,
-                 "Interface friction: shear strength gained per unit compression, and the "
-                 "tile-backing Coulomb coefficient after debond")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--friction", cfg.friction, "Coulomb coefficient projectile-tile")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--fragment-friction", cfg.fragment_friction, "Coulomb coefficient of fragments")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--edges", edges, "Backing edges: free, or clamped (outer 3 spacings held)")
-      ->check(CLI::IsMember({"free", "clamped"}))
-      ->capture_default_str();
-  app.add_option("--formulation", formulation,
-                 "plane-strain (the chapter's strip, energies per metre) or axisymmetric (a rod of "
-                 "diameter --projectile-width on a round tile and backing of diameter --width, "
-                 "energies in J)")
-      ->check(CLI::IsMember({"plane-strain", "axisymmetric"}))
-      ->capture_default_str();
-  app.add_option("--half", half, "on: half model with a symmetry plane; off: full")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app.add_option("--snapshots", snapshots, "Comma-separated snapshot and VTK times [s]")
-      ->capture_default_str();
+    sc::option(app, opt, *v, "Material preset")->check(CLI::IsMember(presets));
+  sc::option(app, "--interface-friction", cfg.interface_friction,
+             "Interface friction: shear strength gained per unit compression, and the "
+             "tile-backing Coulomb coefficient after debond")
+      ->check(cases::non_negative());
+  sc::option(app, "--friction", cfg.friction, "Coulomb coefficient projectile-tile")
+      ->check(cases::non_negative());
+  sc::option(app, "--fragment-friction", cfg.fragment_friction, "Coulomb coefficient of fragments")
+      ->check(cases::non_negative());
+  sc::option(app, "--edges", edges, "Backing edges: free, or clamped (outer 3 spacings held)")
+      ->check(CLI::IsMember({"free", "clamped"}));
+  sc::option(app, "--formulation", formulation,
+             "plane-strain (the chapter's strip, energies per metre) or axisymmetric (a rod of "
+             "diameter --projectile-width on a round tile and backing of diameter --width, "
+             "energies in J)")
+      ->check(CLI::IsMember({"plane-strain", "axisymmetric"}));
+  sc::option(app, "--half", half, "on: half model with a symmetry plane; off: full")
+      ->check(CLI::IsMember({"on", "off"}));
+  sc::option(app, "--snapshots", snapshots, "Comma-separated snapshot and VTK times [s]");
+  // The scheme's numbers, as the deep target's (the same scheme with a clampable edge).
+  sc::option(app, "--damage", damage, "on: damage, failure and spring breaking; off: none")
+      ->check(CLI::IsMember({"on", "off"}));
+  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(cases::non_negative());
+  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(cases::non_negative());
+  sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
+      ->check(cases::in_range(1.0, 3.0));
+  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(cases::in_range(1e-3, 1.0));
+  sc::option(app, "--hourglass", cfg.hourglass,
+             "Hourglass-control coefficient of the tile's fixed stencil (0: off)")
+      ->check(cases::non_negative());
+  sc::option(app, "--max-gain-growth", cfg.max_gain_growth,
+             "How far a particle's gradient-correction gain may grow over its intact value")
+      ->check(cases::in_range(1.0, 1e6));
+  sc::option(app, "--contact-kappa", cfg.contact_kappa,
+             "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
+      ->check(cases::positive());
   sc::add_vtk_format_option(app, vtk_format);
-  app.add_option("--out", out, "Output directory")->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads (0: all)")
-      ->check(cases::threads_option())
-      ->capture_default_str();
+  sc::option(app, "--out", out, "Output directory");
+  sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
+  sc::add_scene_options(app, "conoid");
   CLI11_PARSE(app, argc, argv);
   cases::warn_threads("conoid", threads);
   return sc::guarded("conoid", [&] {
     cfg.clamped = edges == "clamped";
     cfg.half = half == "on";
+    cfg.damage = damage == "on";
     cfg.axisymmetric = formulation == "axisymmetric";
     cfg.snapshots = sc::parse_times(snapshots, "conoid");
-    if (!app.count("--snapshots"))
-      std::erase_if(cfg.snapshots, [&](double t) { return t > cfg.end_time * (1 + 1e-9); });
+    sc::drop_after_end(cfg.snapshots, cfg.end_time, argc, argv, app, "conoid");
     std::vector<std::pair<std::string, double>> runs;
     if (backing != "thin") runs.emplace_back("thick", thick);
     if (backing != "thick") runs.emplace_back("thin", thin);

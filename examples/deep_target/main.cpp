@@ -16,6 +16,7 @@
 
 #include "common/options.hpp"
 #include "common/run_record.hpp"
+#include "common/scene_file.hpp"
 #include "deep_target/case.hpp"
 
 namespace sc = cases;
@@ -163,87 +164,58 @@ int main(int argc, char** argv) {
       "depth."};
   std::vector<std::string> presets;
   for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
-  app.add_option("--projectile-width", cfg.projectile_width, "Projectile width [m]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--projectile-length", cfg.projectile_length, "Projectile length [m]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--target-width", cfg.target_width, "Target width [m]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--target-depth", cfg.target_depth, "Target depth (thickness) [m]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--velocity", cfg.velocity, "Impact velocity [m/s]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--spacing", cfg.spacing, "Particle spacing of both bodies [m]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--projectile-material", cfg.projectile_material, "Projectile material preset")
-      ->check(CLI::IsMember(presets))
-      ->capture_default_str();
-  app.add_option("--target-material", cfg.target_material,
-                 "Target material preset (sic-jh1: table 7.1, rate constant C = 0.009)")
-      ->check(CLI::IsMember(presets))
-      ->capture_default_str();
-  app.add_option("--friction", cfg.friction,
-                 "Coulomb coefficient between projectile and target (0: frictionless)")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--fragment-friction", cfg.fragment_friction,
-                 "Coulomb coefficient between separated target fragments (SiC failed slope)")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--hourglass", cfg.hourglass,
-                 "Hourglass-control coefficient of the target's fixed stencil (0: off)")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--max-gain-growth", cfg.max_gain_growth,
-                 "How far a particle's gradient-correction gain may grow over its intact value")
-      ->check(cases::in_range(1.0, 1e6))
-      ->capture_default_str();
-  app.add_option("--damage", damage, "on: damage, failure and spring breaking; off: none")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app.add_option("--failed-pairs", failed_pairs,
-                 "on: failed springs carry compression and shear until they open; off: a broken "
-                 "spring ends the interaction")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app.add_option("--formulation", formulation,
-                 "plane-strain (the chapter's strip, energies per metre) or axisymmetric (a rod of "
-                 "diameter --projectile-width on a cylinder of diameter --target-width, energies "
-                 "in J)")
-      ->check(CLI::IsMember({"plane-strain", "axisymmetric"}))
-      ->capture_default_str();
-  app.add_option("--half", half, "on: half model with a symmetry plane on the axis; off: full")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app.add_option("--end-time", cfg.end_time, "End time [s]")
-      ->check(cases::positive())
-      ->capture_default_str();
-  app.add_option("--snapshots", snapshots,
-                 "Comma-separated times of the damage snapshots and VTK frames [s]")
-      ->capture_default_str();
-  app.add_option("--alpha", cfg.alpha, "Monaghan viscosity alpha")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--beta", cfg.beta, "Monaghan viscosity beta")
-      ->check(cases::non_negative())
-      ->capture_default_str();
-  app.add_option("--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
-      ->check(cases::in_range(1.0, 3.0))
-      ->capture_default_str();
-  app.add_option("--cfl", cfg.cfl, "Courant number")
-      ->check(cases::in_range(1e-3, 1.0))
-      ->capture_default_str();
+  sc::option(app, "--projectile-width", cfg.projectile_width, "Projectile width [m]")
+      ->check(cases::positive());
+  sc::option(app, "--projectile-length", cfg.projectile_length, "Projectile length [m]")
+      ->check(cases::positive());
+  sc::option(app, "--target-width", cfg.target_width, "Target width [m]")->check(cases::positive());
+  sc::option(app, "--target-depth", cfg.target_depth, "Target depth (thickness) [m]")
+      ->check(cases::positive());
+  sc::option(app, "--velocity", cfg.velocity, "Impact velocity [m/s]")->check(cases::positive());
+  sc::option(app, "--spacing", cfg.spacing, "Particle spacing of both bodies [m]")
+      ->check(cases::positive());
+  sc::option(app, "--projectile-material", cfg.projectile_material, "Projectile material preset")
+      ->check(CLI::IsMember(presets));
+  sc::option(app, "--target-material", cfg.target_material,
+             "Target material preset (sic-jh1: table 7.1, rate constant C = 0.009)")
+      ->check(CLI::IsMember(presets));
+  sc::option(app, "--friction", cfg.friction,
+             "Coulomb coefficient between projectile and target (0: frictionless)")
+      ->check(cases::non_negative());
+  sc::option(app, "--fragment-friction", cfg.fragment_friction,
+             "Coulomb coefficient between separated target fragments (SiC failed slope)")
+      ->check(cases::non_negative());
+  sc::option(app, "--hourglass", cfg.hourglass,
+             "Hourglass-control coefficient of the target's fixed stencil (0: off)")
+      ->check(cases::non_negative());
+  sc::option(app, "--max-gain-growth", cfg.max_gain_growth,
+             "How far a particle's gradient-correction gain may grow over its intact value")
+      ->check(cases::in_range(1.0, 1e6));
+  sc::option(app, "--damage", damage, "on: damage, failure and spring breaking; off: none")
+      ->check(CLI::IsMember({"on", "off"}));
+  sc::option(app, "--failed-pairs", failed_pairs,
+             "on: failed springs carry compression and shear until they open; off: a broken "
+             "spring ends the interaction")
+      ->check(CLI::IsMember({"on", "off"}));
+  sc::option(app, "--formulation", formulation,
+             "plane-strain (the chapter's strip, energies per metre) or axisymmetric (a rod of "
+             "diameter --projectile-width on a cylinder of diameter --target-width, energies "
+             "in J)")
+      ->check(CLI::IsMember({"plane-strain", "axisymmetric"}));
+  sc::option(app, "--half", half, "on: half model with a symmetry plane on the axis; off: full")
+      ->check(CLI::IsMember({"on", "off"}));
+  sc::option(app, "--end-time", cfg.end_time, "End time [s]")->check(cases::positive());
+  sc::option(app, "--snapshots", snapshots,
+             "Comma-separated times of the damage snapshots and VTK frames [s]");
+  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(cases::non_negative());
+  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(cases::non_negative());
+  sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
+      ->check(cases::in_range(1.0, 3.0));
+  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(cases::in_range(1e-3, 1.0));
   sc::add_vtk_format_option(app, vtk_format);
-  app.add_option("--out", out, "Output directory")->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads (0: all)")
-      ->check(cases::threads_option())
-      ->capture_default_str();
+  sc::option(app, "--out", out, "Output directory");
+  sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
+  sc::add_scene_options(app, "deep_target");
   CLI11_PARSE(app, argc, argv);
   cases::warn_threads("deep_target", threads);
   return sc::guarded("deep_target", [&] {
@@ -252,8 +224,7 @@ int main(int argc, char** argv) {
     cfg.axisymmetric = formulation == "axisymmetric";
     cfg.failed_pairs = failed_pairs == "on";
     cfg.snapshots = sc::parse_times(snapshots, "deep target");
-    if (!app.count("--snapshots"))  // the default times that fall within the run
-      std::erase_if(cfg.snapshots, [&](double t) { return t > cfg.end_time * (1 + 1e-9); });
+    sc::drop_after_end(cfg.snapshots, cfg.end_time, argc, argv, app, "deep_target");
     cfg.validate();
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);

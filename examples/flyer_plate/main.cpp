@@ -25,6 +25,7 @@
 
 #include "common/options.hpp"
 #include "common/run_record.hpp"
+#include "common/scene_file.hpp"
 #include "flyer_plate/case.hpp"
 
 namespace sc = cases;
@@ -315,88 +316,66 @@ int main(int argc, char** argv) {
   const std::string mat_help =
       "elastic (SiC, E 449 GPa, nu 0.16) or a preset of material_point (sic-jh1 is the chapter's "
       "table 7.1)";
-  app.add_option("--material", o.material, "Material of flyer and target: " + mat_help)
-      ->check(CLI::IsMember(materials))
-      ->capture_default_str();
+  sc::option(app, "--material", o.material, "Material of flyer and target: " + mat_help)
+      ->check(CLI::IsMember(materials));
   app.add_option("--flyer-material", o.flyer_material, "Flyer material [default: --material]")
       ->check(CLI::IsMember(materials));
   app.add_option("--target-material", o.target_material, "Target material [default: --material]")
       ->check(CLI::IsMember(materials));
-  app.add_option("--damage", o.damage,
-                 "on: damage, tensile failure and spring breaking; off: the whole failure "
-                 "algorithm switched off")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app.add_option("--dim", o.dim,
-                 "1 (uniaxial strain), 2 (plane strain), 3, or axisymmetric (a disc flyer on a "
-                 "disc target, the experiment's geometry: the axis along x, radius width/2; "
-                 "energies in J)")
-      ->check(CLI::IsMember({"1", "2", "3", "axisymmetric"}))
-      ->capture_default_str();
+  sc::option(app, "--damage", o.damage,
+             "on: damage, tensile failure and spring breaking; off: the whole failure "
+             "algorithm switched off")
+      ->check(CLI::IsMember({"on", "off"}));
+  sc::option(app, "--dim", o.dim,
+             "1 (uniaxial strain), 2 (plane strain), 3, or axisymmetric (a disc flyer on a "
+             "disc target, the experiment's geometry: the axis along x, radius width/2; "
+             "energies in J)")
+      ->check(CLI::IsMember({"1", "2", "3", "axisymmetric"}));
   const auto length = sc::positive("m");
-  app.add_option("--velocity", o.cfg.velocity, "Impact velocity [m/s]")
-      ->check(sc::positive("m/s"))
-      ->capture_default_str();
-  app.add_option("--flyer-thickness", o.cfg.flyer_thickness, "Flyer thickness w [m]")
-      ->check(length)
-      ->capture_default_str();
-  app.add_option("--target-thickness", o.cfg.target_thickness, "Target thickness [m]")
-      ->check(length)
-      ->capture_default_str();
-  app.add_option("--width", o.cfg.width, "Plate width (y) in 2D and 3D [m]")
-      ->check(length)
-      ->capture_default_str();
+  sc::option(app, "--velocity", o.cfg.velocity, "Impact velocity [m/s]")
+      ->check(sc::positive("m/s"));
+  sc::option(app, "--flyer-thickness", o.cfg.flyer_thickness, "Flyer thickness w [m]")
+      ->check(length);
+  sc::option(app, "--target-thickness", o.cfg.target_thickness, "Target thickness [m]")
+      ->check(length);
+  sc::option(app, "--width", o.cfg.width, "Plate width (y) in 2D and 3D [m]")->check(length);
   app.add_option("--depth", o.cfg.depth, "Plate depth (z) in 3D [m] [default: the width]")
       ->check(length);
-  app.add_option("--spacing", o.cfg.spacing, "Particle spacing [m]")
-      ->check(length)
-      ->capture_default_str();
+  sc::option(app, "--spacing", o.cfg.spacing, "Particle spacing [m]")->check(length);
   // Defaults from bench/accuracy_vs_time (bench/README.md): on the 2D error-against-time Pareto
   // front every point has h/s = 1.5 and, for the elastic pulse, alpha = beta = 0.5; Wendland C2
   // is within 0.2% of the cubic spline there and free of the pairing instability.
   o.cfg.h_ratio = 1.5;
-  app.add_option("--h-ratio", o.cfg.h_ratio, "Smoothing length / spacing")
-      ->check(sc::in_range(0.5, 4.0))
-      ->capture_default_str();
-  app.add_option("--kernel", o.kernel, "Smoothing kernel")
-      ->check(CLI::IsMember({"cubic-spline", "wendland-c2", "wendland-c4"}))
-      ->capture_default_str();
-  app.add_option("--end-time", o.cfg.end_time, "End time [s]")
-      ->check(sc::positive("s"))
-      ->capture_default_str();
+  sc::option(app, "--h-ratio", o.cfg.h_ratio, "Smoothing length / spacing")
+      ->check(sc::in_range(0.5, 4.0));
+  sc::option(app, "--kernel", o.kernel, "Smoothing kernel")
+      ->check(CLI::IsMember({"cubic-spline", "wendland-c2", "wendland-c4"}));
+  sc::option(app, "--end-time", o.cfg.end_time, "End time [s]")->check(sc::positive("s"));
   app.add_option("--alpha", o.cfg.alpha,
                  "Monaghan viscosity alpha [default: 0.5 elastic, 1 with a failure model]")
       ->check(sc::non_negative());
   app.add_option("--beta", o.cfg.beta,
                  "Monaghan viscosity beta [default: 0.5 elastic, 1 with a failure model]")
       ->check(sc::non_negative());
-  app.add_option("--dissipation", o.dissipation,
-                 "Shock dissipation: monaghan (alpha, beta) or riemann (acoustic Riemann flux "
-                 "with limited reconstruction: kappa, limiter; Wendland C2 only)")
-      ->check(CLI::IsMember({"monaghan", "riemann"}))
-      ->capture_default_str();
-  app.add_option("--kappa", o.cfg.kappa,
-                 "Riemann dissipation: impedance scale (2 upwinds both characteristics)")
-      ->check(sc::in_range(0.0, 10.0))
-      ->capture_default_str();
-  app.add_option("--limiter", o.limiter, "Riemann dissipation: slope limiter")
-      ->check(CLI::IsMember({"none", "minmod", "van-leer", "mc", "superbee"}))
-      ->capture_default_str();
-  app.add_option("--contact-kappa", o.cfg.contact_kappa,
-                 "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
-      ->check(sc::positive())
-      ->capture_default_str();
-  app.add_option("--cfl", o.cfg.cfl, "Courant number")
-      ->check(sc::in_range(1e-3, 1.0))
-      ->capture_default_str();
-  app.add_option("--snapshot-interval", o.snapshot_interval, "VTK snapshot interval [s]")
-      ->check(sc::positive("s"))
-      ->capture_default_str();
+  sc::option(app, "--dissipation", o.dissipation,
+             "Shock dissipation: monaghan (alpha, beta) or riemann (acoustic Riemann flux "
+             "with limited reconstruction: kappa, limiter; Wendland C2 only)")
+      ->check(CLI::IsMember({"monaghan", "riemann"}));
+  sc::option(app, "--kappa", o.cfg.kappa,
+             "Riemann dissipation: impedance scale (2 upwinds both characteristics)")
+      ->check(sc::in_range(0.0, 10.0));
+  sc::option(app, "--limiter", o.limiter, "Riemann dissipation: slope limiter")
+      ->check(CLI::IsMember({"none", "minmod", "van-leer", "mc", "superbee"}));
+  sc::option(app, "--contact-kappa", o.cfg.contact_kappa,
+             "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
+      ->check(sc::positive());
+  sc::option(app, "--cfl", o.cfg.cfl, "Courant number")->check(sc::in_range(1e-3, 1.0));
+  sc::option(app, "--snapshot-interval", o.snapshot_interval, "VTK snapshot interval [s]")
+      ->check(sc::positive("s"));
   sc::add_vtk_format_option(app, o.vtk_format);
-  app.add_option("--out", o.out, "Output directory")->check(sc::given())->capture_default_str();
-  app.add_option("--threads", o.threads, "OpenMP threads (0: all)")
-      ->check(sc::threads_option())
-      ->capture_default_str();
+  sc::option(app, "--out", o.out, "Output directory")->check(sc::given());
+  sc::option(app, "--threads", o.threads, "OpenMP threads (0: all)")->check(sc::threads_option());
+  sc::add_scene_options(app, "flyer_plate");
   CLI11_PARSE(app, argc, argv);
   sc::warn_threads("flyer_plate", o.threads);
   // The elastic pulse is most accurate at alpha = beta = 0.5; a brittle model needs 1: with 0.5

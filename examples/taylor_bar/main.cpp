@@ -17,6 +17,7 @@
 
 #include "common/options.hpp"
 #include "common/run_record.hpp"
+#include "common/scene_file.hpp"
 #include "taylor_bar/case.hpp"
 
 namespace sc = cases;
@@ -131,50 +132,29 @@ int main(int argc, char** argv) {
   std::vector<std::string> presets;
   for (auto n : shatter::material::presets::preset_names())
     if (std::string_view(n).ends_with("-jc")) presets.emplace_back(n);
-  app.add_option("--formulation", cfg.formulation, "axisymmetric (r-z) or 3d (quarter model)")
-      ->check(CLI::IsMember({"axisymmetric", "3d"}))
-      ->capture_default_str();
-  app.add_option("--material", cfg.material, "Johnson-Cook material preset")
-      ->check(CLI::IsMember(presets))
-      ->capture_default_str();
-  app.add_option("--length", cfg.length, "Bar length L0 [m]")
-      ->check(CLI::Range(1e-4, 10.0))
-      ->capture_default_str();
-  app.add_option("--diameter", cfg.diameter, "Bar diameter D0 [m]")
-      ->check(CLI::Range(1e-4, 10.0))
-      ->capture_default_str();
-  app.add_option("--velocity", cfg.velocity, "Impact velocity [m/s]")
-      ->check(CLI::Range(1e-3, 1e4))
-      ->capture_default_str();
-  app.add_option("--spacing", cfg.spacing, "Particle spacing [m]")
-      ->check(CLI::Range(1e-6, 1.0))
-      ->capture_default_str();
-  app.add_option("--friction", cfg.friction, "Coulomb coefficient on the wall (0: frictionless)")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
-  app.add_option("--end-time", cfg.end_time, "End time [s]")
-      ->check(CLI::Range(1e-9, 1e-2))
-      ->capture_default_str();
-  app.add_option("--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
-      ->check(CLI::Range(1.0, 3.0))
-      ->capture_default_str();
-  app.add_option("--cfl", cfg.cfl, "Courant number")
-      ->check(CLI::Range(1e-3, 1.0))
-      ->capture_default_str();
-  app.add_option("--alpha", cfg.alpha, "Monaghan viscosity alpha")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
-  app.add_option("--beta", cfg.beta, "Monaghan viscosity beta")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
-  app.add_option("--snapshot-interval", snapshot_interval, "VTK snapshot interval [s]")
-      ->check(CLI::Range(1e-9, 1.0))
-      ->capture_default_str();
+  sc::option(app, "--formulation", cfg.formulation, "axisymmetric (r-z) or 3d (quarter model)")
+      ->check(CLI::IsMember({"axisymmetric", "3d"}));
+  sc::option(app, "--material", cfg.material, "Johnson-Cook material preset")
+      ->check(CLI::IsMember(presets));
+  sc::option(app, "--length", cfg.length, "Bar length L0 [m]")->check(CLI::Range(1e-4, 10.0));
+  sc::option(app, "--diameter", cfg.diameter, "Bar diameter D0 [m]")->check(CLI::Range(1e-4, 10.0));
+  sc::option(app, "--velocity", cfg.velocity, "Impact velocity [m/s]")
+      ->check(CLI::Range(1e-3, 1e4));
+  sc::option(app, "--spacing", cfg.spacing, "Particle spacing [m]")->check(CLI::Range(1e-6, 1.0));
+  sc::option(app, "--friction", cfg.friction, "Coulomb coefficient on the wall (0: frictionless)")
+      ->check(CLI::Range(0.0, 10.0));
+  sc::option(app, "--end-time", cfg.end_time, "End time [s]")->check(CLI::Range(1e-9, 1e-2));
+  sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
+      ->check(CLI::Range(1.0, 3.0));
+  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(CLI::Range(1e-3, 1.0));
+  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(CLI::Range(0.0, 10.0));
+  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(CLI::Range(0.0, 10.0));
+  sc::option(app, "--snapshot-interval", snapshot_interval, "VTK snapshot interval [s]")
+      ->check(CLI::Range(1e-9, 1.0));
   sc::add_vtk_format_option(app, vtk_format);
-  app.add_option("--out", out, "Output directory")->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads (0: all)")
-      ->check(CLI::Range(0, 4096))
-      ->capture_default_str();
+  sc::option(app, "--out", out, "Output directory");
+  sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(CLI::Range(0, 4096));
+  sc::add_scene_options(app, "taylor_bar");
   CLI11_PARSE(app, argc, argv);
   return sc::guarded("taylor_bar", [&] {
     cfg.validate();

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+// Scene files (examples/common/scene_file.hpp): a scene sets the options a command line would,
+// units convert to SI, the command line overrides a scene, and every error names the file, the
+// key path, the value and what was expected.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "common/options.hpp"
+#include "common/scene_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A command line like an example's: numbers with units, an on/off option, a list, a material.
+struct Program {
+  CLI::App app{"test program"};
+  double velocity = 715, spacing = 1e-3 / 3, strength = 483e6, kappa = 1, depth = 0;
+  std::string half = "on", snapshots = "2e-6,12e-6", material = "sic-jh1", out = "out/x";
+  int threads = 0;
+  Program() {
+    cases::option(app, "--velocity", velocity, "Impact velocity [m/s]")
+        ->check(cases::positive("m/s"));
+    cases::option(app, "--spacing", spacing, "Particle spacing [m]")->check(cases::positive("m"));
+    cases::option(app, "--interface-strength", strength, "Interface strength [Pa]")
+        ->check(cases::positive("Pa"));
+    app.add_option("--depth", depth, "Plate depth [m] [default: the width]")
+        ->check(cases::positive("m"));
+    cases::option(app, "--contact-kappa", kappa, "Penalty stiffness factor")
+        ->check(cases::positive());
+    cases::option(app, "--half", half, "Half model")->check(CLI::IsMember({"on", "off"}));
+    cases::option(app, "--snapshots", snapshots, "Snapshot times [s]");
+    cases::option(app, "--tile-material", material, "Material preset")
+        ->check(CLI::IsMember({"sic-jh1", "b4c-jh2"}));
+    cases::option(app, "--out", out, "Output directory");
+    cases::option(app, "--threads", threads, "OpenMP threads");
+    cases::add_scene_options(app, "conoid");
+  }
+  /// Parses `args` (argv[0] added); throws CLI::ParseError as the program would report it.
+  void parse(std::vector<std::string> args) {
+    args.insert(args.begin(), "program");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    app.parse(int(argv.size()), argv.data());
+  }
+};
+
+/// A scene file in a fresh temporary folder, removed at the end of the test.
+struct SceneOnDisk {
+  fs::path dir, path;
+  explicit SceneOnDisk(const std::string& text, const std::string& name = "scene.json") {
+    dir = fs::temp_directory_path() /
+          ("shatter-scene-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+    fs::create_directories(dir);
+    path = dir / name;
+    std::ofstream(path) << text;
+  }
+  ~SceneOnDisk() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+};
+
+std::string scene(const std::string& options, const std::string& head = "") {
+  return "{ \"format\": \"shatter-scene\", \"version\": 1, \"case\": \"conoid\"," + head +
+         " \"options\": {" + options + "} }";
+}
+
+/// The message of the parse error that `args` give with scene `text`, or "" if none.
+std::string error_of(const std::string& text, std::vector<std::string> extra = {}) {
+  SceneOnDisk f(text);
+  Program p;
+  std::vector<std::string> args{"--scene", f.path.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  try {
+    p.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("scene values set the options, in SI or converted from their units", "[scene]") {
+  SceneOnDisk f(scene(R"("velocity": "0.75 km/s", "spacing": "0.25 mm",
+    // a comment, as the dumped scenes have
+    "interface-strength": "0.5 GPa", "half": false, "snapshots": ["2 us", 5e-6, "8 us"],
+    "contact-kappa": 2, "depth": "3 cm")"));
+  Program p;
+  p.parse({"--scene", f.path.string()});
+  CHECK(p.velocity == 750.0);
+  CHECK(p.spacing == 0.25e-3);  // 0.25 x 1e-3 rounds to the double nearest 0.25e-3
+  CHECK(p.strength == 0.5e9);
+  CHECK(p.half == "off");
+  CHECK(p.kappa == 2.0);
+  CHECK(p.depth == 3e-2);  // its unit is the first bracketed unit of its help text
+  CHECK(p.snapshots == "2e-06,5e-06,8e-06");  // "2 us" converted, 5e-6 as written
+}
+
+TEST_CASE("a value with a unit is the double nearest the number meant", "[scene]") {
+  // 0.9 x 1e-3 is one ulp off 0.9e-3 (and 0.11 x 1e-6 off 0.11e-6): the units are applied to
+  // the decimal text, as if the value had been typed in SI.
+  REQUIRE(0.9 * 1e-3 != 0.9e-3);
+  SceneOnDisk f(scene(R"("spacing": "0.9 mm", "snapshots": ["0.11 us", "0.17 us"])"));
+  Program p;
+  p.parse({"--scene", f.path.string()});
+  CHECK(p.spacing == 0.9e-3);
+  CHECK(cases::parse_times(p.snapshots, "t") == std::vector<double>{0.11e-6, 0.17e-6});
+}
+
+TEST_CASE("the command line overrides a scene, option by option", "[scene]") {
+  SceneOnDisk f(scene(R"("velocity": 500, "spacing": 1e-3)"));
+  Program p;
+  p.parse({"--scene", f.path.string(), "--spacing", "2e-3"});
+  CHECK(p.velocity == 500.0);  // from the scene
+  CHECK(p.spacing == 2e-3);    // from the command line
+  CHECK(p.strength == 483e6);  // the default: in neither
+}
+
+TEST_CASE("a dumped scene reads back to the same values, digit for digit", "[scene]") {
+  Program a;
+  a.parse({"--spacing", "0.0003333333333333333", "--velocity", "701.25"});
+  const std::string dumped = a.app.config_to_str(true, true);
+  CHECK(dumped.find("// Impact velocity [m/s] (accepts > 0 [m/s])") != std::string::npos);
+  CHECK(dumped.find("\"out\"") == std::string::npos);  // run choices are not scene values
+  CHECK(dumped.find("// \"depth\": not set") != std::string::npos);  // no default: a comment
+  SceneOnDisk f(dumped);
+  Program b;
+  b.parse({"--scene", f.path.string()});
+  CHECK(b.spacing == a.spacing);
+  CHECK(b.spacing == 1e-3 / 3);  // CLI11's own default text would keep 6 digits: 0.000333333
+  CHECK(b.velocity == 701.25);
+  CHECK(cases::parse_times(b.snapshots, "b") == cases::parse_times(a.snapshots, "a"));
+  CHECK(b.strength == a.strength);
+}
+
+TEST_CASE("scene errors name the file, the key path, the value and what was expected", "[scene]") {
+  using Catch::Matchers::Contains;
+  // An unknown option, with the nearest name.
+  const std::string typo = error_of(scene(R"("velocty": 700)"));
+  CHECK_THAT(typo, Contains("options.velocty: unknown option") &&
+                       Contains("did you mean \"velocity\"?") && Contains("scene.json"));
+  // A value out of range: the option's own validator, under the key path.
+  CHECK_THAT(error_of(scene(R"("velocity": -5)")), Contains("options.velocity") &&
+                                                       Contains("-5 is out of range") &&
+                                                       Contains("> 0 [m/s]"));
+  CHECK_THAT(error_of(scene(R"("velocity": "fast")")),
+             Contains("options.velocity") && Contains("'fast' is not a number"));
+  CHECK_THAT(error_of(scene(R"("tile-material": "sic-jh3")")),
+             Contains("options.tile-material") && Contains("sic-jh3"));
+  // Units: the wrong dimension, an unknown unit, a unit where the option takes none.
+  CHECK_THAT(error_of(scene(R"("velocity": "6 mm")")),
+             Contains("options.velocity") && Contains("\"6 mm\" is a length, not a velocity"));
+  CHECK_THAT(error_of(scene(R"("spacing": "6 furlongs")")),
+             Contains("options.spacing") && Contains("unknown unit 'furlongs'") &&
+                 Contains("known units: m, cm, mm"));
+  CHECK_THAT(error_of(scene(R"("contact-kappa": "2 mm")")),
+             Contains("options.contact-kappa") && Contains("takes a number without a unit"));
+  CHECK_THAT(error_of(scene(R"("snapshots": ["2 us", true])")),
+             Contains("options.snapshots[1]: true is not a number or a text"));
+  // The head of the file.
+  CHECK_THAT(error_of(R"({ "format": "shatter-scene", "version": 2, "case": "conoid" })"),
+             Contains("version: 2 is not supported: this build reads version 1"));
+  CHECK_THAT(error_of(R"({ "format": "shatter-scene", "version": 1, "case": "deep_target" })"),
+             Contains("case: \"deep_target\" is not this program's case: expected \"conoid\""));
+  CHECK_THAT(error_of(R"({ "format": "shatter-material", "version": 1, "case": "conoid" })"),
+             Contains("format: \"shatter-material\" is not a scene file's"));
+  CHECK_THAT(error_of(R"({ "version": 1, "case": "conoid" })"), Contains("format: missing"));
+  CHECK_THAT(error_of(scene("", R"( "optoins": {},)")),
+             Contains("optoins: unknown key; a scene has format, version, case"));
+  CHECK_THAT(error_of("{ \"format\": \"shatter-scene\",\n  \"version\": 1,,\n}"),
+             Contains("is not valid JSON") && Contains("line 2"));
+  // Run choices belong on the command line.
+  CHECK_THAT(error_of(scene(R"("out": "elsewhere")")),
+             Contains("options.out: not a scene value: give --out on the command line"));
+  CHECK_THAT(error_of(scene(R"("threads": 4)")), Contains("options.threads: not a scene value"));
+  // Objects only as materials; null is no value.
+  CHECK_THAT(error_of(scene(R"("velocity": {"a": 1})")),
+             Contains("options.velocity: an object is a value of material options only"));
+  CHECK_THAT(error_of(scene(R"("velocity": null)")),
+             Contains("options.velocity: null is not a value"));
+  // A scene that is fine gives no error.
+  CHECK(error_of(scene(R"("velocity": 700)")).empty());
+}
+
+TEST_CASE("a material file named in a scene is found relative to the scene", "[scene]") {
+  SceneOnDisk f(scene(R"("tile-material": "materials/b4c.json")"));
+  CLI::App app{"t"};
+  std::string material;
+  app.add_option("--tile-material", material, "Material");
+  cases::add_scene_options(app, "conoid");
+  std::vector<std::string> args{"program", "--scene", f.path.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  app.parse(int(argv.size()), argv.data());
+  CHECK(fs::path(material) == (f.dir / "materials/b4c.json").lexically_normal());
+}
