@@ -2,7 +2,8 @@
 #pragma once
 // What the examples' command lines and summaries share: validators of numeric options with
 // readable messages, the machine's cores and available memory, snapshot-time lists, time labels
-// of file names, the scheme's policy names for the summary, and the exit status of bad input.
+// of file names, the scheme's policy names for the summary, the material option (a preset, a
+// material file or inline JSON), and the exit status of bad input.
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +27,8 @@
 #include <shatter/io/vtk.hpp>
 #include <shatter/solver/scheme.hpp>
 #include <shatter/version.hpp>
+
+#include "common/material_file.hpp"
 
 namespace cases {
 
@@ -109,6 +112,19 @@ inline CLI::Validator whole_in(long lo, long hi) {
 /// otherwise take the next flag, e.g. "--out --dim 2" writing into a folder named "--dim").
 inline CLI::Validator given() {
   return CLI::Validator([](std::string& text) { return detail::missing_value(text); }, "");
+}
+
+/// \brief A CLI11 validator of a material reference: a preset name, a material file or inline
+/// JSON ({...}); the message is visit_material's (file, key path, value, what was expected) and
+/// an unknown name lists the presets.
+inline CLI::Validator material_option() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (auto m = detail::missing_value(text); !m.empty())
+          return m + ": expected a material (a preset, a material file or inline JSON)";
+        return material_error(text);
+      },
+      "MATERIAL: a preset (" + detail::preset_list() + "), a material file or inline JSON");
 }
 
 /// \brief The --vtk-format option: binary (raw appended, the default) or ascii.
