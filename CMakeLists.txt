@@ -20,6 +20,9 @@ target_link_libraries(shatter INTERFACE Eigen3::Eigen fmt::fmt)
 # Installation: headers, exported target, config and version files.
 install(TARGETS shatter EXPORT shatterTargets)
 install(DIRECTORY include/shatter DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The presets as material files (materials/README.md), for the examples' --material options.
+install(DIRECTORY materials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/shatter/materials
+        FILES_MATCHING PATTERN "*.json" PATTERN "README.md")
 install(EXPORT shatterTargets NAMESPACE shatter:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shatter)
 configure_package_config_file(cmake/shatterConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/shatterConfig.cmake
