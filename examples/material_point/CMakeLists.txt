@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 add_executable(material_point main.cpp)
-target_link_libraries(material_point PRIVATE shatter_dev shatter_build_info CLI11::CLI11)
+target_link_libraries(material_point PRIVATE shatter::cases shatter_build_info CLI11::CLI11)
 if(SHATTER_BUILD_TESTS)
   add_test(NAME example_material_point_list COMMAND material_point --preset list)
   add_test(NAME example_material_point_run

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Drives one material point of a preset along a strain path and writes its history and the
-// model's strength envelopes as CSV; plot.py turns them into a PNG of sigma_eq against P.
+// Drives one material point (a preset, a material file or inline JSON) along a strain path and
+// writes its history and the model's strength envelopes as CSV; plot.py turns them into a PNG of
+// sigma_eq against P. --export-material prints a material's file form (materials/*.json).
 #include <fmt/format.h>
 #include <fmt/os.h>
 #include <CLI/CLI.hpp>
@@ -8,6 +9,8 @@
 #include <filesystem>
 #include <string>
 
+#include "common/material_file.hpp"
+#include "common/options.hpp"
 #include "common/run_record.hpp"
 #include "shatter/material/material_point.hpp"
 #include "shatter/material/presets.hpp"
@@ -16,7 +19,8 @@ namespace mat = shatter::material;
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Drive one material point of a preset along a prescribed strain path.\n"
+      "Drive one material point along a prescribed strain path. The material is a preset, a\n"
+      "material file (materials/README.md) or its JSON text.\n"
       "Writes OUT/material_point.csv (strain,pressure_pa,von_mises_pa,stress_xx_pa,damage,\n"
       "plastic_strain,bulking_pa,phase_fraction) and OUT/envelope.csv (pressure_pa,intact_pa,\n"
       "failed_pa); `/usr/bin/python3 plot.py OUT` draws OUT/material_point.png.\n"
@@ -24,9 +28,17 @@ int main(int argc, char** argv) {
       "positive: axial ln(L0/L) for uniaxial-strain/stress, volumetric ln(rho/rho0) for\n"
       "hydrostatic, the simple-shear amount gamma for shear. Pressure compression positive,\n"
       "stress_xx tension positive, SI units."};
-  std::string preset, path_name = "uniaxial-strain", out = "material_point_out";
+  std::string preset, path_name = "uniaxial-strain", out = "material_point_out", export_name;
   mat::PathOptions<double> opt;
-  app.add_option("--preset", preset, "material preset, or 'list' to print them")->required();
+  app.add_option("--material,--preset", preset,
+                 "material: a preset, a material file or inline JSON; 'list' prints the presets")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& text) { return text == "list" ? "" : cases::material_error(text); },
+          "MATERIAL"));
+  app.add_option("--export-material", export_name,
+                 "print the material's file form (JSON) under this name and exit")
+      ->check(cases::given());
   app.add_option("--path", path_name, "uniaxial-strain | uniaxial-stress | hydrostatic | shear")
       ->check(CLI::IsMember({"uniaxial-strain", "uniaxial-stress", "hydrostatic", "shear"}));
   app.add_option("--strain-max", opt.strain_max, "peak |strain| of the loading leg (0, 2)")
@@ -44,9 +56,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    if (!export_name.empty()) {
+      cases::visit_material(preset, [&](const auto& model) {
+        fmt::print("{}\n", cases::material_json(model, export_name).dump(2));
+      });
+      return 0;
+    }
     opt.path = mat::parse_strain_path(path_name);
     mat::validate(opt);
-    mat::presets::visit_preset(preset, [&](const auto& model) {
+    cases::visit_material(preset, [&](const auto& model) {
       std::filesystem::create_directories(out);
       cases::write_run_json(out, app, argc, argv,
                             shatter::io::JsonObject().set("model", std::string(model.name())));
