@@ -29,6 +29,11 @@ foreach(src IN LISTS shatter_module_tests)
   catch_discover_tests(${name} PROPERTIES LABELS ${label})
 endforeach()
 
+# The material-file test reads the shipped materials/*.json.
+if(TARGET test_materialfile)
+  target_compile_definitions(test_materialfile PRIVATE SHATTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 # Every public header compiles on its own.
 file(GLOB_RECURSE shatter_public_headers CONFIGURE_DEPENDS
      RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/shatter/*.hpp)
