@@ -481,8 +481,7 @@ ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
   r.cl_backing = preset_longitudinal_speed(cfg.backing_material);
   if (cfg.clamped) {
     double rho = 0;
-    material::presets::visit_preset(cfg.backing_material,
-                                    [&](const auto& m) { rho = m.reference_density(); });
+    visit_material(cfg.backing_material, [&](const auto& m) { rho = m.reference_density(); });
     const double held = cfg.clamp_width > 0 ? cfg.clamp_width : 3 * s;
     sim.boundaries.clamp(std::uint16_t(bb), half_w - held, rho * r.cl_backing * r.cl_backing,
                          cfg.contact_kappa);

@@ -38,6 +38,8 @@
 #include <shatter/sph/hourglass.hpp>
 #include <shatter/sph/interaction.hpp>
 
+#include "common/material_file.hpp"
+
 namespace cases {
 
 using namespace shatter;
@@ -492,21 +494,21 @@ inline std::vector<VelocityStep> velocity_steps(const std::vector<double>& t,
   return out;
 }
 
-/// \brief Adds the body `b` made of material preset `name` to `sim` (the concrete model is known
-/// only here, so the run itself is compiled once for every pair of presets).
+/// \brief Adds the body `b` made of material `name` (a preset, a material file or inline JSON) to
+/// `sim` (the concrete model is known only here, so the run itself is compiled once for every
+/// pair of presets); a material whose type the scheme's material::Set lacks is a ParameterError.
 template <class S>
 std::size_t add_preset_body(Simulation<S>& sim, const scene::Body<2>& b, const std::string& name,
                             bool damage) {
   std::size_t index = 0;
-  material::presets::visit_preset(
+  visit_material_in<typename S::Materials>(
       name, [&](const auto& model) { index = sim.add_body(b, model); }, damage);
   return index;
 }
 
 inline double preset_longitudinal_speed(const std::string& name) {
   double c = 0;
-  material::presets::visit_preset(name,
-                                  [&](const auto& m) { c = material::longitudinal_speed(m); });
+  visit_material(name, [&](const auto& m) { c = material::longitudinal_speed(m); });
   return c;
 }
 

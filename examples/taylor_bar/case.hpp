@@ -28,6 +28,8 @@
 #include <shatter/solver/health.hpp>
 #include <shatter/solver/simulation.hpp>
 
+#include "common/material_file.hpp"
+
 namespace cases {
 
 using namespace shatter;
@@ -99,7 +101,7 @@ struct TaylorConfig {
     require(beta >= 0, w, "beta", beta, "[0, inf)");
     require_positive(w, "wall kappa", wall_kappa);
     bool jc = false;
-    material::presets::visit_preset(material, [&](const auto& m) {
+    visit_material(material, [&](const auto& m) {
       jc = requires {
         m.params().A;
         m.params().T_melt;
@@ -226,7 +228,7 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
     bar.shape = scene::intersect(scene::disc<3>(V(0.0, 0.0, 0.5 * L), up, R, L),
                                  scene::box<3>(V(0.0, 0.0, 0.0), V(R, R, L)));
   }
-  material::presets::visit_preset(cfg.material, [&](const auto& model) {
+  visit_material(cfg.material, [&](const auto& model) {
     if constexpr (S::Materials::template contains<std::decay_t<decltype(model)>>)
       sim.add_body(bar, model);
     else
