@@ -91,3 +91,17 @@ foreach(d IN LISTS example_dirs)
     add_subdirectory(${d})
   endif()
 endforeach()
+
+# Hostile input (tests/observe/hostile_input.py): every row of docs/input-rejections.md is run
+# and must be refused with its message, a non-zero exit and no results, within seconds; the doc
+# must be the script's table.
+if(SHATTER_BUILD_TESTS)
+  add_test(NAME example_hostile_input
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/hostile_input.py
+                   --bin ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME example_hostile_input_doc
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/hostile_input.py
+                   --check-doc ${PROJECT_SOURCE_DIR}/docs/input-rejections.md)
+  set_tests_properties(example_hostile_input example_hostile_input_doc
+                       PROPERTIES LABELS example TIMEOUT 300)
+endif()

@@ -198,7 +198,31 @@ inline std::string human_bytes(double b) {
   if (b < 1e6) return fmt::format("{:.0f} kB", b / 1e3);
   if (b < 1e9) return fmt::format("{:.1f} MB", b / 1e6);
   if (b < 1e12) return fmt::format("{:.1f} GB", b / 1e9);
-  return fmt::format("{:.1f} TB", b / 1e12);
+  if (b < 1e15) return fmt::format("{:.1f} TB", b / 1e12);
+  return fmt::format("{:.3g} bytes", b);
+}
+
+/// \brief Refuses, before anything is allocated, a scene of about `particles` particles that
+/// needs more memory (at `bytes_per_particle`) than this machine has available, or more
+/// particles than 32-bit indices address; else prints the setup line. Bytes per particle as
+/// measured (max RSS against particles): 0.85-1.0 kB for the 2D impact scenes at h/s 1.5.
+inline void check_scene_size(const char* who, double particles, double bytes_per_particle,
+                             const char* coarsen) {
+  const double avail = available_memory_bytes(), bytes = particles * bytes_per_particle;
+  const std::string need = fmt::format("about {:.4g} particles, {}", particles, human_bytes(bytes));
+  if (!(particles <= 4294967295.0))  // also NaN
+    throw shatter::ParameterError(fmt::format(
+        "{}: the scene needs {}: more than the 2^32 - 1 particles that 32-bit indices address; "
+        "not started: {}",
+        who, need, coarsen));
+  if (avail > 0 && bytes > avail)
+    throw shatter::ParameterError(
+        fmt::format("{}: the scene needs {} and this machine has {} available (MemAvailable): not "
+                    "started: {}",
+                    who, need, human_bytes(avail), coarsen));
+  fmt::print("{}: {} of {} available\n", who, need,
+             avail > 0 ? human_bytes(avail) : std::string("unknown"));
+  std::fflush(stdout);
 }
 
 /// A time as it appears in file names: 5e-6 -> "5us", 2.5e-6 -> "2.5us" (to 0.01 us).

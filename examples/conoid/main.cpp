@@ -206,8 +206,6 @@ int main(int argc, char** argv) {
       "SiC tile on thick and thin Al 2024-T3 backing hit by a 4340 steel strip (chapter section "
       "7.6, figs. 7.14-7.18), 2D plane strain, pseudo-spring SPH (shatter). SI units; energies "
       "per metre of depth."};
-  std::vector<std::string> presets;
-  for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
   auto num = [&](const char* name, double& v, const char* what) {
     sc::option(app, name, v, what)->check(cases::positive());
   };
@@ -221,7 +219,8 @@ int main(int argc, char** argv) {
   num("--projectile-length", cfg.projectile_length, "Projectile length [m]");
   num("--velocity", cfg.velocity, "Impact velocity [m/s]");
   num("--spacing", cfg.spacing, "Particle spacing [m]");
-  num("--end-time", cfg.end_time, "End time [s]");
+  sc::option(app, "--end-time", cfg.end_time, "End time [s]")
+      ->check(cases::real_in(0.0, 1e-2, true, "s"));
   num("--interface-strength", cfg.interface_strength, "Interface tensile strength [Pa]");
   num("--interface-shear-strength", cfg.interface_shear_strength, "Interface shear strength [Pa]");
   sc::option(app, "--interface-fracture-energy", cfg.interface_fracture_energy,
@@ -230,7 +229,8 @@ int main(int argc, char** argv) {
   for (auto [opt, v] : {std::pair{"--projectile-material", &cfg.projectile_material},
                         {"--tile-material", &cfg.tile_material},
                         {"--backing-material", &cfg.backing_material}})
-    sc::option(app, opt, *v, "Material preset")->check(CLI::IsMember(presets));
+    sc::option(app, opt, *v, "A preset, a material file (materials/README.md) or inline JSON")
+        ->check(sc::material_option());
   sc::option(app, "--interface-friction", cfg.interface_friction,
              "Interface friction: shear strength gained per unit compression, and the "
              "tile-backing Coulomb coefficient after debond")
@@ -282,6 +282,14 @@ int main(int argc, char** argv) {
     std::vector<std::pair<std::string, double>> runs;
     if (backing != "thin") runs.emplace_back("thick", thick);
     if (backing != "thick") runs.emplace_back("thin", thin);
+    {  // the larger of the runs, before anything is built (a half model holds half)
+      const double s = cfg.spacing, hb = backing == "thin" ? thin : std::max(thick, thin);
+      sc::check_scene_size(
+          "conoid",
+          (cfg.projectile_width * cfg.projectile_length + cfg.width * (cfg.tile_thickness + hb)) /
+              (s * s) * (cfg.half ? 0.5 : 1.0),
+          1.5e3, "coarsen --spacing or shrink the bodies");
+    }
     for (auto& [label, hb] : runs) {  // every input checked before any work
       cfg.backing_thickness = hb;
       cfg.validate();

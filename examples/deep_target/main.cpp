@@ -162,8 +162,6 @@ int main(int argc, char** argv) {
       "Deep SiC target hit by a deformable 4340 steel strip (chapter section 7.5, fig. 7.13), "
       "2D plane strain, pseudo-spring SPH (shatter). SI units throughout; energies per metre of "
       "depth."};
-  std::vector<std::string> presets;
-  for (auto n : shatter::material::presets::preset_names()) presets.emplace_back(n);
   sc::option(app, "--projectile-width", cfg.projectile_width, "Projectile width [m]")
       ->check(cases::positive());
   sc::option(app, "--projectile-length", cfg.projectile_length, "Projectile length [m]")
@@ -174,11 +172,13 @@ int main(int argc, char** argv) {
   sc::option(app, "--velocity", cfg.velocity, "Impact velocity [m/s]")->check(cases::positive());
   sc::option(app, "--spacing", cfg.spacing, "Particle spacing of both bodies [m]")
       ->check(cases::positive());
-  sc::option(app, "--projectile-material", cfg.projectile_material, "Projectile material preset")
-      ->check(CLI::IsMember(presets));
+  sc::option(app, "--projectile-material", cfg.projectile_material,
+             "Projectile material: a preset, a material file (materials/README.md) or inline JSON")
+      ->check(sc::material_option());
   sc::option(app, "--target-material", cfg.target_material,
-             "Target material preset (sic-jh1: table 7.1, rate constant C = 0.009)")
-      ->check(CLI::IsMember(presets));
+             "Target material: a preset (sic-jh1: table 7.1, rate constant C = 0.009), a material "
+             "file or inline JSON")
+      ->check(sc::material_option());
   sc::option(app, "--friction", cfg.friction,
              "Coulomb coefficient between projectile and target (0: frictionless)")
       ->check(cases::non_negative());
@@ -204,7 +204,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"plane-strain", "axisymmetric"}));
   sc::option(app, "--half", half, "on: half model with a symmetry plane on the axis; off: full")
       ->check(CLI::IsMember({"on", "off"}));
-  sc::option(app, "--end-time", cfg.end_time, "End time [s]")->check(cases::positive());
+  sc::option(app, "--end-time", cfg.end_time, "End time [s]")
+      ->check(cases::real_in(0.0, 1e-2, true, "s"));
   sc::option(app, "--snapshots", snapshots,
              "Comma-separated times of the damage snapshots and VTK frames [s]");
   sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(cases::non_negative());
@@ -225,6 +226,11 @@ int main(int argc, char** argv) {
     cfg.failed_pairs = failed_pairs == "on";
     cfg.snapshots = sc::parse_times(snapshots, "deep target");
     sc::drop_after_end(cfg.snapshots, cfg.end_time, argc, argv, app, "deep_target");
+    sc::check_scene_size(
+        "deep_target",
+        (cfg.projectile_width * cfg.projectile_length + cfg.target_width * cfg.target_depth) /
+            (cfg.spacing * cfg.spacing) * (cfg.half ? 0.5 : 1.0),
+        1.5e3, "coarsen --spacing or shrink the bodies");
     cfg.validate();
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);

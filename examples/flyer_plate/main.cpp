@@ -226,11 +226,12 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
   return 0;
 }
 
-/// Calls f(model) with material `name`: "elastic" (o.rho, o.E, o.nu) or a preset.
-template <class F>
+/// Calls f(model) with material `name`: "elastic" (o.rho, o.E, o.nu), or a preset, a material
+/// file or inline JSON whose model the set `Materials` holds.
+template <class Materials, class F>
 void visit_material(const Options& o, const std::string& name, F&& f) {
   if (name == "elastic") return f(m::make_elastic(o.rho, o.E, o.nu));
-  m::presets::visit_preset(name, f, o.damage == "on");
+  sc::visit_material_in<Materials>(name, f, o.damage == "on");
 }
 
 /// Throws (nothing allocated yet) if the scene needs more memory than the machine has free or
@@ -262,9 +263,11 @@ int by_material(const Options& o) {
   // nothing else, so the estimate and the run are compiled once per scheme.
   const auto add_bodies = [&](shatter::Simulation<S>& sim, const sc::FlyerPlateConfig& cfg) {
     sc::PlateMaterials mats;
-    visit_material(o, o.flyer(), [&](const auto& fm) {
-      visit_material(o, o.target(),
-                     [&](const auto& tm) { mats = sc::add_flyer_plate_bodies(sim, cfg, fm, tm); });
+    using Set = typename S::Materials;
+    visit_material<Set>(o, o.flyer(), [&](const auto& fm) {
+      visit_material<Set>(o, o.target(), [&](const auto& tm) {
+        mats = sc::add_flyer_plate_bodies(sim, cfg, fm, tm);
+      });
     });
     return mats;
   };
@@ -311,17 +314,21 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Flyer-plate impact on SiC (pseudo-spring SPH, shatter), chapter section 7.4. SI units "
       "throughout."};
-  std::vector<std::string> materials{"elastic"};
-  for (auto n : m::presets::preset_names()) materials.emplace_back(n);
+  // "elastic" (the linear-elastic SiC of the chapter's check), or any material reference.
+  const CLI::Validator material(
+      [](std::string& text) -> std::string {
+        return text == "elastic" ? std::string() : sc::material_option()(text);
+      },
+      "MATERIAL: elastic, a preset, a material file or inline JSON");
   const std::string mat_help =
-      "elastic (SiC, E 449 GPa, nu 0.16) or a preset of material_point (sic-jh1 is the chapter's "
-      "table 7.1)";
+      "elastic (SiC, E 449 GPa, nu 0.16), a preset (sic-jh1 is the chapter's table 7.1), a "
+      "material file (materials/README.md) or inline JSON";
   sc::option(app, "--material", o.material, "Material of flyer and target: " + mat_help)
-      ->check(CLI::IsMember(materials));
+      ->check(material);
   app.add_option("--flyer-material", o.flyer_material, "Flyer material [default: --material]")
-      ->check(CLI::IsMember(materials));
+      ->check(material);
   app.add_option("--target-material", o.target_material, "Target material [default: --material]")
-      ->check(CLI::IsMember(materials));
+      ->check(material);
   sc::option(app, "--damage", o.damage,
              "on: damage, tensile failure and spring breaking; off: the whole failure "
              "algorithm switched off")
@@ -350,7 +357,8 @@ int main(int argc, char** argv) {
       ->check(sc::in_range(0.5, 4.0));
   sc::option(app, "--kernel", o.kernel, "Smoothing kernel")
       ->check(CLI::IsMember({"cubic-spline", "wendland-c2", "wendland-c4"}));
-  sc::option(app, "--end-time", o.cfg.end_time, "End time [s]")->check(sc::positive("s"));
+  sc::option(app, "--end-time", o.cfg.end_time, "End time [s]")
+      ->check(sc::real_in(0.0, 1e-2, true, "s"));
   app.add_option("--alpha", o.cfg.alpha,
                  "Monaghan viscosity alpha [default: 0.5 elastic, 1 with a failure model]")
       ->check(sc::non_negative());

@@ -129,34 +129,46 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Taylor impact: a Johnson-Cook cylinder on a rigid wall, axisymmetric or 3D (quarter "
       "model), SPH (shatter). SI units throughout; energies in J for the whole bar."};
-  std::vector<std::string> presets;
-  for (auto n : shatter::material::presets::preset_names())
-    if (std::string_view(n).ends_with("-jc")) presets.emplace_back(n);
   sc::option(app, "--formulation", cfg.formulation, "axisymmetric (r-z) or 3d (quarter model)")
       ->check(CLI::IsMember({"axisymmetric", "3d"}));
-  sc::option(app, "--material", cfg.material, "Johnson-Cook material preset")
-      ->check(CLI::IsMember(presets));
-  sc::option(app, "--length", cfg.length, "Bar length L0 [m]")->check(CLI::Range(1e-4, 10.0));
-  sc::option(app, "--diameter", cfg.diameter, "Bar diameter D0 [m]")->check(CLI::Range(1e-4, 10.0));
+  sc::option(app, "--material", cfg.material,
+             "Johnson-Cook material: a *-jc preset, a material file (materials/README.md) or "
+             "inline JSON")
+      ->check(sc::material_option());
+  sc::option(app, "--length", cfg.length, "Bar length L0 [m]")
+      ->check(cases::in_range(1e-4, 10.0, "m"));
+  sc::option(app, "--diameter", cfg.diameter, "Bar diameter D0 [m]")
+      ->check(cases::in_range(1e-4, 10.0, "m"));
   sc::option(app, "--velocity", cfg.velocity, "Impact velocity [m/s]")
-      ->check(CLI::Range(1e-3, 1e4));
-  sc::option(app, "--spacing", cfg.spacing, "Particle spacing [m]")->check(CLI::Range(1e-6, 1.0));
+      ->check(cases::in_range(1e-3, 1e4, "m/s"));
+  sc::option(app, "--spacing", cfg.spacing, "Particle spacing [m]")
+      ->check(cases::in_range(1e-6, 1.0, "m"));
   sc::option(app, "--friction", cfg.friction, "Coulomb coefficient on the wall (0: frictionless)")
-      ->check(CLI::Range(0.0, 10.0));
-  sc::option(app, "--end-time", cfg.end_time, "End time [s]")->check(CLI::Range(1e-9, 1e-2));
+      ->check(cases::in_range(0.0, 10.0));
+  sc::option(app, "--end-time", cfg.end_time, "End time [s]")
+      ->check(cases::in_range(1e-9, 1e-2, "s"));
   sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
-      ->check(CLI::Range(1.0, 3.0));
-  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(CLI::Range(1e-3, 1.0));
-  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(CLI::Range(0.0, 10.0));
-  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(CLI::Range(0.0, 10.0));
+      ->check(cases::in_range(1.0, 3.0));
+  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(cases::in_range(1e-3, 1.0));
+  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")
+      ->check(cases::in_range(0.0, 10.0));
+  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(cases::in_range(0.0, 10.0));
   sc::option(app, "--snapshot-interval", snapshot_interval, "VTK snapshot interval [s]")
-      ->check(CLI::Range(1e-9, 1.0));
+      ->check(cases::in_range(1e-9, 1.0, "s"));
   sc::add_vtk_format_option(app, vtk_format);
   sc::option(app, "--out", out, "Output directory");
-  sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(CLI::Range(0, 4096));
+  sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
   sc::add_scene_options(app, "taylor_bar");
   CLI11_PARSE(app, argc, argv);
   return sc::guarded("taylor_bar", [&] {
+    {  // r-z: the bar's half section; 3D: a quarter of the cylinder
+      const double s = cfg.spacing, r = 0.5 * cfg.diameter;
+      const bool rz = cfg.formulation == "axisymmetric";
+      sc::check_scene_size("taylor_bar",
+                           rz ? r * cfg.length / (s * s)
+                              : 0.25 * std::numbers::pi * r * r * cfg.length / (s * s * s),
+                           rz ? 1.5e3 : 5e3, "coarsen --spacing");
+    }
     cfg.validate();
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);

@@ -85,7 +85,13 @@ def main():
             if strip_timing(json.loads(pa.read_text())) != strip_timing(json.loads(pb.read_text())):
                 sys.exit(f"FAIL: {rel} differs beyond the timings")
         elif pa.read_bytes() != pb.read_bytes():
-            sys.exit(f"FAIL: {rel} differs")
+            detail = ""
+            if rel.suffix in (".csv", ".json"):
+                la, lb = pa.read_text().splitlines(), pb.read_text().splitlines()
+                k = next((i for i, (x, y) in enumerate(zip(la, lb)) if x != y), min(len(la), len(lb)))
+                detail = (f" at line {k + 1}:\n  program:     {la[k] if k < len(la) else '(end)'}"
+                          f"\n  shatter_run: {lb[k] if k < len(lb) else '(end)'}")
+            sys.exit(f"FAIL: {rel} differs{detail}")
         compared += 1
     if compared == 0 or not any(r.suffix == ".csv" for r in fa):
         sys.exit("FAIL: no outputs to compare")

@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Hostile input: every row runs one example program with one bad input and requires a non-zero
+exit within a few seconds, a message that matches the row's pattern (the option or key named, the
+value and what was expected), and no results written (no CSV, VTK or summary). The rows are also
+the documentation: --markdown prints docs/input-rejections.md, and --check-doc FILE fails unless
+FILE is that table. Standard library only.
+
+usage: hostile_input.py --bin BUILD/examples [--only PROGRAM] [--markdown | --check-doc FILE]
+"""
+import argparse
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+# (program, arguments, pattern the message must match, what is refused). "@DIR@" is a scratch
+# folder; every run also gets --out @DIR@/out.
+ROWS = [
+    ("flyer_plate", ["--spacing", "-1e-4"], r"--spacing: -1e-4 is out of range: must be > 0 \[m\]",
+     "a negative size"),
+    ("flyer_plate", ["--spacing", "1e-300"], r"the scene needs inf particles.*not started",
+     "an absurdly small spacing (memory and 32-bit indices, before allocating)"),
+    ("flyer_plate", ["--width", "1e300"], r"the scene needs .*not started",
+     "an absurdly large body"),
+    ("flyer_plate", ["--velocity", "abc"], r"--velocity: 'abc' is not a number: expected a number > 0",
+     "text for a number"),
+    ("flyer_plate", ["--velocity", "nan"], r"--velocity: 'nan' is not a number", "NaN"),
+    ("flyer_plate", ["--velocity", "inf"], r"--velocity: 'inf' is not a number", "infinity"),
+    ("flyer_plate", ["--velocity", "1e400"], r"--velocity: '1e400' is not a number",
+     "a number beyond the doubles"),
+    ("flyer_plate", ["--velocity", "--dim", "1"],
+     r"--velocity: no value given \(the next argument '--dim' is an option\)", "a missing value"),
+    ("flyer_plate", ["--end-time", "1e300"], r"--end-time: 1e300 is out of range: must be in \(0, 0.01\] \[s\]",
+     "an absurd end time"),
+    ("flyer_plate", ["--threads", "1.5"], r"--threads: '1.5' is not a whole number", "a fractional thread count"),
+    ("flyer_plate", ["--threads", "100000"], r"--threads: 100000 is out of range", "too many threads"),
+    ("flyer_plate", ["--h-ratio", "0"], r"--h-ratio: 0 is out of range: must be in \[0.5, 4\]",
+     "a smoothing ratio out of range"),
+    ("flyer_plate", ["--cfl", "2"], r"--cfl: 2 is out of range", "a Courant number above 1"),
+    ("flyer_plate", ["--dim", "4"], r"--dim: 4 not in \{1,2,3,axisymmetric\}", "an unknown dimension"),
+    ("flyer_plate", ["--material", "sic-jh3"], r"sic-jh3.*(preset|not found)", "an unknown material"),
+    ("flyer_plate", ["--material", "@DIR@/missing.json"], r"missing.json", "a missing material file"),
+    ("flyer_plate", ["--material", '{"format": "shatter-material"}'], r"inline material",
+     "an incomplete inline material"),
+    ("flyer_plate", ["--spacing"], r"--spacing", "an option without its value at the end"),
+    ("flyer_plate", ["--no-such-option", "1"], r"--no-such-option", "an unknown option"),
+    ("flyer_plate", ["--scene", "@DIR@/none.json"], r"none.json", "a missing scene file"),
+    ("deep_target", ["--spacing", "1e-300"], r"deep_target: the scene needs .* particles.*not started",
+     "an absurdly small spacing"),
+    ("deep_target", ["--end-time", "-1"], r"--end-time: -1 is out of range", "a negative end time"),
+    ("deep_target", ["--target-material", "unobtainium"], r"unobtainium", "an unknown material"),
+    ("deep_target", ["--h-ratio", "5"], r"--h-ratio: 5 is out of range: must be in \[1, 3\]",
+     "a smoothing ratio out of range"),
+    ("deep_target", ["--snapshots", "5e-6,abc"], r"--snapshots: 'abc' is not a time in seconds",
+     "a snapshot time that is not a number"),
+    ("deep_target", ["--snapshots", "1"], r"a --snapshots time = 1 .*outside the allowed range",
+     "a snapshot after the end"),
+    ("conoid", ["--spacing", "1e-300"], r"conoid: the scene needs .* particles.*not started",
+     "an absurdly small spacing"),
+    ("conoid", ["--width", "1e-3"], r"--width = 0.001 .* is outside the allowed range",
+     "a tile narrower than the projectile"),
+    ("conoid", ["--backing", "medium"], r"--backing: medium not in \{thick,thin,both\}", "an unknown backing"),
+    ("conoid", ["--interface-fracture-energy", "-1"], r"--interface-fracture-energy: -1 is out of range",
+     "a negative fracture energy"),
+    ("taylor_bar", ["--spacing", "1e-300"], r"--spacing: 1e-300 is out of range: must be in \[1e-06, 1\] \[m\]",
+     "an absurdly small spacing"),
+    ("taylor_bar", ["--velocity", "abc"], r"--velocity: 'abc' is not a number", "text for a number"),
+    ("taylor_bar", ["--material", "sic-jh1"], r"Johnson-Cook", "a material the Taylor bar cannot use"),
+    ("taylor_bar", ["--formulation", "2d"], r"--formulation: 2d not in \{axisymmetric,3d\}",
+     "an unknown formulation"),
+    ("shatter_run", ["@DIR@/none.json"], r"scene '.*none.json': cannot be read", "a missing scene"),
+    ("shatter_run", ["--dump-defaults", "taylor"], r"--dump-defaults takes one case", "an unknown case"),
+    ("shatter_run", ["--frobnicate"], r"the first argument must be a scene file", "an option for a scene"),
+]
+
+
+def markdown():
+    lines = ["# Input the example programs refuse", "",
+             "Generated by `tests/observe/hostile_input.py --markdown`; the `example_hostile_input` test",
+             "runs every row and requires a non-zero exit within seconds, the message below, and no",
+             "results written. Scene-file errors (unknown keys, units, ranges, version) are tested in",
+             "`tests/scenefile`, material-file errors in `tests/materialfile`.", "",
+             "| program | input | refused because | the message matches |", "|---|---|---|---|"]
+    for prog, args, pattern, what in ROWS:
+        shown = " ".join(a.replace("@DIR@/", "") for a in args).replace("|", "\\|")
+        escaped = pattern.replace("|", "\\|")
+        lines.append(f"| `{prog}` | `{shown}` | {what} | `{escaped}` |")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", help="the build's examples folder")
+    ap.add_argument("--only", help="rows of this program only")
+    ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--check-doc")
+    a = ap.parse_args()
+    if a.markdown:
+        sys.stdout.write(markdown())
+        return
+    if a.check_doc:
+        if pathlib.Path(a.check_doc).read_text() != markdown():
+            sys.exit(f"FAIL: {a.check_doc} is not the table of hostile_input.py: regenerate it with "
+                     "--markdown")
+        print(f"{a.check_doc} is current")
+        return
+    failures, ran = [], 0
+    for prog, args, pattern, what in ROWS:
+        if a.only and prog != a.only:
+            continue
+        exe = pathlib.Path(a.bin) / prog / prog
+        with tempfile.TemporaryDirectory(prefix="shatter-hostile-") as d:
+            argv = [str(exe)] + [x.replace("@DIR@", d) for x in args] + ["--out", d + "/out"]
+            if prog == "shatter_run":
+                argv = argv[:-2]
+            t0 = time.monotonic()
+            try:
+                r = subprocess.run(argv, capture_output=True, text=True, timeout=20)
+            except subprocess.TimeoutExpired:
+                failures.append(f"{prog} {' '.join(args)}: still running after 20 s")
+                continue
+            dt = time.monotonic() - t0
+            text = r.stdout + r.stderr
+            written = [p.name for p in pathlib.Path(d).rglob("*")
+                       if p.suffix in (".csv", ".vtp", ".pvd", ".png") or p.name == "summary.json"]
+            ran += 1
+            if r.returncode == 0:
+                failures.append(f"{prog} {' '.join(args)}: exit 0 (accepted)\n{text[-500:]}")
+            elif not re.search(pattern, text):
+                failures.append(f"{prog} {' '.join(args)}: message does not match /{pattern}/:\n"
+                                f"{text[-800:]}")
+            elif written:
+                failures.append(f"{prog} {' '.join(args)}: wrote results {written}")
+            elif dt > 10:
+                failures.append(f"{prog} {' '.join(args)}: took {dt:.1f} s to refuse")
+            else:
+                print(f"ok   {prog} {' '.join(args)}  (exit {r.returncode}, {dt:.2f} s)")
+    if failures:
+        print("\n".join("FAIL " + f for f in failures))
+        sys.exit(1)
+    print(f"all {ran} hostile inputs refused with their messages")
+
+
+if __name__ == "__main__":
+    main()
