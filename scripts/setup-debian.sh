@@ -15,6 +15,7 @@ packages=(
   ccache                          # compiler cache, picked up by the top-level CMakeLists
   python3-matplotlib              # the examples' plot scripts (for /usr/bin/python3)
   clang-format                    # the format check in .ci/run
+  clang-14 libclang-rt-14-dev     # libFuzzer for tests/fuzz/run.sh (the input readers)
 )
 
 missing=()

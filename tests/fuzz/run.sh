@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Builds tests/fuzz/fuzz_inputs.cpp with clang's libFuzzer, AddressSanitizer and
+# UndefinedBehaviorSanitizer (Debian's clang-14 and libclang-rt-14-dev) and runs it for a fixed
+# time on a seed corpus of the shipped scenes, the shipped materials and a few command lines.
+#   usage: tests/fuzz/run.sh [SECONDS=60] [WORKDIR=build-fuzz]
+# Exit 0: no crash, no hang (a single input over 10 s), no leak, no sanitizer report, no
+# unexpected exception. A finding leaves its input as WORKDIR/crash-* (or leak-*, timeout-*)
+# and the reproducer: WORKDIR/fuzz_inputs WORKDIR/crash-...
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+seconds=${1:-60}
+work=${2:-build-fuzz}
+cxx=$(command -v clang++-14 || command -v clang++ || true)
+if [ -z "$cxx" ]; then
+  echo "fuzz: clang++ not found (scripts/setup-debian.sh installs clang-14)" >&2
+  exit 1
+fi
+mkdir -p "$work/corpus" "$work/seeds"
+flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+       -fno-omit-frame-pointer -Iinclude -Iexamples -I/usr/include/eigen3 -DFMT_HEADER_ONLY)
+if [ ! -x "$work/fuzz_inputs" ] || [ tests/fuzz/fuzz_inputs.cpp -nt "$work/fuzz_inputs" ] ||
+   [ -n "$(find include examples/common -newer "$work/fuzz_inputs" -name '*.hpp' | head -1)" ]; then
+  echo "fuzz: building with $("$cxx" --version | head -1)"
+  "$cxx" "${flags[@]}" tests/fuzz/fuzz_inputs.cpp -o "$work/fuzz_inputs"
+fi
+# Seeds: the first byte picks the reader (0 scene, 1 material, 2 command line).
+n=0
+for f in scenes/*.json; do { printf '\x00'; cat "$f"; } > "$work/seeds/scene-$((n++))"; done
+for f in materials/*.json; do { printf '\x01'; cat "$f"; } > "$work/seeds/material-$((n++))"; done
+printf '\x02--velocity\n700\n--spacing\n1e-3\n--snapshots\n1e-6,2e-6' > "$work/seeds/cli-1"
+printf '\x02--half\noff\n--threads\n2\n--tile-material\nb4c-jh2' > "$work/seeds/cli-2"
+printf '\x02--velocity\n--h-ratio\n1.2' > "$work/seeds/cli-3"
+echo "fuzz: $n seeds, running for ${seconds} s"
+rc=0
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  "$work/fuzz_inputs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -max_len=16384 -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "$work/seeds" \
+  > "$work/fuzz.log" 2>&1 || rc=$?
+# The progress lines (NEW, REDUCE, pulse) left out; the rest: the start, a report, the stats.
+grep -v '^#[0-9]*[[:space:]]*\(NEW\|REDUCE\|pulse\)' "$work/fuzz.log" | tail -60
+if [ "$rc" -ne 0 ]; then
+  echo "fuzz: FAILED (exit $rc): the input is in $work/ (crash-*, leak-*, timeout-*, oom-*)" >&2
+  exit "$rc"
+fi
+echo "fuzz: no finding in ${seconds} s"
