@@ -105,3 +105,29 @@ if(SHATTER_BUILD_TESTS)
   set_tests_properties(example_hostile_input example_hostile_input_doc
                        PROPERTIES LABELS example TIMEOUT 300)
 endif()
+
+# Nothing lost (tests/observe/kill_run.py): real runs stopped mid-way by SIGINT or SIGTERM exit
+# with 128 + the signal and leave complete CSVs, frames and a summary with "status":
+# "interrupted"; check_outputs.py then reads each folder back.
+if(SHATTER_BUILD_TESTS)
+  set(kill_out ${CMAKE_CURRENT_BINARY_DIR}/test_out/kill)
+  set(kill_runs flyer_plate INT "--dim 2 --spacing 1e-4" flyer_plate
+                deep_target TERM "--spacing 0.5e-3" deep_target
+                conoid INT "--spacing 0.5e-3" conoid/thick
+                taylor_bar TERM "--spacing 0.2e-3" taylor_bar)
+  while(kill_runs)
+    list(POP_FRONT kill_runs program sig args folder)
+    separate_arguments(args)
+    add_test(NAME example_kill_${program}
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/kill_run.py --signal ${sig}
+                     --after 2 --out ${kill_out}/${program} -- $<TARGET_FILE:${program}> ${args})
+    add_test(NAME example_kill_${program}_outputs
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/check_outputs.py
+                     ${kill_out}/${folder} --commit ${SHATTER_GIT_COMMIT})
+    set_tests_properties(example_kill_${program} PROPERTIES FIXTURES_SETUP kill_${program})
+    set_tests_properties(example_kill_${program}_outputs PROPERTIES FIXTURES_REQUIRED
+                                                                    kill_${program})
+    set_tests_properties(example_kill_${program} example_kill_${program}_outputs
+                         PROPERTIES LABELS example TIMEOUT 120 RUN_SERIAL TRUE)
+  endwhile()
+endif()

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -147,6 +148,30 @@ inline CLI::Validator material_option() {
       "MATERIAL: a preset (" + detail::preset_list() + "), a material file or inline JSON");
 }
 
+/// \brief The scheme options the impact examples share, on the members of these names that
+/// validate_impact_numerics checks: damage (on/off, into `damage`), Monaghan alpha and beta,
+/// h/s, the Courant number, the hourglass coefficient of `stencil`'s fixed stencil, the
+/// correction's gain growth and the penalty contact stiffness.
+template <class C>
+void add_impact_scheme_options(CLI::App& app, C& cfg, std::string& damage,
+                               const std::string& stencil) {
+  option(app, "--damage", damage, "on: damage, failure and spring breaking; off: none")
+      ->check(CLI::IsMember({"on", "off"}));
+  option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(non_negative());
+  option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(non_negative());
+  option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")->check(in_range(1.0, 3.0));
+  option(app, "--cfl", cfg.cfl, "Courant number")->check(in_range(1e-3, 1.0));
+  option(app, "--hourglass", cfg.hourglass,
+         "Hourglass-control coefficient of the " + stencil + "'s fixed stencil (0: off)")
+      ->check(non_negative());
+  option(app, "--max-gain-growth", cfg.max_gain_growth,
+         "How far a particle's gradient-correction gain may grow over its intact value")
+      ->check(in_range(1.0, 1e6));
+  option(app, "--contact-kappa", cfg.contact_kappa,
+         "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
+      ->check(positive());
+}
+
 /// \brief The --vtk-format option: binary (raw appended, the default) or ascii.
 inline CLI::Option* add_vtk_format_option(CLI::App& app, std::string& format) {
   return option(app, "--vtk-format", format,
@@ -262,9 +287,10 @@ shatter::io::JsonObject scheme_json() {
 }
 
 /// \brief What every impact summary starts with: the version, the scheme's policies, particles
-/// (and ghosts), steps, wall time [s], throughput, whether the run completed, and the health
-/// check's failure (null when none). R has particles, ghosts, steps, wall_time_s and
-/// health_failure.
+/// (and ghosts), steps, wall time [s], throughput, how the run ended ("status": completed,
+/// failed or interrupted; "completed" true or false), and why it stopped early (the health
+/// check's failure or the stop request; null when none). R has particles, ghosts, steps,
+/// wall_time_s, status and health_failure.
 template <class R>
 shatter::io::JsonObject run_summary(const shatter::io::JsonObject& scheme, const R& r) {
   shatter::io::JsonObject s;
@@ -275,12 +301,31 @@ shatter::io::JsonObject run_summary(const shatter::io::JsonObject& scheme, const
       .set("steps", r.steps)
       .set("wall_time_s", r.wall_time_s)
       .set("particle_steps_per_s", double(r.particles) * double(r.steps) / r.wall_time_s)
-      .set("completed", r.health_failure.empty());
+      .set("status", r.status)
+      .set("completed", r.status == "completed");
   if (r.health_failure.empty())
     s.set_null("health_failure");
   else
     s.set("health_failure", r.health_failure);
   return s;
+}
+
+/// \brief Makes SIGINT and SIGTERM stop a running simulation after its current step
+/// (shatter::request_stop): every observer's on_end runs, so the CSVs, the last snapshots and a
+/// summary with "status": "interrupted" are written. A second signal of the same kind ends the
+/// program at once (the handler restores the default).
+inline void install_stop_handlers() {
+  for (int s : {SIGINT, SIGTERM})
+    std::signal(s, [](int signal) {
+      shatter::request_stop(signal);
+      std::signal(signal, SIG_DFL);
+    });
+}
+/// The exit status of a run that ended with `status`: 0 completed, 3 failed (the health check),
+/// 128 + the signal interrupted (130 for SIGINT, 143 for SIGTERM, as a shell reports them).
+inline int exit_status(const std::string& status) {
+  if (status == "interrupted") return 128 + std::max(1, shatter::stop_requested());
+  return status == "failed" ? 3 : 0;
 }
 
 /// \brief Runs an example's body; bad input (a shatter::Error or a file-system error) is

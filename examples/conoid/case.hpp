@@ -217,6 +217,9 @@ struct ConoidResult {
   std::size_t interface_springs = 0, interface_broken = 0;
   double min_contact_distance = std::numeric_limits<double>::infinity();
   std::string health_failure;
+  /// How the run ended: "completed" (its end time), "failed" (the health check stopped it) or
+  /// "interrupted" (a stop request: SIGINT, SIGTERM); health_failure says why when not completed.
+  std::string status = "completed";
 };
 
 namespace detail {
@@ -489,7 +492,8 @@ ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
 
   detail::ConoidWatch watch(cfg, pb, tb, bb);
   observe::EnergyTally<2> energies(10);
-  r.wall_time_s = detail::timed_run(sim, cfg.end_time, r.health_failure, watch, energies, extra...);
+  r.wall_time_s =
+      detail::timed_run(sim, cfg.end_time, r.health_failure, r.status, watch, energies, extra...);
   watch.finish(r);
   r.particles = sim.owned();
   r.ghosts = sim.particles().size() - sim.owned();

@@ -250,28 +250,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off"}));
   sc::option(app, "--snapshots", snapshots, "Comma-separated snapshot and VTK times [s]");
   // The scheme's numbers, as the deep target's (the same scheme with a clampable edge).
-  sc::option(app, "--damage", damage, "on: damage, failure and spring breaking; off: none")
-      ->check(CLI::IsMember({"on", "off"}));
-  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(cases::non_negative());
-  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(cases::non_negative());
-  sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
-      ->check(cases::in_range(1.0, 3.0));
-  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(cases::in_range(1e-3, 1.0));
-  sc::option(app, "--hourglass", cfg.hourglass,
-             "Hourglass-control coefficient of the tile's fixed stencil (0: off)")
-      ->check(cases::non_negative());
-  sc::option(app, "--max-gain-growth", cfg.max_gain_growth,
-             "How far a particle's gradient-correction gain may grow over its intact value")
-      ->check(cases::in_range(1.0, 1e6));
-  sc::option(app, "--contact-kappa", cfg.contact_kappa,
-             "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
-      ->check(cases::positive());
+  sc::add_impact_scheme_options(app, cfg, damage, "tile");
   sc::add_vtk_format_option(app, vtk_format);
   sc::option(app, "--out", out, "Output directory");
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
   sc::add_scene_options(app, "conoid");
   CLI11_PARSE(app, argc, argv);
   cases::warn_threads("conoid", threads);
+  sc::install_stop_handlers();
   return sc::guarded("conoid", [&] {
     cfg.clamped = edges == "clamped";
     cfg.half = half == "on";
@@ -324,6 +310,11 @@ int main(int argc, char** argv) {
           r.first_axis_debond_s ? fmt::format("{:.3f} us", *r.first_axis_debond_s * 1e6) : "none",
           r.energies.back().kinetic, cfg.axisymmetric ? "J" : "J/m", r.energies.back().plastic_work,
           cfg.axisymmetric ? "J" : "J/m", r.energy_closure, r.fragments_end);
+      if (r.status == "interrupted") {  // the outputs up to the stop are written; no more runs
+        fmt::print(stderr, "conoid ({}): {}; outputs written up to it\n", label, r.health_failure);
+        rc = sc::exit_status(r.status);
+        break;
+      }
       if (!r.health_failure.empty()) {
         fmt::print(stderr, "conoid ({}): stopped by the health check: {}\n", label,
                    r.health_failure);

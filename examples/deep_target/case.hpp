@@ -204,6 +204,9 @@ struct DeepTargetResult {
   /// spacings (no pass-through: well above 0).
   double min_contact_distance = std::numeric_limits<double>::infinity();
   std::string health_failure;  ///< empty when the run reached its end time
+  /// How the run ended: "completed" (its end time), "failed" (the health check stopped it) or
+  /// "interrupted" (a stop request: SIGINT, SIGTERM); health_failure says why when not completed.
+  std::string status = "completed";
 };
 
 namespace detail {
@@ -241,14 +244,19 @@ double gauge_mean(const Sim& sim, observe::ParticleIds& gauge, F&& f) {
 }
 
 /// \brief Runs `sim` to t_end [s] with the observers and returns the wall time [s]; a stop by
-/// the health check is recorded in `failure` (what the observers recorded up to it stays).
+/// the health check or on request is recorded in `failure` and `status` ("failed",
+/// "interrupted"); what the observers recorded up to it stays.
 template <class Sim, class... Obs>
-double timed_run(Sim& sim, double t_end, std::string& failure, Obs&... obs) {
+double timed_run(Sim& sim, double t_end, std::string& failure, std::string& status, Obs&... obs) {
   const auto start = std::chrono::steady_clock::now();
   try {
     sim.run(t_end, obs...);
   } catch (const HealthError& e) {
     failure = e.what();
+    status = "failed";
+  } catch (const Interrupted& e) {
+    failure = e.what();
+    status = "interrupted";
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -553,7 +561,8 @@ DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
   observe::EnergyTally<2> energies(10);
   DeepTargetResult r;
   r.cl_target = cl;
-  r.wall_time_s = detail::timed_run(sim, cfg.end_time, r.health_failure, watch, energies, extra...);
+  r.wall_time_s =
+      detail::timed_run(sim, cfg.end_time, r.health_failure, r.status, watch, energies, extra...);
   watch.finish(r);
   r.particles = sim.owned();
   r.ghosts = sim.particles().size() - sim.owned();

@@ -185,14 +185,6 @@ int main(int argc, char** argv) {
   sc::option(app, "--fragment-friction", cfg.fragment_friction,
              "Coulomb coefficient between separated target fragments (SiC failed slope)")
       ->check(cases::non_negative());
-  sc::option(app, "--hourglass", cfg.hourglass,
-             "Hourglass-control coefficient of the target's fixed stencil (0: off)")
-      ->check(cases::non_negative());
-  sc::option(app, "--max-gain-growth", cfg.max_gain_growth,
-             "How far a particle's gradient-correction gain may grow over its intact value")
-      ->check(cases::in_range(1.0, 1e6));
-  sc::option(app, "--damage", damage, "on: damage, failure and spring breaking; off: none")
-      ->check(CLI::IsMember({"on", "off"}));
   sc::option(app, "--failed-pairs", failed_pairs,
              "on: failed springs carry compression and shear until they open; off: a broken "
              "spring ends the interaction")
@@ -208,16 +200,13 @@ int main(int argc, char** argv) {
       ->check(cases::real_in(0.0, 1e-2, true, "s"));
   sc::option(app, "--snapshots", snapshots,
              "Comma-separated times of the damage snapshots and VTK frames [s]");
-  sc::option(app, "--alpha", cfg.alpha, "Monaghan viscosity alpha")->check(cases::non_negative());
-  sc::option(app, "--beta", cfg.beta, "Monaghan viscosity beta")->check(cases::non_negative());
-  sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")
-      ->check(cases::in_range(1.0, 3.0));
-  sc::option(app, "--cfl", cfg.cfl, "Courant number")->check(cases::in_range(1e-3, 1.0));
+  sc::add_impact_scheme_options(app, cfg, damage, "target");
   sc::add_vtk_format_option(app, vtk_format);
   sc::option(app, "--out", out, "Output directory");
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
   sc::add_scene_options(app, "deep_target");
   CLI11_PARSE(app, argc, argv);
+  sc::install_stop_handlers();
   cases::warn_threads("deep_target", threads);
   return sc::guarded("deep_target", [&] {
     cfg.damage = damage == "on";
@@ -258,10 +247,10 @@ int main(int argc, char** argv) {
       fmt::print("  t = {:.2f} us: nose penetration {:.3f} mm, face growth {:.3f} mm\n",
                  s.time_s * 1e6, s.penetration_m * 1e3, s.face_growth_m * 1e3);
     fmt::print("wrote {}/\n", out);
-    if (!r.health_failure.empty()) {
-      fmt::print(stderr, "deep_target: stopped by the health check: {}\n", r.health_failure);
-      return 3;
-    }
-    return 0;
+    if (!r.health_failure.empty())
+      fmt::print(stderr, "deep_target: {}: {}; outputs written up to it\n",
+                 r.status == "interrupted" ? "interrupted" : "stopped by the health check",
+                 r.health_failure);
+    return sc::exit_status(r.status);
   });
 }

@@ -142,6 +142,10 @@ struct FlyerPlateResult {
   std::size_t contact_searches = 0;  ///< contact-candidate searches over the run
   std::size_t bytes = 0;             ///< heap bytes of the state and search grid at the end
   double wall_time_s = 0;
+  /// How the run ended: "completed", "failed" (the health check) or "interrupted" (a stop
+  /// request: SIGINT, SIGTERM); `stopped` says why when not completed. The histories hold what
+  /// the observers recorded up to the stop.
+  std::string status = "completed", stopped;
   double l1_window_s = 0;  ///< the L1 difference is taken over [0, l1_window_s]
   /// Normalised L1 difference of the free-surface history from the exact elastic pulse over the
   /// window (analysis::l1_error): the error of an elastic run, and for a run whose material
@@ -342,8 +346,14 @@ FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulat
   observe::BodyMeanVelocity flyer_v(0);
   observe::EnergyTally<dim> energies(10);
   const auto start = std::chrono::steady_clock::now();
-  sim.run(cfg.end_time, probe, flyer_v, energies, extra...);
   FlyerPlateResult<dim> r;
+  try {
+    sim.run(cfg.end_time, probe, flyer_v, energies, extra...);
+  } catch (const HealthError& e) {
+    r.status = "failed", r.stopped = e.what();
+  } catch (const Interrupted& e) {
+    r.status = "interrupted", r.stopped = e.what();
+  }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.time = probe.time();
   r.velocity = probe.velocity();

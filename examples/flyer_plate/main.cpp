@@ -175,7 +175,13 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("steps", r.steps)
       .set("wall_time_s", r.wall_time_s)
       .set("particle_steps_per_s", r.particles * double(r.steps) / r.wall_time_s)
-      .set("arrival_time_s", r.arrival_time_s)
+      .set("status", r.status)
+      .set("completed", r.status == "completed");
+  if (r.stopped.empty())
+    s.set_null("health_failure");
+  else
+    s.set("health_failure", r.stopped);
+  s.set("arrival_time_s", r.arrival_time_s)
       .set("exact_arrival_time_s", r.exact.arrival())
       .set("exact_solution", std::string(r.one_material ? "whole history (one material)"
                                                         : "first pulse only (two materials)"))
@@ -223,7 +229,11 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
         "rise again  broken springs {}\n",
         r.pullback.plateau, r.pullback.minimum, r.broken_springs);
   fmt::print("wrote {}/\n", o.out);
-  return 0;
+  if (!r.stopped.empty())
+    fmt::print(stderr, "flyer_plate: {}: {}; outputs written up to it\n",
+               r.status == "interrupted" ? "interrupted" : "stopped by the health check",
+               r.stopped);
+  return sc::exit_status(r.status);
 }
 
 /// Calls f(model) with material `name`: "elastic" (o.rho, o.E, o.nu), or a preset, a material
@@ -385,6 +395,7 @@ int main(int argc, char** argv) {
   sc::option(app, "--threads", o.threads, "OpenMP threads (0: all)")->check(sc::threads_option());
   sc::add_scene_options(app, "flyer_plate");
   CLI11_PARSE(app, argc, argv);
+  sc::install_stop_handlers();
   sc::warn_threads("flyer_plate", o.threads);
   // The elastic pulse is most accurate at alpha = beta = 0.5; a brittle model needs 1: with 0.5
   // the ringing behind the fronts fails the ceramic before the release waves meet (pullback

@@ -131,6 +131,9 @@ struct TaylorResult {
   std::size_t particles = 0, ghosts = 0, steps = 0, correction_fallbacks = 0;
   double wall_time_s = 0;
   std::string health_failure;
+  /// How the run ended: "completed" (its end time), "failed" (the health check stopped it) or
+  /// "interrupted" (a stop request: SIGINT, SIGTERM); health_failure says why when not completed.
+  std::string status = "completed";
   std::vector<observe::EnergyRecord> energies;      ///< of the whole bar [J]
   std::vector<TaylorProfileRow> profile;            ///< outer contour at the end
   std::vector<double> length_time, length_history;  ///< L(t) [s], [m]
@@ -244,6 +247,10 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
     sim.run(cfg.end_time, tally, lw, extra...);
   } catch (const HealthError& e) {
     r.health_failure = e.what();
+    r.status = "failed";
+  } catch (const Interrupted& e) {
+    r.health_failure = e.what();
+    r.status = "interrupted";
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.particles = sim.owned();

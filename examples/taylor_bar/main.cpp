@@ -160,6 +160,7 @@ int main(int argc, char** argv) {
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
   sc::add_scene_options(app, "taylor_bar");
   CLI11_PARSE(app, argc, argv);
+  sc::install_stop_handlers();
   return sc::guarded("taylor_bar", [&] {
     {  // r-z: the bar's half section; 3D: a quarter of the cylinder
       const double s = cfg.spacing, r = 0.5 * cfg.diameter;
@@ -185,10 +186,10 @@ int main(int argc, char** argv) {
         cfg.formulation, r.particles, r.ghosts, r.steps, r.wall_time_s, r.final_length_m * 1e3,
         r.face_diameter_m * 1e3, r.max_plastic_strain, r.max_temperature_k, r.energy_closure);
     fmt::print("wrote {}/\n", out);
-    if (!r.health_failure.empty()) {
-      fmt::print(stderr, "taylor_bar: stopped by the health check: {}\n", r.health_failure);
-      return 3;
-    }
-    return 0;
+    if (!r.health_failure.empty())
+      fmt::print(stderr, "taylor_bar: {}: {}; outputs written up to it\n",
+                 r.status == "interrupted" ? "interrupted" : "stopped by the health check",
+                 r.health_failure);
+    return sc::exit_status(r.status);
   });
 }

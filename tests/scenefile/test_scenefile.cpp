@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/material_file.hpp"
 #include "common/options.hpp"
 #include "common/scene_file.hpp"
 
@@ -34,8 +35,7 @@ struct Program {
         ->check(cases::positive());
     cases::option(app, "--half", half, "Half model")->check(CLI::IsMember({"on", "off"}));
     cases::option(app, "--snapshots", snapshots, "Snapshot times [s]");
-    cases::option(app, "--tile-material", material, "Material preset")
-        ->check(CLI::IsMember({"sic-jh1", "b4c-jh2"}));
+    cases::option(app, "--tile-material", material, "Material")->check(cases::material_option());
     cases::option(app, "--out", out, "Output directory");
     cases::option(app, "--threads", threads, "OpenMP threads");
     cases::add_scene_options(app, "conoid");
@@ -203,4 +203,23 @@ TEST_CASE("a material file named in a scene is found relative to the scene", "[s
   for (auto& a : args) argv.push_back(a.data());
   app.parse(int(argv.size()), argv.data());
   CHECK(fs::path(material) == (f.dir / "materials/b4c.json").lexically_normal());
+}
+
+TEST_CASE("a material may be written inline in a scene, and is checked there", "[scene]") {
+  using Catch::Matchers::Contains;
+  const std::string elastic = R"({"format": "shatter-material", "version": 1, "name": "soft",
+      "model": "ELASTIC", "strength": {"G": 1e9}, "eos": {"type": "LINEAR", "RO": 1000, "K": 2e9}})";
+  SceneOnDisk f(scene("\"tile-material\": " + elastic));
+  Program p;
+  p.parse({"--scene", f.path.string()});
+  REQUIRE(p.material.front() == '{');  // the object, as its JSON text
+  CHECK(cases::material_error(p.material).empty());
+  double g = 0;
+  cases::visit_material(p.material, [&](const auto& m) { g = m.shear_modulus(); });
+  CHECK(g == 1e9);
+  // A bad constant is refused under the scene's key path, with the material's own.
+  std::string bad = elastic;
+  bad.replace(bad.find("1e9"), 3, "-1e9");
+  CHECK_THAT(error_of(scene("\"tile-material\": " + bad)),
+             Contains("options.tile-material") && Contains("strength.G"));
 }

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <csignal>
 #include <map>
 #include <random>
 #include <set>
@@ -644,4 +645,43 @@ TEST_CASE(
   INFO("ghosts at the start " << ghosts0 << ", now " << n - sim.owned() << "; flyer's lowest "
                               << ymin << " m at t = " << sim.time() << " s");
   CHECK(n - sim.owned() > ghosts0);
+}
+
+namespace {
+/// Requests a stop (as a SIGINT handler would) after step `at`, and records what the run told
+/// it: the steps it saw and whether on_end ran.
+struct StopAt {
+  std::size_t at, steps = 0;
+  bool ended = false;
+  template <class Sim>
+  void on_step(const Sim&) {
+    if (++steps == at) request_stop(SIGINT);
+  }
+  template <class Sim>
+  void on_end(const Sim&) {
+    ended = true;
+  }
+};
+}  // namespace
+
+TEST_CASE("A stop request ends a run after its current step, with on_end run and Interrupted",
+          "[solver]") {
+  // A 1D bar in free flight; the stop comes from the observer after step 3, as it would from a
+  // signal handler between two steps.
+  Simulation<SchemeDefaults<1>> sim;
+  sim.add_body(scene::box_body<1>("bar", Vec<1>(0.0), Vec<1>(1e-3), 5e-5, Vec<1>(10.0)), sic);
+  StopAt stop{3};
+  REQUIRE(stop_requested() == 0);
+  CHECK_THROWS_WITH(sim.run(1e-3, stop), Catch::Contains("interrupted by signal 2 at t = ") &&
+                                             Catch::Contains(", step 3"));
+  request_stop(0);  // cleared, so the rest of the suite runs
+  CHECK(stop.steps == 3);
+  CHECK(sim.step_count() == 3);
+  CHECK(stop.ended);  // what the observers write at the end is written
+  // The request is honoured between steps only: the run goes on from where it stopped.
+  const double t = sim.clock().t;
+  sim.run(t + 2 * sim.clock().dt, stop);
+  CHECK(sim.step_count() >= 4);
+  CHECK_THROWS_AS((request_stop(SIGTERM), sim.run(sim.clock().t + sim.clock().dt)), Interrupted);
+  request_stop(0);
 }

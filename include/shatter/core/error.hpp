@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <csignal>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -28,6 +29,26 @@ class HealthError : public Error {
  public:
   using Error::Error;
 };
+
+/// \brief A run stopped on request (request_stop(), e.g. from a SIGINT or SIGTERM handler) before
+/// its end time; the observers' on_end has run, so what they write is complete.
+class Interrupted : public Error {
+ public:
+  using Error::Error;
+};
+
+/// The signal number of a pending stop request, 0 when there is none. A lock-free sig_atomic_t,
+/// constant-initialised, so a signal handler may set it.
+inline volatile std::sig_atomic_t requested_stop = 0;
+/// \brief Asks every running Simulation::run to stop after its current step (it throws
+/// Interrupted). Async-signal-safe: call it from a signal handler with the signal's number.
+inline void request_stop(int signal) noexcept {
+  requested_stop = signal;
+}
+/// The signal number of the pending stop request, or 0.
+inline int stop_requested() noexcept {
+  return requested_stop;
+}
 
 /// \brief Throws ParameterError unless `ok`; the message names the parameter, its value and
 /// the allowed range, e.g. "JH1: shear modulus G = -1 Pa is outside (0, inf)".

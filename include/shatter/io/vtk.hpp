@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "shatter/core/error.hpp"
+#include "shatter/io/atomic_file.hpp"
 
 namespace shatter::io {
 
@@ -147,8 +148,8 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
   xml += "</Verts>\n</Piece>\n</PolyData>\n";
   if (binary) xml += "<AppendedData encoding=\"raw\">\n_";
 
-  std::FILE* out = std::fopen(path.c_str(), "wb");
-  if (!out) throw Error(fmt::format("cannot open {} for writing", path));
+  AtomicFile file(path, "wb");
+  std::FILE* out = file.get();
   bool ok = std::fwrite(xml.data(), 1, xml.size(), out) == xml.size();
   if (binary) {
     // One array at a time, so a large snapshot needs no second copy of all its data.
@@ -165,23 +166,23 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
     ok = ok && std::fputs("\n</AppendedData>\n", out) >= 0;
   }
   ok = ok && std::fputs("</VTKFile>\n", out) >= 0;
-  if (std::fclose(out) != 0 || !ok) throw Error(fmt::format("error while writing {}", path));
+  file.commit(ok);
 }
 
-/// \brief A .pvd collection: (time, file) pairs, written once at the end.
+/// \brief A .pvd collection: (time, file) pairs, written (atomically) once at the end.
 class PvdSeries {
  public:
   void add(double time, std::string file) { items_.emplace_back(time, std::move(file)); }
   void write(const std::string& path) const {
-    std::FILE* out = std::fopen(path.c_str(), "w");
-    if (!out) throw Error(fmt::format("cannot open {} for writing", path));
+    AtomicFile file(path);
+    std::FILE* out = file.get();
     fmt::print(out,
                "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
                "<Collection>\n");
     for (const auto& [t, f] : items_)
       fmt::print(out, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
     fmt::print(out, "</Collection>\n</VTKFile>\n");
-    if (std::fclose(out) != 0) throw Error(fmt::format("error while writing {}", path));
+    file.commit();
   }
   std::size_t size() const { return items_.size(); }
 

@@ -99,6 +99,8 @@ class Simulation : public Policies<S> {
 
   /// \brief Runs to t_end [s], calling observers after every step. If the health check stops
   /// the run, observers' on_end still runs (the failing state is written), then it rethrows.
+  /// A stop request (request_stop(), from a signal handler) ends the run after the current
+  /// step the same way: on_end runs, then it throws Interrupted.
   template <class... Obs>
   void run(Real t_end, Obs&... obs) {
     static_assert((is_observer<Obs> && ...),
@@ -110,8 +112,14 @@ class Simulation : public Policies<S> {
       while (clock_.t < t_end * (Real(1) - Real(1e-12))) {
         step(t_end - clock_.t);
         (obs.on_step(*this), ...);
+        if (const int signal = stop_requested())
+          throw Interrupted(fmt::format("interrupted by signal {} at t = {:.6e} s, step {}", signal,
+                                        double(clock_.t), clock_.steps));
       }
     } catch (const HealthError&) {
+      (notify_end(obs), ...);
+      throw;
+    } catch (const Interrupted&) {
       (notify_end(obs), ...);
       throw;
     }
