@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -18,6 +19,7 @@
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/symmetry_plane.hpp"
+#include "shatter/io/atomic_file.hpp"
 #include "shatter/io/csv.hpp"
 #include "shatter/io/json.hpp"
 #include "shatter/material/presets.hpp"
@@ -1004,3 +1006,30 @@ TEST_CASE("Conoid mass: the trapezoid inside the fitted cone", "[observe]") {
 }
 
 }  // namespace fragments_tests
+
+TEST_CASE("An atomic file replaces the old one whole, or not at all", "[observe][io]") {
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / "shatter_test_atomic";
+  fs::create_directories(dir);
+  const std::string path = (dir / "out.csv").string();
+  auto read = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  io::write_csv(path, {"time_s"}, {{1.0}});
+  REQUIRE(read(path) == "time_s\n1\n");
+  {  // a write abandoned half-way (an exception, a stop): the old file stays, no temporary left
+    io::AtomicFile f(path);
+    std::fputs("time_s\n2\n3", f.get());
+    CHECK(read(path) == "time_s\n1\n");  // a reader meanwhile sees the old file
+  }
+  CHECK(read(path) == "time_s\n1\n");
+  CHECK_FALSE(fs::exists(path + ".tmp"));
+  io::write_csv(path, {"time_s"}, {{2.0, 3.0}});  // a finished write replaces it
+  CHECK(read(path) == "time_s\n2\n3\n");
+  CHECK_FALSE(fs::exists(path + ".tmp"));
+  // A file that cannot be written is refused by name (the folder does not exist).
+  CHECK_THROWS_WITH(io::write_csv((dir / "no" / "such.csv").string(), {"a"}, {{1.0}}),
+                    Catch::Contains("cannot open") && Catch::Contains("such.csv.tmp"));
+  fs::remove_all(dir);
+}
