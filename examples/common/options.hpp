@@ -286,6 +286,17 @@ shatter::io::JsonObject scheme_json() {
   return o;
 }
 
+/// \brief How a run ended, in its summary: "status" (completed, failed or interrupted),
+/// "completed" (true or false) and "health_failure" (why it stopped early, null when it did not).
+inline void set_run_status(shatter::io::JsonObject& s, const std::string& status,
+                           const std::string& failure) {
+  s.set("status", status).set("completed", status == "completed");
+  if (failure.empty())
+    s.set_null("health_failure");
+  else
+    s.set("health_failure", failure);
+}
+
 /// \brief What every impact summary starts with: the version, the scheme's policies, particles
 /// (and ghosts), steps, wall time [s], throughput, how the run ended ("status": completed,
 /// failed or interrupted; "completed" true or false), and why it stopped early (the health
@@ -300,13 +311,8 @@ shatter::io::JsonObject run_summary(const shatter::io::JsonObject& scheme, const
       .set("ghosts", r.ghosts)
       .set("steps", r.steps)
       .set("wall_time_s", r.wall_time_s)
-      .set("particle_steps_per_s", double(r.particles) * double(r.steps) / r.wall_time_s)
-      .set("status", r.status)
-      .set("completed", r.status == "completed");
-  if (r.health_failure.empty())
-    s.set_null("health_failure");
-  else
-    s.set("health_failure", r.health_failure);
+      .set("particle_steps_per_s", double(r.particles) * double(r.steps) / r.wall_time_s);
+  set_run_status(s, r.status, r.health_failure);
   return s;
 }
 

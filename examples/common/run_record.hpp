@@ -58,16 +58,6 @@ inline std::string utc_now() {
 }
 
 namespace detail {
-/// `text` as a finite number, if the whole of it is one.
-inline bool as_number(const std::string& text, double& v) {
-  std::size_t used = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == text.size() && std::isfinite(v);
-}
 /// Sets `key` to `text`: a number if the option takes numbers and the text is one, else text.
 inline void set_value(shatter::io::JsonObject& o, const std::string& key, const std::string& text,
                       bool numeric) {

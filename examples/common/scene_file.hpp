@@ -107,6 +107,16 @@ inline std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
+/// `text` as a finite number, if the whole of it is one.
+inline bool as_number(const std::string& text, double& v) {
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size() && std::isfinite(v);
+}
 /// A double as JSON would keep it: the shortest text that reads back to the same value.
 inline std::string exact(double v) {
   return nlohmann::json(v).dump();
@@ -304,13 +314,7 @@ class SceneFile : public CLI::Config {
     std::string number, name, rest;
     if (!(in >> number) || !(in >> name) || (in >> rest)) return text;  // not "<number> <unit>"
     double x = 0;
-    std::size_t used = 0;
-    try {
-      x = std::stod(number, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != number.size() || !std::isfinite(x)) return text;
+    if (!detail::as_number(number, x)) return text;
     const detail::SceneUnit* given = detail::find_unit(name);
     if (!given) {
       std::string known;
@@ -348,14 +352,8 @@ class SceneFile : public CLI::Config {
     std::stringstream items(text);
     bool all_numbers = !text.empty();
     for (std::string item; all_numbers && std::getline(items, item, ',');) {
-      std::size_t used = 0;
       double x = 0;
-      try {
-        x = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      all_numbers = used == item.size() && std::isfinite(x);
+      all_numbers = detail::as_number(item, x);
       numbers.push_back(x);
     }
     const std::string type = opt.get_type_name();

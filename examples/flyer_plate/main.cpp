@@ -174,13 +174,8 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("state_bytes", r.bytes)
       .set("steps", r.steps)
       .set("wall_time_s", r.wall_time_s)
-      .set("particle_steps_per_s", r.particles * double(r.steps) / r.wall_time_s)
-      .set("status", r.status)
-      .set("completed", r.status == "completed");
-  if (r.stopped.empty())
-    s.set_null("health_failure");
-  else
-    s.set("health_failure", r.stopped);
+      .set("particle_steps_per_s", r.particles * double(r.steps) / r.wall_time_s);
+  sc::set_run_status(s, r.status, r.stopped);
   s.set("arrival_time_s", r.arrival_time_s)
       .set("exact_arrival_time_s", r.exact.arrival())
       .set("exact_solution", std::string(r.one_material ? "whole history (one material)"
