@@ -117,6 +117,11 @@ class RigidWalls {
   /// Work done on the particles by friction so far [J] (<= 0; per unit depth in 2D, per unit
   /// area in 1D).
   double work() const { return work_; }
+  /// The friction work so far (checkpoints; the walls are set up by the scene).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(work_);
+  }
 
  private:
   Real stiffness(const Particles<Dim, Real>& ps, std::size_t i, Real s) const {

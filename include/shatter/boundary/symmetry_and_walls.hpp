@@ -33,6 +33,11 @@ class SymmetryAndWalls : public SymmetryPlanes<Dim, Real, Formulation> {
     return walls.energy(ps, body_spacing, ps.size() - this->ghosts());
   }
   double work() const { return walls.work(); }
+  template <class Ar>
+  void serialize(Ar& ar) {
+    Base::serialize(ar);
+    walls.serialize(ar);
+  }
 };
 
 }  // namespace shatter::boundary

@@ -190,6 +190,11 @@ class SymmetryPlanes {
   /// normal where the normal velocity is zero).
   double energy(const Particles<Dim, Real>&, std::span<const Real>) const { return 0.0; }
   double work() const { return 0.0; }
+  /// The ghosts' bookkeeping (checkpoints; the planes are set up by the scene).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(source_, plane_, reach_, rebuilt_, owned_, fixed_, next_id_, changed_);
+  }
 
  private:
   static VecD reflect(const VecD& n, const VecD& v) { return v - Real(2) * v.dot(n) * n; }

@@ -60,6 +60,12 @@ class Candidates {
     pairs.index.clear();
   }
 
+  /// The search bookkeeping (checkpoints; the pairs are in the state registry).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(travel_, searches_, stale_);
+  }
+
  private:
   Real travel_ = 0;  // bound on any particle's displacement since the last search [m]
   std::size_t searches_ = 0;

@@ -172,6 +172,12 @@ struct BasicPenaltyContact {
     return u;
   }
 
+  /// The friction heat so far (checkpoints; the rest is set up by the scene).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(heat_);
+  }
+
  private:
   std::vector<double> pair_mu_;  // bodies_ x bodies_, -1: the default `friction`
   std::size_t bodies_ = 0;

@@ -8,6 +8,13 @@
 
 #include "shatter/core/error.hpp"
 
+#if __has_include(<unistd.h>)
+#include <unistd.h>
+#define SHATTER_HAS_FSYNC 1
+#else
+#define SHATTER_HAS_FSYNC 0
+#endif
+
 namespace shatter::io {
 
 /// \brief A file written atomically: into `path`.tmp, renamed over `path` by commit(), so a
@@ -30,8 +37,16 @@ class AtomicFile {
 
   std::FILE* get() const { return f_; }
   /// Closes the file and renames it into place; `ok` false (a failed write) throws instead.
-  void commit(bool ok = true) {
-    const bool closed = std::fclose(f_) == 0;
+  /// `durable`: the data reach the disk (fsync) before the rename, so after a power cut the file
+  /// is the old one or the whole new one (checkpoints; outputs that are cheap to redo skip it).
+  void commit(bool ok = true, bool durable = false) {
+    bool synced = true;
+#if SHATTER_HAS_FSYNC
+    if (durable) synced = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
+#else
+    if (durable) synced = std::fflush(f_) == 0;
+#endif
+    const bool closed = std::fclose(f_) == 0 && synced;
     f_ = nullptr;
     if (!closed || !ok) {
       std::remove(tmp_.c_str());

@@ -185,6 +185,10 @@ class PvdSeries {
     file.commit();
   }
   std::size_t size() const { return items_.size(); }
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(items_);
+  }
 
  private:
   std::vector<std::pair<double, std::string>> items_;

@@ -81,6 +81,12 @@ class PointHistory {
     c.add("damage", damage_);
   }
 
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(t_, v_, sigma_, p_, damage_);
+  }
+
  private:
   std::vector<double> t_;
   std::array<std::vector<double>, Dim> v_;

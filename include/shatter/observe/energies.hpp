@@ -110,6 +110,13 @@ class EnergyTally {
     momentum_.push_back(mom);
   }
 
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(rows_, body_rows_, momentum_);
+  }
+
+ private:
   std::size_t interval_;
   std::vector<EnergyRecord> rows_;
   std::vector<std::vector<EnergyRecord>> body_rows_;

@@ -127,6 +127,12 @@ class FaceProbe {
   std::optional<VecD> centre_;
   ParticleIds probe_;
   std::vector<double> t_, v_;
+
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(probe_, t_, v_);
+  }
 };
 
 }  // namespace shatter::observe

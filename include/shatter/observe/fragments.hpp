@@ -30,6 +30,10 @@ struct Fragment {
   double mass = 0;                                       ///< [kg] (2D: kg/m)
   Vec<Dim, double> centroid = Vec<Dim, double>::Zero();  ///< centre of mass [m]
   Vec<Dim, double> velocity = Vec<Dim, double>::Zero();  ///< mass-weighted mean [m/s]
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(body, particles, mass, centroid, velocity);
+  }
 };
 
 /// \brief Every fragment of a particle set: `label[i]` is the fragment of owned particle i, an
@@ -215,6 +219,10 @@ struct ConoidFit {
   std::vector<double> depth_m, edge_m;  ///< those rows' boundary points d, e [m]
   std::size_t particles = 0;            ///< undamaged tile particles inside the fitted cone
   double mass = 0;                      ///< their mass [kg/m of depth, plane strain]
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(half_angle_deg, rows_used, depth_m, edge_m, particles, mass);
+  }
 };
 
 /// \brief Finds the cone crack in a tile's damage map and fits its half-angle (2D plane strain).

@@ -123,6 +123,14 @@ class Gauge : public PointHistory<Dim> {
     count_.push_back(count);
   }
 
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    PointHistory<Dim>::serialize(ar);
+    ar(valid_, count_);
+  }
+
+ private:
   VecD point_;
   std::size_t interval_;
   std::optional<std::size_t> body_;

@@ -59,11 +59,11 @@ class VtkSnapshots {
 
   template <class Sim>
   void on_start(const Sim& sim) {
-    write(sim);
+    good_ = write(sim);
   }
   template <class Sim>
   void on_step(const Sim& sim) {
-    if (double(sim.time()) >= next_ * (1 - 1e-12)) write(sim);
+    if (double(sim.time()) >= next_ * (1 - 1e-12)) good_ = write(sim);
   }
   template <class Sim>
   void on_end(const Sim& sim) {
@@ -71,10 +71,19 @@ class VtkSnapshots {
     series_.write(dir_ + "/" + prefix_ + ".pvd");
   }
   std::size_t written() const { return series_.size(); }
+  /// The last frame written between steps (on the schedule or at the start), as its file name:
+  /// every such state passed the health check. The frame on_end writes after a health failure
+  /// is the failing state. Empty before the first frame.
+  const std::string& last_good() const { return good_; }
+  /// The schedule and the series so far (checkpoints; the files already written stay).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(next_, last_, next_time_, series_, good_);
+  }
 
  private:
   template <class Sim>
-  void write(const Sim& sim) {
+  std::string write(const Sim& sim) {
     const auto& ps = sim.particles();
     const std::size_t n = sim.owned();  // not the ghosts of symmetry planes
     constexpr int dim = Sim::dim;
@@ -140,6 +149,7 @@ class VtkSnapshots {
       next_ =
           next_time_ < times_.size() ? times_[next_time_] : std::numeric_limits<double>::infinity();
     }
+    return name;
   }
 
   std::string dir_, prefix_;
@@ -149,6 +159,7 @@ class VtkSnapshots {
   std::vector<double> times_;
   std::size_t next_time_ = 0;
   io::PvdSeries series_;
+  std::string good_;
 };
 
 /// \brief Prints a progress line to stderr about once per `period_s` of wall time:

@@ -33,6 +33,10 @@ class ParticleIds {
     }
     return index_;
   }
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(ids, index_, version_);
+  }
 
  private:
   std::vector<std::size_t> index_;

@@ -65,6 +65,13 @@ class FreeSurfaceProbe {
     v_.push_back(mv / m);
   }
 
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(probe_, t_, v_);
+  }
+
+ private:
   std::size_t body_;
   ParticleIds probe_;
   std::vector<double> t_, v_;
@@ -98,6 +105,14 @@ class BodyMeanVelocity {
     t_.push_back(double(sim.time()));
     v_.push_back(mv / m);
   }
+
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(t_, v_);
+  }
+
+ private:
   std::size_t body_;
   std::vector<double> t_, v_;
 };

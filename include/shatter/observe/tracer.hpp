@@ -119,6 +119,14 @@ class Tracer : public PointHistory<Dim> {
                i < damage.size() ? double(damage[i]) : 0.0);
   }
 
+ public:
+  template <class Ar>
+  void serialize(Ar& ar) {
+    PointHistory<Dim>::serialize(ar);
+    ar(id_, index_, version_, chosen_, x_);
+  }
+
+ private:
   VecD point_;
   std::size_t interval_;
   std::optional<std::size_t> body_;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shatter/core/archive.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/solver/assembly.hpp"
 #include "shatter/solver/queries.hpp"
@@ -101,17 +102,26 @@ class Simulation : public Policies<S> {
   /// the run, observers' on_end still runs (the failing state is written), then it rethrows.
   /// A stop request (request_stop(), from a signal handler) ends the run after the current
   /// step the same way: on_end runs, then it throws Interrupted.
+  ///
+  /// Checkpoints: an observer with resume(sim, obs...) (observe::Checkpoints) may load the state
+  /// and every observer's own from a checkpoint before the first step; observers it restored
+  /// (those with serialize()) then get no on_start, the others do. An observer with
+  /// after_step(sim, obs...) is called after every observer's on_step, so what it saves is the
+  /// state between two steps with every history up to date.
   template <class... Obs>
   void run(Real t_end, Obs&... obs) {
     static_assert((is_observer<Obs> && ...),
                   "Simulation::run: every observer needs on_step(sim) (observe::Observer)");
     if (!initialised_) initialise();
+    bool resumed = false;
+    ((resumed = resume_with(obs, obs...) || resumed), ...);
     require(t_end >= clock_.t, "Simulation::run", "end time", t_end, "[current time, inf)", "s");
-    (notify_start(obs), ...);
+    (notify_start(obs, resumed), ...);
     try {
       while (clock_.t < t_end * (Real(1) - Real(1e-12))) {
         step(t_end - clock_.t);
         (obs.on_step(*this), ...);
+        (after_step_of(obs, obs...), ...);
         if (const int signal = stop_requested())
           throw Interrupted(fmt::format("interrupted by signal {} at t = {:.6e} s, step {}", signal,
                                         double(clock_.t), clock_.steps));
@@ -221,6 +231,40 @@ class Simulation : public Policies<S> {
       return 0.0;
   }
 
+  /// \brief The run as a checkpoint holds it, written or read through `ar` (core/archive.hpp):
+  /// first a description of the scheme and the bodies that reading checks (a checkpoint restarts
+  /// only the scene and build that wrote it), then the clock, every array of the state registry
+  /// and the policies' own state (friction work and heat, mirror ghosts, health limits). Read
+  /// back after the same bodies were added (initialised or not), the run continues bit for bit
+  /// as the one that wrote it.
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar.label("scene description");
+    archive::check_text(ar, checkpoint_description(), "scheme or scene");
+    ar.label("clock");
+    ar(clock_);
+    solver::serialize_state(ar, st_);
+    ar.label("policies");
+    const auto each = [&](auto& p) {
+      if constexpr (requires { p.serialize(ar); }) p.serialize(ar);
+    };
+    each(this->interaction), each(this->correction), each(this->viscosity);
+    each(this->hourglass), each(this->contact), each(this->bonds), each(this->boundaries);
+    each(this->integrator), each(this->communication);
+    ar(this->health);
+    if constexpr (Ar::loading) initialised_ = true;
+  }
+  /// What a checkpoint checks before it restores: dimension, precision, every policy's name and
+  /// each body's name and particle range.
+  std::string checkpoint_description() const {
+    std::string d = fmt::format("real {} bytes", sizeof(Real));
+    for (const auto& [what, name] : policy_names<S>()) d += fmt::format(", {} {}", what, name);
+    for (const auto& b : st_.bodies)
+      d += fmt::format("; body '{}' [{}, {})", b.name, b.begin, b.end);
+    d += fmt::format("; {} bonded interfaces", st_.interfaces.size());
+    return d;
+  }
+
   /// True when the scheme stores spring arrays (compile-time; for the zero-cost check).
   static constexpr bool stores_springs = !std::is_empty_v<typename StateT::Springs>;
 
@@ -229,9 +273,24 @@ class Simulation : public Policies<S> {
   static constexpr bool is_observer = requires(O& o, const Simulation& s) {
     o.on_step(s);
   };
+  template <class O, class... All>
+  bool resume_with(O& o, All&... all) {
+    if constexpr (requires { o.resume(*this, all...); })
+      return o.resume(*this, all...);
+    else
+      return false;
+  }
+  template <class O, class... All>
+  void after_step_of(O& o, All&... all) {
+    if constexpr (requires { o.after_step(*this, all...); }) o.after_step(*this, all...);
+  }
   template <class O>
-  void notify_start(O& o) {
-    if constexpr (requires { o.on_start(*this); }) o.on_start(*this);
+  void notify_start(O& o, bool resumed) {
+    if constexpr (requires { o.on_start(*this); }) {
+      if constexpr (requires(archive::Reader & ar) { o.serialize(ar); })
+        if (resumed) return;
+      o.on_start(*this);
+    }
   }
   template <class O>
   void notify_end(O& o) {

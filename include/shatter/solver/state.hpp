@@ -3,6 +3,8 @@
 // The solver's state: one registry of every per-particle and per-pair array a scheme keeps.
 // Re-sorting, the memory report, field output and (later) checkpoints and halo packing all walk
 // it through for_each_array, so none of them keeps a hand-written list of arrays.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
@@ -108,6 +110,42 @@ void for_each_array(St& st, F&& f) {
     using M = std::decay_t<decltype(g.model)>;
     if constexpr (!std::is_empty_v<typename M::State>) f(field::ModelState<M>{}, g.state.data);
   });
+}
+
+/// \brief Writes or reads (archive::Writer / Reader) every array of the registry, each under its
+/// label, with the ghost count and the contact candidates' search bookkeeping: the whole state a
+/// step reads. Read back, the particle arrays are checked against one another (one length, the
+/// particles and ghosts) and the pair lists against the particle count, so a state that does not
+/// fit is refused before a step indexes it.
+template <class Ar, Scheme S>
+void serialize_state(Ar& ar, State<S>& st) {
+  ar.label("ghost count");
+  ar(st.ghosts);
+  for_each_array(st, [&](auto tag, auto& a) {
+    ar.label(decltype(tag)::label);
+    ar(a);
+  });
+  ar.label("contact candidates");
+  ar(st.contact);
+  if constexpr (Ar::loading) {
+    const std::size_t n = st.particles.size();
+    if (st.ghosts > n) ar.fail("more ghosts than particles");
+    for_each_array(st, [&](auto tag, auto& a) {
+      using Tag = decltype(tag);
+      if constexpr (Tag::extent == field::Extent::particle)
+        if (!a.empty() && a.size() != n)
+          ar.fail(fmt::format("array {} has {} values for {} particles", Tag::label, a.size(), n));
+    });
+    for (const auto* pl : {&st.pairs, &st.rebuilt_pairs, &st.contact.pairs}) {
+      const std::size_t rows = pl->offset.size();
+      if (pl->offset.empty() || pl->offset.back() != pl->index.size() ||
+          (rows != 1 && rows != n + 1 && rows != st.owned() + 1) ||
+          !std::is_sorted(pl->offset.begin(), pl->offset.end()))
+        ar.fail("a pair list whose rows do not fit the particles");
+      for (std::uint32_t j : pl->index)
+        if (j >= n) ar.fail("a pair list naming a particle that does not exist");
+    }
+  }
 }
 
 /// \brief Heap bytes of every array of the state (capacity, not size).

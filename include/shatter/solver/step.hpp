@@ -71,6 +71,11 @@ struct Clock {
   int since_resort = 0;
   Real contact_time = std::numeric_limits<Real>::infinity();   ///< [s], see time_step
   Real boundary_time = std::numeric_limits<Real>::infinity();  ///< [s]
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(t, dt, dt_initial, steps, layout_version, correction_fallbacks, since_resort, contact_time,
+       boundary_time);
+  }
 };
 
 namespace detail {
