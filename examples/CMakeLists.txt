@@ -131,3 +131,46 @@ if(SHATTER_BUILD_TESTS)
                          PROPERTIES LABELS example TIMEOUT 120 RUN_SERIAL TRUE)
   endwhile()
 endif()
+
+# Checkpoint and restart (tests/observe/restart_run.py): each program run whole, then stopped by
+# SIGTERM after its first checkpoint and restarted from the checkpoint it wrote at the stop, must
+# give every output of the whole run bit for bit; a corrupted checkpoint is refused. One thread,
+# coarse spacings: a few seconds a run.
+if(SHATTER_BUILD_TESTS)
+  set(restart_out ${CMAKE_CURRENT_BINARY_DIR}/test_out/restart)
+  set(restart_runs
+      flyer_plate "--spacing 2e-4 --checkpoint-every 0.5e-6"
+      deep_target "--spacing 1e-3 --end-time 6e-6 --checkpoint-every 1e-6"
+      conoid "--backing thick --spacing 0.7e-3 --end-time 8e-6 --checkpoint-every 1e-6"
+      taylor_bar "--spacing 0.3e-3 --end-time 20e-6 --checkpoint-every 2e-6")
+  while(restart_runs)
+    list(POP_FRONT restart_runs program args)
+    separate_arguments(args)
+    add_test(NAME example_restart_${program}
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/restart_run.py
+                     --out ${restart_out}/${program} -- $<TARGET_FILE:${program}> ${args}
+                     --threads 1)
+    set_tests_properties(example_restart_${program} PROPERTIES LABELS example TIMEOUT 300)
+  endwhile()
+endif()
+
+# valgrind memcheck on one example run: a small 2D flyer plate (springs, contact, JH-1) writing
+# VTK frames and checkpoints, then restarted from its newest checkpoint. Any error (an invalid
+# read or write, a jump on an uninitialised value, a write of uninitialised bytes to a file) or
+# a definite leak fails it. One thread: libgomp's thread pool is not a leak.
+find_program(SHATTER_VALGRIND valgrind)
+if(SHATTER_BUILD_TESTS AND SHATTER_VALGRIND)
+  set(vg_out ${CMAKE_CURRENT_BINARY_DIR}/test_out/valgrind)
+  set(vg ${SHATTER_VALGRIND} --error-exitcode=99 --leak-check=full
+         --errors-for-leak-kinds=definite --track-origins=yes)
+  set(vg_args --spacing 0.391e-3 --width 4e-3 --end-time 1e-6 --threads 1 --out ${vg_out})
+  add_test(NAME example_valgrind_flyer_plate
+           COMMAND ${vg} $<TARGET_FILE:flyer_plate> ${vg_args} --checkpoint-every 0.4e-6)
+  add_test(NAME example_valgrind_flyer_plate_restart
+           COMMAND ${vg} $<TARGET_FILE:flyer_plate> ${vg_args} --restart ${vg_out})
+  set_tests_properties(example_valgrind_flyer_plate PROPERTIES FIXTURES_SETUP valgrind_flyer)
+  set_tests_properties(example_valgrind_flyer_plate_restart PROPERTIES FIXTURES_REQUIRED
+                                                                       valgrind_flyer)
+  set_tests_properties(example_valgrind_flyer_plate example_valgrind_flyer_plate_restart
+                       PROPERTIES LABELS "example;valgrind" TIMEOUT 600)
+endif()

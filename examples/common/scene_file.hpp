@@ -129,7 +129,8 @@ inline std::string exact(double v) {
 inline bool scene_excluded(const CLI::App& app, const CLI::Option* opt) {
   const std::string n = opt->get_single_name();
   return opt == app.get_help_ptr() || opt == app.get_help_all_ptr() ||
-         opt == app.get_config_ptr() || n == "dump-defaults" || n == "out" || n == "threads";
+         opt == app.get_config_ptr() || n == "dump-defaults" || n == "out" || n == "threads" ||
+         n == "checkpoint-every" || n == "checkpoint-keep" || n == "restart";
 }
 
 /// \brief CLI11's configuration reader and writer for scene files. It reads a scene into the

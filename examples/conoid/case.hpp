@@ -81,6 +81,12 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
     return e;
   }
   double work() const { return 0.0; }
+  /// The mirror ghosts and the anchors (checkpoints).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    Base::serialize(ar);
+    ar(anchor_);
+  }
   std::size_t held_count() const {
     return std::size_t(std::count_if(anchor_.begin(), anchor_.end(),
                                      [](const VecD& a) { return !std::isnan(a[0]); }));
@@ -174,6 +180,10 @@ struct ConoidSnapshot {
   std::vector<int> body;
   std::vector<observe::Fragment<2>> fragments;  ///< by mass, largest first
   observe::ConoidFit conoid;                    ///< the conoid in the tile
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(requested_s, time_s, x, y, damage, body, fragments, conoid);
+  }
 };
 
 /// \brief What one conoid run gives back (energies of the whole strip, J/m).
@@ -415,6 +425,16 @@ class ConoidWatch {
     return s;
   }
 
+ public:
+  /// Every history (checkpoints; the configuration is the scene's).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(next_snap_, x0_, iface_, rear_, proj_, tile_, back_, tile_d_, back_d_, time_, iface_v_,
+       rear_v_, proj_v_, tile_s_, back_s_, rear_disp_, iface_broken_, iface_traction_, cause_,
+       debond_, traction_debond_, debond_cause_, cone_v22_, snaps_, end_fragments_, min_gap_);
+  }
+
+ private:
   ConoidConfig cfg_;
   std::size_t pb_, tb_, bb_;
   std::vector<double> snap_times_;

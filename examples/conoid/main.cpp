@@ -15,6 +15,7 @@
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
+#include "common/checkpoint.hpp"
 #include "common/options.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
@@ -34,7 +35,7 @@ void set_optional(io::JsonObject& o, const std::string& key, const std::optional
 }
 
 void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const std::string& out,
-                   const std::string& label) {
+                   const std::string& label, const io::JsonObject& recovery) {
   io::write_csv(
       out + "/gauges.csv",
       {"time_s", "interface_axis_velocity_m_per_s", "backing_rear_axis_velocity_m_per_s",
@@ -189,7 +190,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       .set("contact_kappa", cfg.contact_kappa)
       .set("damage", cfg.damage)
       .set("threads", shatter::thread_count());
-  s.set("parameters", p);
+  s.set("recovery", recovery).set("parameters", p);
   s.write(out + "/summary.json");
 }
 
@@ -254,6 +255,8 @@ int main(int argc, char** argv) {
   sc::add_vtk_format_option(app, vtk_format);
   sc::option(app, "--out", out, "Output directory");
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
+  sc::CheckpointOptions checkpoint;
+  sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "conoid");
   CLI11_PARSE(app, argc, argv);
   cases::warn_threads("conoid", threads);
@@ -280,6 +283,13 @@ int main(int argc, char** argv) {
       cfg.backing_thickness = hb;
       cfg.validate();
     }
+    // Each backing's run writes its checkpoints in its own folder; a restart continues one.
+    if (!checkpoint.restart.empty() && runs.size() != 1)
+      throw shatter::ParameterError(
+          "--restart continues one backing's run: give --backing thick or thin (the backing "
+          "whose folder holds the checkpoint)");
+    const auto plan =
+        sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "conoid", {"backing"});
     shatter::set_thread_count(threads);
     int rc = 0;
     for (auto& [label, hb] : runs) {
@@ -294,12 +304,15 @@ int main(int argc, char** argv) {
       fmt::print("{} backing ({:g} mm):\n", label, hb * 1e3);
       shatter::observe::Progress progress(cfg.end_time, 5.0);
       shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots, sc::vtk_format(vtk_format));
+      auto in_dir = plan;
+      in_dir.dir = dir;
+      shatter::observe::Checkpoints ck(in_dir);
       const auto r =
           cfg.axisymmetric
               ? sc::run_conoid<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>(
-                    cfg, progress, vtk)
-              : sc::run_conoid(cfg, progress, vtk);
-      write_outputs(cfg, r, dir, label);
+                    cfg, progress, vtk, ck)
+              : sc::run_conoid(cfg, progress, vtk, ck);
+      write_outputs(cfg, r, dir, label, sc::recovery_json(ck, vtk));
       fmt::print(
           "  particles {}  steps {}  wall {:.1f} s  interface arrival {:.3f} us  rear arrival "
           "{:.3f} us  stress ratio {:.3f}  conoid {}  debond {}  KE(end) {:.3g} {}  Wp(end) "

@@ -164,6 +164,10 @@ struct DeepSnapshot {
   double face_growth_m = 0;
   std::vector<double> x, y, damage;  ///< every particle (ghosts excepted) [m], [m], [-]
   std::vector<int> body;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(requested_s, time_s, penetration_m, face_growth_m, x, y, damage, body);
+  }
 };
 
 /// \brief What one deep-target run gives back.
@@ -345,6 +349,13 @@ class DeepTargetWatch {
       if (std::isfinite(damaged_at_[id]) && damaged_at_[id] > 0)
         r.damage_apparent_speed =
             std::max(r.damage_apparent_speed, distance_from_face(x0_[id], hw) / damaged_at_[id]);
+  }
+
+  /// Every history (checkpoints; the configuration is the scene's).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(next_snap_, x0_, damaged_at_, rear_, proj_, time_, rear_v_, proj_v_, arrival_, first_damage_,
+       spall_, rear_half_early_, snaps_, min_dt_, first_dt_, min_gap_);
   }
 
  private:

@@ -14,6 +14,7 @@
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
+#include "common/checkpoint.hpp"
 #include "common/options.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
@@ -26,7 +27,7 @@ namespace io = shatter::io;
 namespace {
 
 void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& r,
-                   const std::string& out, int threads) {
+                   const std::string& out, int threads, const io::JsonObject& recovery) {
   // Energies of the whole strip per metre of depth, or of the whole rod and cylinder (r-z).
   const std::string u = cfg.axisymmetric ? "J" : "J_per_m";
   io::write_csv(out + "/gauges.csv",
@@ -146,6 +147,7 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
       .set("min_dt_s", r.min_dt_s)
       .set("energy_units", cfg.axisymmetric ? "J, whole rod and target (per radian x 2 pi)"
                                             : "J/m, whole strip (half model x 2)")
+      .set("recovery", recovery)
       .set("parameters", params);
   s.write(out + "/summary.json");
 }
@@ -158,6 +160,7 @@ int main(int argc, char** argv) {
               formulation = "plane-strain", snapshots = "5e-6,8e-6,10e-6,20e-6",
               vtk_format = "binary";
   int threads = 0;
+  sc::CheckpointOptions checkpoint;
   CLI::App app{
       "Deep SiC target hit by a deformable 4340 steel strip (chapter section 7.5, fig. 7.13), "
       "2D plane strain, pseudo-spring SPH (shatter). SI units throughout; energies per metre of "
@@ -204,6 +207,7 @@ int main(int argc, char** argv) {
   sc::add_vtk_format_option(app, vtk_format);
   sc::option(app, "--out", out, "Output directory");
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
+  sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "deep_target");
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
@@ -221,6 +225,7 @@ int main(int argc, char** argv) {
             (cfg.spacing * cfg.spacing) * (cfg.half ? 0.5 : 1.0),
         1.5e3, "coarsen --spacing or shrink the bodies");
     cfg.validate();
+    ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "deep_target"));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
     sc::write_run_json(out, app, argc, argv, io::JsonObject().set("snapshots_s", cfg.snapshots));
@@ -231,9 +236,9 @@ int main(int argc, char** argv) {
         cfg.axisymmetric
             ? sc::run_deep_target<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
                                                        shatter::formulation::Axisymmetric>>(
-                  cfg, progress, vtk)
-            : sc::run_deep_target(cfg, progress, vtk);
-    write_outputs(cfg, r, out, shatter::thread_count());
+                  cfg, progress, vtk, ck)
+            : sc::run_deep_target(cfg, progress, vtk, ck);
+    write_outputs(cfg, r, out, shatter::thread_count(), sc::recovery_json(ck, vtk));
     fmt::print(
         "particles {} (+{} ghosts)  steps {}  wall {:.1f} s  rear arrival {:.3f} us (H/C_l "
         "{:.3f} us)  first damage {:.3f} us  rear spall {}  cone {}  energy closure {:.4f}  "

@@ -23,6 +23,7 @@
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
+#include "common/checkpoint.hpp"
 #include "common/options.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
@@ -43,6 +44,8 @@ struct Options {
   int threads = 0;
   double rho = 3215.0, E = 449e9, nu = 0.16;  // SiC (chapter section 7.4)
   double snapshot_interval = 0.25e-6;
+  sc::CheckpointOptions checkpoint;
+  shatter::observe::CheckpointPlan plan;  // from `checkpoint` and the scene (main)
   const std::string& flyer() const { return flyer_material.empty() ? material : flyer_material; }
   const std::string& target() const { return target_material.empty() ? material : target_material; }
 };
@@ -87,7 +90,8 @@ struct StartLine {
 /// Writes the histories, the final state and summary.json; prints the result lines.
 template <int Dim, bool Axi = false>
 int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
-                  const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme) {
+                  const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme,
+                  const shatter::io::JsonObject& recovery) {
   namespace io = shatter::io;
   io::write_csv(o.out + "/free_surface_velocity.csv", {"time_s", "velocity_m_per_s"},
                 {r.time, r.velocity});
@@ -198,6 +202,7 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("contact_searches", r.contact_searches)
       .set("max_damage", r.max_damage)
       .set("correction_fallbacks", r.correction_fallbacks)
+      .set("recovery", recovery)
       .set("parameters", params);
   s.write(o.out + "/summary.json");
   const std::string arrival =
@@ -288,8 +293,10 @@ int by_material(const Options& o) {
   ob::Progress progress(o.cfg.end_time);
   ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval,
                              sc::vtk_format(o.vtk_format));
-  const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots);
-  return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>());
+  ob::Checkpoints checkpoints(o.plan);
+  const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots, checkpoints);
+  return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>(),
+                                                    sc::recovery_json(checkpoints, snapshots));
 }
 
 template <int Dim, class F = shatter::formulation::Cartesian>
@@ -388,6 +395,7 @@ int main(int argc, char** argv) {
   sc::add_vtk_format_option(app, o.vtk_format);
   sc::option(app, "--out", o.out, "Output directory")->check(sc::given());
   sc::option(app, "--threads", o.threads, "OpenMP threads (0: all)")->check(sc::threads_option());
+  sc::add_checkpoint_options(app, o.checkpoint);
   sc::add_scene_options(app, "flyer_plate");
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
@@ -411,6 +419,7 @@ int main(int argc, char** argv) {
   if (o.dissipation == "riemann") o.kernel = "wendland-c2";
   return cases::guarded("flyer_plate", [&] {
     o.cfg.validate(o.dim == "axisymmetric" ? 2 : std::stoi(o.dim));
+    o.plan = sc::checkpoint_plan(o.checkpoint, o.out, app, o.cfg.end_time, "flyer_plate");
     std::filesystem::create_directories(o.out);
     shatter::set_thread_count(o.threads);
     sc::write_run_json(o.out, app, argc, argv);

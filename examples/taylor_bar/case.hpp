@@ -190,6 +190,10 @@ class LengthWatch {
     record(sim);
   }
   std::vector<double> t, L;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(t, L);
+  }
 
  private:
   template <class Sim>

@@ -15,6 +15,7 @@
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
+#include "common/checkpoint.hpp"
 #include "common/options.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
@@ -31,7 +32,7 @@ constexpr double ref_length_axi = 26.54e-3, ref_diameter_axi = 11.155e-3;  // me
 constexpr double ref_length_3d = 26.535e-3, ref_diameter_3d = 11.20e-3;
 
 void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const std::string& out,
-                   int threads) {
+                   int threads, const io::JsonObject& recovery) {
   {
     std::vector<double> z, rad;
     for (const auto& p : r.profile) {
@@ -115,6 +116,7 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
     s.set_null("reference");
   }
   s.set("energy_units", axi ? "J, whole bar (per radian x 2 pi)" : "J, whole bar (quarter x 4)")
+      .set("recovery", recovery)
       .set("parameters", params);
   s.write(out + "/summary.json");
 }
@@ -158,6 +160,8 @@ int main(int argc, char** argv) {
   sc::add_vtk_format_option(app, vtk_format);
   sc::option(app, "--out", out, "Output directory");
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
+  sc::CheckpointOptions checkpoint;
+  sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "taylor_bar");
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
@@ -171,14 +175,15 @@ int main(int argc, char** argv) {
                            rz ? 1.5e3 : 5e3, "coarsen --spacing");
     }
     cfg.validate();
+    ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "taylor_bar"));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
     sc::write_run_json(out, app, argc, argv);
     ob::Progress progress(cfg.end_time, 5.0);
     ob::VtkSnapshots vtk(out, "taylor_bar", snapshot_interval, sc::vtk_format(vtk_format));
-    const auto r = cfg.axisymmetric() ? sc::run_taylor_axisymmetric(cfg, progress, vtk)
-                                      : sc::run_taylor_3d(cfg, progress, vtk);
-    write_outputs(cfg, r, out, shatter::thread_count());
+    const auto r = cfg.axisymmetric() ? sc::run_taylor_axisymmetric(cfg, progress, vtk, ck)
+                                      : sc::run_taylor_3d(cfg, progress, vtk, ck);
+    write_outputs(cfg, r, out, shatter::thread_count(), sc::recovery_json(ck, vtk));
     fmt::print(
         "{}: particles {} (+{} ghosts)  steps {}  wall {:.1f} s  final length {:.3f} mm  face "
         "diameter {:.3f} mm  max plastic strain {:.3f}  max temperature {:.0f} K  energy "
