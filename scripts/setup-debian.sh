@@ -16,6 +16,7 @@ packages=(
   python3-matplotlib              # the examples' plot scripts (for /usr/bin/python3)
   clang-format                    # the format check in .ci/run
   clang-14 libclang-rt-14-dev     # libFuzzer for tests/fuzz/run.sh (the input readers)
+  valgrind                        # memcheck of one example run (example_valgrind_*)
 )
 
 missing=()
