@@ -34,3 +34,8 @@ foreach(src IN LISTS bench_sources)
     set_tests_properties(bench_smoke_${name} PROPERTIES LABELS bench)
   endif()
 endforeach()
+
+# The stress table runs the scenes of the stress tests (tests/stress/stress_scenes.hpp).
+if(TARGET stress_table)
+  target_include_directories(stress_table PRIVATE ${PROJECT_SOURCE_DIR}/tests/stress)
+endif()
