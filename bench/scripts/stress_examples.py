@@ -108,6 +108,8 @@ def main():
     ap.add_argument("--out", default="out/stress_examples", help="output folder")
     ap.add_argument("--only", default="", help="comma-separated scenes (default: all)")
     ap.add_argument("--levels", default="0,1,2", help="which of the three spacings (0,1,2)")
+    ap.add_argument("--reuse", action="store_true",
+                    help="read the outputs of an earlier run where its summaries exist")
     args = ap.parse_args()
     only = [s for s in args.only.split(",") if s] or list(BASES)
     levels = [int(k) for k in args.levels.split(",")]
@@ -125,8 +127,9 @@ def main():
             out = os.path.join(args.out, f"{scene}_{k}")
             cmd = [os.path.join(args.bin, prog, prog), "--spacing", repr(spacing), "--threads", "1",
                    "--out", out] + extra
+            done = all(os.path.exists(os.path.join(out, sub, "summary.json")) for sub in folders)
             t0 = time.time()
-            p = subprocess.run(cmd, capture_output=True, text=True)
+            p = None if args.reuse and done else subprocess.run(cmd, capture_output=True, text=True)
             wall = time.time() - t0
             for sub in folders:
                 folder = os.path.normpath(os.path.join(out, sub))
@@ -134,8 +137,9 @@ def main():
                 try:
                     s = json.load(open(os.path.join(folder, "summary.json")))
                 except OSError:
-                    print(f"| {name} | {label} | {v0:g} | - | - | - | - | no summary (exit "
-                          f"{p.returncode}): {p.stderr.strip()[-300:]} | {wall:.1f} s |")
+                    why = f"exit {p.returncode}: {p.stderr.strip()[-300:]}" if p else "not run"
+                    print(f"| {name} | {label} | {v0:g} | - | - | - | - | no summary ({why}) | "
+                          f"{wall:.1f} s |")
                     failures += 1
                     continue
                 closure = s.get("energy_closure")
@@ -148,7 +152,8 @@ def main():
                 print(f"| {name} | {label} ({spacing * 1e3:.4g} mm, {s.get('particles')} particles)"
                       f" | {v0:g} | {s.get('steps')} | {closure:.2e} | "
                       f"{', '.join(f'body {b}: {fmt(same[b])}' for b in sorted(same))} / {fmt(other)} "
-                      f"({frames} frames) | {vmax / v0:.3f} | {health} | {wall:.1f} s |",
+                      f"({frames} frames) | {vmax / v0:.3f} | {health} | "
+                      f"{s.get('wall_time_s', wall):.1f} s |",
                       flush=True)
     return 1 if failures else 0
 

@@ -81,11 +81,11 @@ TEST_CASE("Oscillating plate (Gray et al. 2001): period, decay and energy over 3
   CHECK(std::abs(cfg.omega() - 24.73) < 0.01);
   CHECK(std::abs(r.theory_period - 0.254) < 0.001);
   REQUIRE(r.periods >= 3);
-  // The plate is too soft at 5 particles through its thickness: measured T = 0.306 s (+20.4%),
-  // +7.7% at 2 mm, within 5% only at 1 mm (the table); the error falls about as the spacing
-  // over the thickness (the surface rows carry less than their share of the bending stress).
-  // Here: longer than the theory, by less than 25%. A sign error in the stress or the
-  // restoring force leaves no oscillation at all; a wrong modulus moves T by its square root.
+  // The plate is too soft at 5 particles through its thickness: measured T = 0.306 s (+20.4%).
+  // The issue asks for 5%; no spacing meets it (bench/README.md): +7.5% at 2 mm, where the
+  // amplitude already falls to 0.83 per period, and at 1 mm the mode dies (0.17 per period).
+  // Here: longer than the theory, by less than 25%. A sign error in the stress force leaves no
+  // oscillation at all; a stress force 20% weak gives +35% (both tried: the test fails).
   CHECK(r.period > r.theory_period);
   CHECK(r.period < 1.25 * r.theory_period);
   // Decay: the amplitude falls by less than 5% per period (measured 0.992 per period); the
