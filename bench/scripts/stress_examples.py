@@ -34,15 +34,16 @@ BASES = {
                      (0.09775e-3, "2x default")]),
     "deep_target": ("deep_target", 715.0, [], ["."],
                     [(2e-3, "0.5x of 1 mm (1/8 default)"), (1e-3, "1x of 1 mm (1/4 default)"),
-                     (0.5e-3, "2x of 1 mm (1/2 default)")]),
+                     (0.5e-3, "2x of 1 mm (1/2 default)"), (0.25e-3, "default")]),
     "conoid": ("conoid", 715.0, ["--backing", "both"], ["thick", "thin"],
                # The thin backing (3 mm) needs 3 spacings: at 4/3 mm only the thick one runs.
                [(4e-3 / 3, "0.5x of 2/3 mm (1/4 default)", ["--backing", "thick"], ["thick"]),
                 (2e-3 / 3, "1x of 2/3 mm (1/2 default)"),
-                (1e-3 / 3, "2x of 2/3 mm (= default)")]),
+                (1e-3 / 3, "2x of 2/3 mm (= default)"),
+                (1e-3 / 6, "2x default", ["--backing", "thick"], ["thick"])]),
     "taylor_bar": ("taylor_bar", 287.0, [], ["."],
                    [(0.8e-3, "0.5x of 0.4 mm (1/4 default)"), (0.4e-3, "1x of 0.4 mm (1/2 default)"),
-                    (0.2e-3, "2x of 0.4 mm (= default)")]),
+                    (0.2e-3, "2x of 0.4 mm (= default)"), (0.1e-3, "2x default")]),
 }
 
 
@@ -107,7 +108,9 @@ def main():
     ap.add_argument("--bin", default="build/examples", help="folder with the example programs")
     ap.add_argument("--out", default="out/stress_examples", help="output folder")
     ap.add_argument("--only", default="", help="comma-separated scenes (default: all)")
-    ap.add_argument("--levels", default="0,1,2", help="which of the three spacings (0,1,2)")
+    ap.add_argument("--levels", default="0,1,2",
+                    help="which spacings: 0, 1, 2 the coarse ladder; 3 the finest (deep target "
+                         "at its default, the conoid (thick) and Taylor bar at 2x default)")
     ap.add_argument("--reuse", action="store_true",
                     help="read the outputs of an earlier run where its summaries exist")
     args = ap.parse_args()
