@@ -225,6 +225,14 @@ TEST_CASE("Archives: every kind of value reads back as written, lengths are chec
   std::vector<unsigned char> huge(8, 0xff);
   archive::Reader big(huge, "test");
   CHECK_THROWS_WITH(big(v2), Catch::Contains("more than the 0 bytes left"));
+  // A bool's byte may only be 0 or 1 (the fuzzer found a stale_ flag read as 105: undefined).
+  std::vector<unsigned char> flags{1, 0, 105};
+  archive::Reader rb(flags, "test");
+  bool b1 = false, b2 = true, b3 = false;
+  rb(b1, b2);
+  CHECK(b1);
+  CHECK_FALSE(b2);
+  CHECK_THROWS_WITH(rb(b3), Catch::Contains("neither 0 nor 1"));
 }
 
 TEST_CASE("A damaged, foreign or mismatched checkpoint is refused with what is wrong",

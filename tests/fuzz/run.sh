@@ -24,13 +24,16 @@ if [ ! -x "$work/fuzz_inputs" ] || [ tests/fuzz/fuzz_inputs.cpp -nt "$work/fuzz_
   echo "fuzz: building with $("$cxx" --version | head -1)"
   "$cxx" "${flags[@]}" tests/fuzz/fuzz_inputs.cpp -o "$work/fuzz_inputs"
 fi
-# Seeds: the first byte picks the reader (0 scene, 1 material, 2 command line).
+# Seeds: the first byte picks the reader (0 scene, 1 material, 2 command line, 3 checkpoint state).
 n=0
 for f in scenes/*.json; do { printf '\x00'; cat "$f"; } > "$work/seeds/scene-$((n++))"; done
 for f in materials/*.json; do { printf '\x01'; cat "$f"; } > "$work/seeds/material-$((n++))"; done
 printf '\x02--velocity\n700\n--spacing\n1e-3\n--snapshots\n1e-6,2e-6' > "$work/seeds/cli-1"
 printf '\x02--half\noff\n--threads\n2\n--tile-material\nb4c-jh2' > "$work/seeds/cli-2"
 printf '\x02--velocity\n--h-ratio\n1.2' > "$work/seeds/cli-3"
+printf '\x03\x00\x00\x00' > "$work/seeds/state-1"          # the valid state as it is
+printf '\x03\x10\x00\x01' > "$work/seeds/state-2"          # cut after 16 bytes
+printf '\x03\x40\x01\x00\xff\xff\xff\xff' > "$work/seeds/state-3"  # four bytes overwritten
 echo "fuzz: $n seeds, running for ${seconds} s"
 rc=0
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

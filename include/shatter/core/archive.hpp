@@ -64,7 +64,9 @@ concept EigenFixed = requires {
 
 /// \brief Whether T is written as its bytes: numbers, enums, fixed-size Eigen matrices and
 /// trivially copyable standard-layout structs without a serialize() of their own (material model
-/// states, the tensor types, energy rows). Arrays of such T are written in one block.
+/// states, the tensor types, energy rows). Arrays of such T are written in one block. A bool is
+/// read back checked (0 or 1); a flat struct's bytes are not, so flat structs hold numbers only
+/// (no bool or enum members).
 template <class T>
 constexpr bool flat = std::is_arithmetic_v<T> || std::is_enum_v<T> || detail::EigenFixed<T> ||
                       (std::is_trivially_copyable_v<T> && std::is_standard_layout_v<T> &&
@@ -187,6 +189,11 @@ class Reader {
     using U = T;
     if constexpr (requires { v.serialize(*this); }) {
       v.serialize(*this);
+    } else if constexpr (std::is_same_v<U, bool>) {
+      std::uint8_t b = 0;  // a bool's byte may only be 0 or 1: any other is not a bool
+      raw(&b, 1);
+      if (b > 1) fail("a flag that is neither 0 nor 1");
+      v = b != 0;
     } else if constexpr (flat<U>) {
       raw(std::addressof(v), sizeof(U));
     } else if constexpr (std::is_same_v<U, std::string>) {

@@ -135,7 +135,33 @@ void serialize_state(Ar& ar, State<S>& st) {
       if constexpr (Tag::extent == field::Extent::particle)
         if (!a.empty() && a.size() != n)
           ar.fail(fmt::format("array {} has {} values for {} particles", Tag::label, a.size(), n));
+      if constexpr (Tag::extent == field::Extent::entry)
+        if (!a.empty() && a.size() != st.pairs.entries())
+          ar.fail(fmt::format("array {} has {} values for {} pair-list entries", Tag::label,
+                              a.size(), st.pairs.entries()));
     });
+    for_each_group(st.groups, [&](auto& g) {
+      if (g.end > st.owned() || g.begin > g.end ||
+          (!g.state.data.empty() && g.state.data.size() != g.end - g.begin))
+        ar.fail("a material group's state that does not fit its particle range");
+    });
+    if constexpr (S::Bonds::enabled) {
+      const auto& sp = st.springs;
+      const std::size_t m = sp.iface_entry.size();
+      bool ok = true;
+      for_each_array(st, [&](auto tag, auto& a) {
+        using Tag = decltype(tag);
+        if constexpr (Tag::extent == field::Extent::interface)
+          ok = ok && (a.size() == m || (std::is_same_v<Tag, field::InterfaceOnset> &&
+                                        a.size() == std::size_t(S::dim) * m));
+      });
+      for (std::size_t k = 0; ok && k < m; ++k)
+        ok =
+            sp.iface_entry[k] < st.pairs.entries() && sp.iface_first[k] < m && sp.iface_mate[k] < m;
+      if (!ok) ar.fail("interface springs that do not fit the pair list");
+      for (std::uint32_t r : st.entry_row)
+        if (r >= n) ar.fail("an entry row naming a particle that does not exist");
+    }
     for (const auto* pl : {&st.pairs, &st.rebuilt_pairs, &st.contact.pairs}) {
       const std::size_t rows = pl->offset.size();
       if (pl->offset.empty() || pl->offset.back() != pl->index.size() ||
