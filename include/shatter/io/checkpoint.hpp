@@ -109,6 +109,16 @@ void info_fields(Ar& ar, CheckpointInfo& info) {
   ar.label("header fields");
   ar(info.library_version, info.meta, info.description, info.step, info.time, info.observers);
 }
+
+/// The header fields read from the start of a checked payload of the file `path`.
+inline CheckpointInfo read_info(archive::Reader& ar, const std::string& path,
+                                std::size_t payload_bytes) {
+  CheckpointInfo info;
+  info_fields(ar, info);
+  info.path = path;
+  info.bytes = payload_bytes + checkpoint_header_bytes;
+  return info;
+}
 }  // namespace detail
 
 /// \brief Writes `path` atomically and durably: the simulation's state and the state of every
@@ -165,11 +175,7 @@ std::uint64_t write_checkpoint(const std::string& path, Sim& sim, const std::str
 inline CheckpointInfo read_checkpoint_info(const std::string& path) {
   const auto payload = detail::read_payload(path);
   archive::Reader ar(payload, fmt::format("checkpoint '{}'", path));
-  CheckpointInfo info;
-  detail::info_fields(ar, info);
-  info.path = path;
-  info.bytes = payload.size() + checkpoint_header_bytes;
-  return info;
+  return detail::read_info(ar, path, payload.size());
 }
 
 /// \brief Restores `sim` and every observer with serialize() from `path` (written by
@@ -181,10 +187,7 @@ template <class Sim, class... Obs>
 CheckpointInfo read_checkpoint(const std::string& path, Sim& sim, Obs&... obs) {
   const auto payload = detail::read_payload(path);
   archive::Reader ar(payload, fmt::format("checkpoint '{}'", path));
-  CheckpointInfo info;
-  detail::info_fields(ar, info);
-  info.path = path;
-  info.bytes = payload.size() + checkpoint_header_bytes;
+  const CheckpointInfo info = detail::read_info(ar, path, payload.size());
   if (info.description != sim.checkpoint_description())
     ar.fail(fmt::format("the scheme or scene differs:\n  checkpoint: {}\n  this run:   {}",
                         info.description, sim.checkpoint_description()));
