@@ -141,9 +141,10 @@ void serialize_state(Ar& ar, State<S>& st) {
                               a.size(), st.pairs.entries()));
     });
     for_each_group(st.groups, [&](auto& g) {
-      if (g.end > st.owned() || g.begin > g.end ||
-          (!g.state.data.empty() && g.state.data.size() != g.end - g.begin))
-        ar.fail("a material group's state that does not fit its particle range");
+      bool fits = g.end <= st.owned() && g.begin <= g.end;
+      if constexpr (requires { g.state.data; })  // models with a state of their own
+        fits = fits && (g.state.data.empty() || g.state.data.size() == g.end - g.begin);
+      if (!fits) ar.fail("a material group's state that does not fit its particle range");
     });
     if constexpr (S::Bonds::enabled) {
       const auto& sp = st.springs;
