@@ -77,7 +77,8 @@ void require_same_state(Simulation<S>& a, Simulation<S>& b) {
         std::string(decltype(tag)::label) + ":" + std::to_string(x.size()) + ":" +
         std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(T));
     INFO("array " << decltype(tag)::label);
-    CHECK(s == arrays.at(k++));
+    const bool same = s == arrays.at(k++);  // not printed: the bytes are binary
+    CHECK(same);
   });
   CHECK(a.time() == b.time());
   CHECK(a.step_count() == b.step_count());
@@ -177,6 +178,32 @@ TEST_CASE("A flyer plate restarted from a checkpoint continues bit for bit (2D, 
 TEST_CASE("A flyer plate restarted from a checkpoint continues bit for bit (r-z, mirror ghosts)",
           "[checkpoint]") {
   check_restart_bit_for_bit<BrittleAxi>("axi");
+}
+
+TEST_CASE("A checkpoint read into a simulation that was never initialised steps on bit for bit",
+          "[checkpoint]") {
+  // The library path without observers or run(): io::write_checkpoint between steps, then
+  // io::read_checkpoint into a new simulation with the same bodies, which skips initialise()
+  // (its mirror ghosts, springs and health limits come from the file alone).
+  auto cfg = small_flyer();
+  const fs::path dir = fresh_dir("bare");
+  const fs::path file = dir / "state.bin";
+  FlyerRun<BrittleAxi> a(cfg), b(cfg);
+  cases::configure(a.sim, cfg);
+  cases::configure(b.sim, cfg);
+  for (int k = 0; k < 60; ++k) a.sim.step();
+  io::write_checkpoint(file.string(), a.sim, "bare");
+  REQUIRE_FALSE(b.sim.initialised());
+  const auto info = io::read_checkpoint(file.string(), b.sim);
+  CHECK(info.step == 60);
+  CHECK(b.sim.initialised());
+  for (int k = 0; k < 60; ++k) {
+    a.sim.step();
+    b.sim.step();
+  }
+  REQUIRE(a.sim.owned() < a.sim.particles().size());  // r-z: mirror ghosts across the axis
+  require_same_state(a.sim, b.sim);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("Archives: every kind of value reads back as written, lengths are checked",

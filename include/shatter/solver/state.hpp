@@ -128,6 +128,7 @@ void serialize_state(Ar& ar, State<S>& st) {
   ar.label("contact candidates");
   ar(st.contact);
   if constexpr (Ar::loading) {
+    ar.label("the restored state's consistency");
     const std::size_t n = st.particles.size();
     if (st.ghosts > n) ar.fail("more ghosts than particles");
     for_each_array(st, [&](auto tag, auto& a) {
@@ -157,8 +158,8 @@ void serialize_state(Ar& ar, State<S>& st) {
                                         a.size() == std::size_t(S::dim) * m));
       });
       for (std::size_t k = 0; ok && k < m; ++k)
-        ok =
-            sp.iface_entry[k] < st.pairs.entries() && sp.iface_first[k] < m && sp.iface_mate[k] < m;
+        ok = sp.iface_entry[k] < st.pairs.entries() && sp.iface_first[k] < m &&
+             (sp.iface_mate[k] < m || sp.iface_mate[k] == std::uint32_t(-1));  // -1: no mate
       if (!ok) ar.fail("interface springs that do not fit the pair list");
       for (std::uint32_t r : st.entry_row)
         if (r >= n) ar.fail("an entry row naming a particle that does not exist");
