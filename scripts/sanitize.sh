@@ -41,4 +41,5 @@ else
   cmake --build build-asan -j"$jobs" --target "${targets[@]}"
 fi
 # valgrind cannot run binaries built with AddressSanitizer: its tests run in the Release build.
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE "$exclude" -E "valgrind"
+# A test binary left unbuilt (the slow tiers) appears as a <name>_NOT_BUILT placeholder: skipped.
+ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE "$exclude" -E "valgrind|_NOT_BUILT"
