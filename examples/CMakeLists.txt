@@ -139,7 +139,7 @@ endif()
 if(SHATTER_BUILD_TESTS)
   set(restart_out ${CMAKE_CURRENT_BINARY_DIR}/test_out/restart)
   set(restart_runs
-      flyer_plate "--spacing 2e-4 --checkpoint-every 0.5e-6"
+      flyer_plate "--spacing 2e-4 --checkpoint-every 0.5e-6 --gauge-depth 1e-3 --gauge-depth 3e-3"
       deep_target "--spacing 1e-3 --end-time 6e-6 --checkpoint-every 1e-6"
       conoid "--backing thick --spacing 0.7e-3 --end-time 8e-6 --checkpoint-every 1e-6"
       taylor_bar "--spacing 0.3e-3 --end-time 20e-6 --checkpoint-every 2e-6")

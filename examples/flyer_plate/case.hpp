@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
@@ -16,11 +17,13 @@
 #include <shatter/analysis/plate_impact.hpp>
 #include <shatter/analysis/signal.hpp>
 #include <shatter/contact/penalty.hpp>
+#include <shatter/core/archive.hpp>
 #include <shatter/core/error.hpp>
 #include <shatter/formulation/cartesian.hpp>
 #include <shatter/material/wave_speed.hpp>
 #include <shatter/observe/energies.hpp>
 #include <shatter/observe/face_probe.hpp>
+#include <shatter/observe/gauge.hpp>
 #include <shatter/observe/probes.hpp>
 #include <shatter/scene/body.hpp>
 #include <shatter/solver/simulation.hpp>
@@ -435,6 +438,79 @@ FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulat
   }
   return r;
 }
+
+/// \brief Eulerian gauges (observe::Gauge, target particles only) on the target's centre line
+/// at depths d [m] below its free surface, and what each predicts at the free surface.
+///
+/// In uniaxial strain the right-going Riemann invariant J+ = u_x - sigma_xx / (rho0 C_l)
+/// (sigma tension positive) is carried unchanged at C_l through linear-elastic material
+/// (method of characteristics; Meyers 1994, Dynamic Behavior of Materials, sections 2.2 and
+/// 3.1), and at the free surface sigma_xx = 0. So where the scab between a gauge and the free
+/// surface stays elastic and intact, u_fs(t + d / C_l) = J+(d, t): a gauge at the spall plane
+/// predicts the free surface's pullback from the state there, and the difference from the
+/// measured one is what the transport to the surface changed (numerical dissipation, or
+/// yield or damage in the scab). The prediction ignores the lateral release of 2D and 3D, which
+/// reaches the centre line after the L1 window (run_flyer_plate_in).
+template <int Dim>
+class CentreLineGauges {
+ public:
+  CentreLineGauges(const FlyerPlateConfig& cfg, std::vector<double> depths)
+      : depths_(std::move(depths)) {
+    const double s = cfg.spacing;
+    const double rear = double(std::max(1L, std::lround(cfg.target_thickness / s))) * s;
+    for (double d : depths_) {
+      require(std::isfinite(d) && d >= 0 && d <= rear, "flyer plate", "gauge depth", d,
+              fmt::format("[0, target thickness = {:g}]", rear), "m");
+      Vec<Dim, double> x = Vec<Dim, double>::Zero();
+      x[0] = rear - d;
+      gauges_.emplace_back(x, 1, std::size_t(1));
+    }
+  }
+
+  template <class Sim>
+  void on_start(const Sim& sim) {
+    for (auto& g : gauges_) g.on_start(sim);
+  }
+  template <class Sim>
+  void on_step(const Sim& sim) {
+    for (auto& g : gauges_) g.on_step(sim);
+  }
+  template <class Sim>
+  void on_end(const Sim& sim) {
+    for (auto& g : gauges_) g.on_end(sim);
+  }
+  template <class Ar>
+  void serialize(Ar& ar) {
+    std::uint64_t n = gauges_.size();
+    ar(n);
+    if (n != gauges_.size())
+      throw CheckpointError(fmt::format(
+          "the checkpoint holds {} flyer-plate gauges, this run has {}", n, gauges_.size()));
+    for (auto& g : gauges_) g.serialize(ar);
+  }
+
+  const std::vector<double>& depths() const { return depths_; }
+  const std::vector<observe::Gauge<Dim>>& gauges() const { return gauges_; }
+
+  /// \brief Gauge k's prediction of the free surface: times t + d_k / cl [s] and J+ [m/s] of
+  /// target density rho0 [kg/m^3] and longitudinal speed cl [m/s]; NaN where the gauge had no
+  /// particle within reach.
+  std::pair<std::vector<double>, std::vector<double>> free_surface_prediction(std::size_t k,
+                                                                              double rho0,
+                                                                              double cl) const {
+    const auto& g = gauges_.at(k);
+    std::vector<double> t(g.samples()), j(g.samples());
+    for (std::size_t n = 0; n < g.samples(); ++n) {
+      t[n] = g.time()[n] + depths_[k] / cl;
+      j[n] = g.velocity(0)[n] - g.stress(0, 0)[n] / (rho0 * cl);
+    }
+    return {std::move(t), std::move(j)};
+  }
+
+ private:
+  std::vector<double> depths_;
+  std::vector<observe::Gauge<Dim>> gauges_;
+};
 
 /// \brief Runs the flyer-plate scene with scheme S, the flyer made of `fm` and the target of
 /// `tm` (run_flyer_plate_in).

@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <type_traits>
+#include <vector>
 
 #include <shatter/bond/rules.hpp>
 #include <shatter/boundary/symmetry_plane.hpp>
@@ -44,6 +46,7 @@ struct Options {
   int threads = 0;
   double rho = 3215.0, E = 449e9, nu = 0.16;  // SiC (chapter section 7.4)
   double snapshot_interval = 0.25e-6;
+  std::vector<double> gauge_depths;  ///< [m] below the target's free surface (CentreLineGauges)
   sc::CheckpointOptions checkpoint;
   shatter::observe::CheckpointPlan plan;  // from `checkpoint` and the scene (main)
   const std::string& flyer() const { return flyer_material.empty() ? material : flyer_material; }
@@ -88,10 +91,59 @@ struct StartLine {
 };
 
 /// Writes the histories, the final state and summary.json; prints the result lines.
+/// Writes gauge_<k>.csv for each centre-line gauge (its state and its prediction of the free
+/// surface) and returns their summary entries.
+template <int Dim>
+std::vector<shatter::io::JsonObject> write_gauges(const Options& o,
+                                                  const sc::FlyerPlateResult<Dim>& r,
+                                                  const sc::CentreLineGauges<Dim>& gauges) {
+  namespace io = shatter::io;
+  std::vector<io::JsonObject> list;
+  for (std::size_t k = 0; k < gauges.gauges().size(); ++k) {
+    const auto& g = gauges.gauges()[k];
+    auto c = g.columns();
+    auto [tp, jp] = gauges.free_surface_prediction(k, r.target_density, r.exact.cl);
+    c.add("free_surface_time_s", tp);
+    c.add("predicted_free_surface_velocity_m_per_s", jp);
+    const std::string file = fmt::format("gauge_{}.csv", k + 1);
+    io::write_csv(o.out + "/" + file, c.header, c.data);
+    // Largest tension sigma_xx (tension positive) and when; the pullback J+ carries.
+    double peak = -std::numeric_limits<double>::infinity(), t_peak = 0, dmg = 0;
+    for (std::size_t n = 0; n < g.samples(); ++n) {
+      if (!g.valid()[n]) continue;
+      if (g.stress(0, 0)[n] > peak) peak = g.stress(0, 0)[n], t_peak = g.time()[n];
+      dmg = std::max(dmg, g.damage()[n]);
+    }
+    const auto pb =
+        sc::find_pullback(tp, jp, r.exact.arrival(), r.exact.pulse_length(), 0.05 * o.cfg.velocity);
+    io::JsonObject e;
+    e.set("file", file)
+        .set("depth_m", gauges.depths()[k])
+        .set("x_m", g.point()[0])
+        .set("peak_tension_pa", peak)
+        .set("time_of_peak_tension_s", t_peak)
+        .set("max_damage", dmg)
+        .set("predicted_plateau_m_per_s", pb.plateau)
+        .set("predicted_first_minimum_m_per_s", pb.minimum);
+    if (pb.recovered)
+      e.set("predicted_pullback_m_per_s", pb.pullback());
+    else
+      e.set_null("predicted_pullback_m_per_s");
+    list.push_back(std::move(e));
+    fmt::print(
+        "gauge {} at {:.3f} mm below the free surface: peak tension {:.3f} GPa at {:.4e} s, "
+        "max damage {:.2f}; predicts plateau {:.1f} m/s, first minimum {:.1f} m/s{}\n",
+        k + 1, gauges.depths()[k] * 1e3, peak * 1e-9, t_peak, dmg, pb.plateau, pb.minimum,
+        pb.recovered ? fmt::format(", pullback {:.1f} m/s", pb.pullback()) : std::string());
+  }
+  return list;
+}
+
 template <int Dim, bool Axi = false>
 int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
                   const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme,
-                  const shatter::io::JsonObject& recovery) {
+                  const shatter::io::JsonObject& recovery,
+                  const std::vector<shatter::io::JsonObject>& gauges) {
   namespace io = shatter::io;
   io::write_csv(o.out + "/free_surface_velocity.csv", {"time_s", "velocity_m_per_s"},
                 {r.time, r.velocity});
@@ -203,6 +255,7 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("max_damage", r.max_damage)
       .set("correction_fallbacks", r.correction_fallbacks)
       .set("recovery", recovery)
+      .set("gauges", gauges)
       .set("parameters", params);
   s.write(o.out + "/summary.json");
   const std::string arrival =
@@ -281,6 +334,7 @@ int by_material(const Options& o) {
     });
     return mats;
   };
+  sc::CentreLineGauges<Dim> gauges(o.cfg, o.gauge_depths);
   StartLine start;
   sc::FlyerPlateEstimate est;
   {
@@ -294,9 +348,11 @@ int by_material(const Options& o) {
   ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval,
                              sc::vtk_format(o.vtk_format));
   ob::Checkpoints checkpoints(o.plan);
-  const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots, checkpoints);
+  const auto r =
+      sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots, gauges, checkpoints);
   return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>(),
-                                                    sc::recovery_json(checkpoints, snapshots));
+                                                    sc::recovery_json(checkpoints, snapshots),
+                                                    write_gauges(o, r, gauges));
 }
 
 template <int Dim, class F = shatter::formulation::Cartesian>
@@ -390,6 +446,11 @@ int main(int argc, char** argv) {
              "Penalty contact stiffness, in units of the longitudinal modulus per spacing")
       ->check(sc::positive());
   sc::option(app, "--cfl", o.cfg.cfl, "Courant number")->check(sc::in_range(1e-3, 1.0));
+  app.add_option("--gauge-depth", o.gauge_depths,
+                 "Gauges on the target's centre line at these depths below its free surface [m] "
+                 "(repeatable): gauge_<k>.csv with the state there and the free-surface velocity "
+                 "its right-going characteristic predicts")
+      ->check(sc::non_negative("m"));
   sc::option(app, "--snapshot-interval", o.snapshot_interval, "VTK snapshot interval [s]")
       ->check(sc::positive("s"));
   sc::add_vtk_format_option(app, o.vtk_format);

@@ -14,6 +14,10 @@ first OUT_DIR:
                              from the free surface (centre half of the width), with the plane
                              where the release waves meet. 1D: damage and intact-spring fraction
                              against x.
+  gauges.png                 with --gauge-depth: the free-surface velocity each centre-line
+                             gauge predicts from its right-going characteristic
+                             u_x - sigma_xx / (rho0 C_l), delayed by depth / C_l, over the
+                             measured one (first OUT_DIR only), and the tension at each gauge.
 It checks what it drew (exit status 1 otherwise): the legend lies outside the axes, and in 2D/3D
 the undamaged flyer shows no background between its particles.
 """
@@ -223,6 +227,38 @@ def damage_plot_1d(dirs, runs, finals):
     print("wrote", png)
 
 
+def gauges_plot(d, s):
+    gauges = s.get("gauges") or []
+    if not gauges:
+        return
+    fig, (top, bot) = plt.subplots(2, 1, figsize=(7.5, 7.0), dpi=DPI, sharex=True)
+    h = read_columns(os.path.join(d, "free_surface_velocity.csv"))
+    top.plot([t * 1e6 for t in h["time_s"]], h["velocity_m_per_s"], "k", lw=2,
+             label="free surface (measured)")
+    for k, g in enumerate(gauges):
+        c = read_columns(os.path.join(d, g["file"]))
+        pb = g.get("predicted_pullback_m_per_s")
+        tail = f", pullback {pb:.1f} m/s" if pb is not None else ""
+        top.plot([t * 1e6 for t in c["free_surface_time_s"]],
+                 c["predicted_free_surface_velocity_m_per_s"], f"C{k}", lw=1.1,
+                 label=f"from {g['depth_m'] * 1e3:.3g} mm deep{tail}")
+        bot.plot([t * 1e6 for t in c["time_s"]], [v * 1e-9 for v in c["stress_xx_pa"]], f"C{k}",
+                 lw=1.1, label=f"{g['depth_m'] * 1e3:.3g} mm, max damage {g['max_damage']:.2f}")
+    top.set_ylabel("free-surface velocity [m/s]")
+    p = s["parameters"]
+    top.set_ylim(-10, 1.15 * p["velocity_m_per_s"])
+    top.set_title("what each gauge's characteristic carries to the free surface", fontsize=9)
+    bot.set_ylabel("sigma_xx at the gauge [GPa] (tension > 0)")
+    bot.set_xlabel("time after impact [µs]")
+    for ax in (top, bot):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+    fig.tight_layout()
+    png = os.path.join(d, "gauges.png")
+    fig.savefig(png, dpi=DPI)
+    print("wrote", png)
+
+
 def main():
     if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
         sys.exit(__doc__)
@@ -232,6 +268,7 @@ def main():
         with open(os.path.join(d, "summary.json")) as fh:
             runs.append((d, json.load(fh)))
     velocity_plot(dirs, runs)
+    gauges_plot(*runs[0])
     finals = [read_columns(os.path.join(d, "final_state.csv")) for d in dirs]
     if "y_m" in finals[0]:
         damage_plot_2d(dirs, runs, finals)

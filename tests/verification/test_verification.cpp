@@ -329,6 +329,123 @@ TEST_CASE("Flyer-plate spall with the Riemann dissipation: pseudo-springs, failu
 }
 
 namespace {
+/// A sampled history (t, y) as the reference of analysis::l1_error: linear between its samples,
+/// which are its "jumps" so the integration nodes hold both histories' samples (exact there).
+struct SampledHistory {
+  std::vector<double> t, y;
+  double v = 1;  ///< the normalising velocity [m/s]
+  double velocity(double s) const { return analysis::detail::interpolate(t, y, s); }
+  std::vector<double> jumps(double t0, double t1) const {
+    std::vector<double> in;
+    for (double s : t)
+      if (s > t0 && s < t1) in.push_back(s);
+    return in;
+  }
+};
+
+/// Gauges at these depths [m] below the free surface: the run, and per gauge the pullback its
+/// right-going characteristic carries to the free surface and the L1 difference of that
+/// prediction from the free surface's history over the first pulse.
+template <class S, class Model>
+struct GaugedRun {
+  cases::FlyerPlateResult<1> r;
+  std::vector<cases::Pullback> predicted;
+  std::vector<double> l1;
+  GaugedRun(const cases::FlyerPlateConfig& cfg, const Model& model, std::vector<double> depths) {
+    cases::CentreLineGauges<1> gauges(cfg, depths);
+    r = cases::run_flyer_plate<S>(cfg, model, gauges);
+    for (std::size_t k = 0; k < depths.size(); ++k) {
+      auto [t, j] = gauges.free_surface_prediction(k, r.target_density, r.exact.cl);
+      predicted.push_back(cases::find_pullback(t, j, r.exact.arrival(), r.exact.pulse_length(),
+                                               0.05 * cfg.velocity));
+      const SampledHistory ref{t, j, cfg.velocity};
+      l1.push_back(analysis::l1_error(r.time, r.velocity, ref, 0.5 * r.exact.arrival(),
+                                      r.exact.arrival() + 1.5 * r.exact.pulse_length()));
+    }
+  }
+};
+}  // namespace
+
+TEST_CASE("Gauges in the target: the right-going characteristic carries the free-surface history",
+          "[verification]") {
+  // Method of characteristics for uniaxial strain (Meyers 1994, Dynamic Behavior of Materials,
+  // sections 2.2 and 3.1): J+ = u - sigma_xx / (rho0 C_l) is carried unchanged at C_l through
+  // linear-elastic material and sigma_xx = 0 at the free surface, so a gauge at depth d predicts
+  // u_fs(t + d / C_l) = J+(d, t) (cases::CentreLineGauges). Elastic SiC: the prediction differs
+  // from the free surface only by what the scheme's dissipation does over d, so the difference
+  // grows with d and shrinks with the spacing (measured L1 0.013 / 0.015 / 0.025 at d = w/4,
+  // w/2, w with 16 particles through the flyer, 0.72x to 0.74x that with 32). A sign error in
+  // J+, or a missing delay d / C_l, gives L1 of order 1 or 0.1.
+  const double w = 3.128e-3;
+  const std::vector<double> depths{0.25 * w, 0.5 * w, w};
+  cases::FlyerPlateConfig cfg;
+  cfg.end_time = 2.0e-6;
+  std::vector<std::vector<double>> l1;
+  for (int n : {16, 32}) {
+    cfg.spacing = w / n;
+    const GaugedRun<Elastic1, decltype(sic)> g(cfg, sic, depths);
+    for (std::size_t k = 0; k < depths.size(); ++k) {
+      INFO(n << " particles through the flyer, gauge at " << depths[k] << " m: L1 " << g.l1[k]);
+      CHECK(g.l1[k] < 0.03);
+      if (k > 0) CHECK(g.l1[k] > g.l1[k - 1]);
+      CHECK(g.predicted[k].plateau == Approx(g.r.pullback.plateau).margin(1.0));
+    }
+    l1.push_back(g.l1);
+  }
+  for (std::size_t k = 0; k < depths.size(); ++k) CHECK(l1[1][k] < 0.8 * l1[0][k]);
+}
+
+TEST_CASE("Spall: the free surface's pullback is what the characteristic carries from the scab",
+          "[verification]") {
+  // Why the pullback stays at ~35 m/s when the JH-1 material point gives 2 sigma*/(rho0 C_l) =
+  // 46 m/s: gauges in the scab between the spall plane and the free surface (the Riemann
+  // dissipation, whose fronts are sharpest). The characteristic from each gauge predicts the
+  // free surface: continued from 0.5 mm it gives the free surface's own pullback (the scab is
+  // elastic and the transport is right), and the dip it carries deepens toward the spall plane, to
+  // within 10% of 46 m/s at 2 mm. The attenuation from there to the free surface is the same at
+  // every spacing (measured within 1 m/s from 16 to 64 particles through the flyer), so it is
+  // not an error that refinement removes: the dip is a notch whose width scales with the
+  // spacing (its duration below 110 m/s at 1.5 mm halves with each halving of the spacing),
+  // because JH-1 fails within a plastic strain of ~0.004 once the tension reaches its envelope
+  // and has no failure time, so the notch is formed and filled by the same smoothing at every
+  // spacing.
+  const double w = 3.128e-3;
+  const std::vector<double> depths{0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3, 2.5e-3};
+  const auto jh1 = material::presets::sic_jh1();
+  cases::FlyerPlateConfig cfg;
+  cfg.end_time = 2.0e-6;
+  std::vector<std::vector<double>> dips;
+  for (int n : {16, 32}) {
+    cfg.spacing = w / n;
+    const GaugedRun<SpallRiemann1, decltype(jh1)> g(cfg, jh1, depths);
+    REQUIRE(g.r.pullback.recovered);
+    std::vector<double> dip;
+    for (std::size_t k = 0; k < depths.size(); ++k) {
+      INFO(n << " particles through the flyer, gauge at " << depths[k] << " m: predicted "
+             << g.predicted[k].pullback() << " m/s, free surface " << g.r.pullback.pullback()
+             << " m/s, L1 " << g.l1[k]);
+      REQUIRE(g.predicted[k].recovered);
+      dip.push_back(g.predicted[k].pullback());
+      if (k > 0) CHECK(dip[k] > dip[k - 1]);
+    }
+    // Continued to the free surface at the rate it falls between 1 mm and 0.5 mm, the dip is
+    // the free surface's own pullback (measured 34.6 against 34.0 m/s with 16 particles).
+    CHECK(2 * dip[0] - dip[1] == Approx(g.r.pullback.pullback()).margin(1.0));
+    // 2 mm below the free surface (1.1 mm above the plane, outside the damaged band) the dip is
+    // within 10% of the material point's (measured 42.5-42.9 m/s); at 2.5 mm, at the band's
+    // edge, it reaches it (45.9-50.3 m/s).
+    const double dv_material_point = 2 * 0.903e9 / (rho_sic * cl_jh1);  // 46.1 m/s
+    CHECK(dip[3] > 0.9 * dv_material_point);
+    CHECK(dip[3] < dv_material_point);
+    CHECK(dip[4] > 0.97 * dv_material_point);
+    dips.push_back(dip);
+  }
+  // The attenuation over the scab does not change with the spacing (outside the band).
+  for (std::size_t k = 0; k + 1 < depths.size(); ++k)
+    CHECK(dips[1][k] == Approx(dips[0][k]).margin(1.0));
+}
+
+namespace {
 struct Spall2 : SchemeDefaults<2> {
   using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
   using Bonds = bond::PseudoSpring<bond::MeanDamage>;
