@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (-O1, assertions on), in
-# build-asan/. Any report aborts its test (abort_on_error, -fno-sanitize-recover), leaks included.
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (-Og -g1, assertions on), in
+# build-asan/: every test binary and every example program. Any report aborts its test
+# (abort_on_error, -fno-sanitize-recover), leaks included.
 #
-#   scripts/sanitize.sh        the unit tests (CI's set: every tests/<module> binary but the slow
-#                              tiers, the flyer-plate scene and checkpoint tests among them; no
-#                              examples, benchmarks, verification, impact, Taylor or stress tiers)
-#   scripts/sanitize.sh --all  the whole suite: the examples too (their CLI, scene and material
-#                              readers, kill and restart tests) and the verification, impact and
-#                              Taylor tiers; on 2 cores this takes about an hour
+#   scripts/sanitize.sh        CI's set: every test but the long physics runs named in `long`
+#                              below (each over a minute under the sanitizers; their code paths
+#                              are run by the shorter cases of the same scenes), the benchmarks,
+#                              the compile-only and packaging checks and valgrind's (valgrind
+#                              cannot run an ASan binary: its tests run in the Release build)
+#   scripts/sanitize.sh --all  the same build, every test: the long runs too (about 1.5 h on 2
+#                              cores, most of it the two Taylor-bar convergence runs and the
+#                              35 us conoid)
+#
+# -Og -g1, not -O1 -g: measured on tests/bond, it compiles 2.6x faster (37 against 96 s) and runs
+# 1.26x slower (49 against 39 s); -O0 compiles no faster than -Og and runs over 10x slower (Eigen
+# relies on inlining). -g1 keeps the line tables the reports' stack traces need.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -18,28 +25,29 @@ jobs=${JOBS:-$(nproc)}
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 
-# The slow tiers (and the stress scenes, which the Release suite runs) are left out of the CI set,
-# their binaries not even built: they are most of the sanitised build's time.
-slow="verification|impact|taylor|stress"
-if [ $all = 1 ]; then
-  examples=ON exclude="bench|compile_only|package"
-else
-  examples=OFF exclude="$slow|bench|compile_only|example|package|mutants"
+# The long physics runs (ctest names; each took 60-2500 s under the sanitizers at -O1 on 2
+# cores): CI leaves them to --all.
+long=(
+  "Conoid at 0.5 mm to 35 us"
+  "Conoid, plane-wave variant"
+  "Oscillating plate"
+  "Deep target, axisymmetric: a rod on a cylinder"
+  "Deep target at 1 mm"
+  "Jittered lattice"
+  "Rubber rings"
+  "Flyer plate at 2000 m/s"
+  "Flyer-plate spall in 2D plane strain"
+  "Taylor bar: friction on the wall"
+  "Taylor bar, axisymmetric, default spacing"
+  "Taylor bar: axisymmetric and 3D agree"
+)
+skip="valgrind|_NOT_BUILT"
+if [ $all = 0 ]; then
+  for t in "${long[@]}"; do skip+="|^${t}"; done
 fi
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS="$san" \
-  -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=$examples -DSHATTER_BUILD_BENCH=OFF
-if [ $all = 1 ]; then
-  cmake --build build-asan -j"$jobs"
-else
-  targets=()
-  for t in tests/*/test_*.cpp; do
-    module=$(basename "$(dirname "$t")")
-    [[ $module =~ ^($slow)$ ]] || targets+=("$(basename "$t" .cpp)")
-  done
-  echo "sanitize: building ${targets[*]}"
-  cmake --build build-asan -j"$jobs" --target "${targets[@]}"
-fi
-# valgrind cannot run binaries built with AddressSanitizer: its tests run in the Release build.
-# A test binary left unbuilt (the slow tiers) appears as a <name>_NOT_BUILT placeholder: skipped.
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE "$exclude" -E "valgrind|_NOT_BUILT"
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" -DCMAKE_CXX_FLAGS="$san" \
+  -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=ON -DSHATTER_BUILD_BENCH=OFF
+cmake --build build-asan -j"$jobs"
+ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \
+  -E "$skip"
