@@ -90,7 +90,6 @@ struct StartLine {
   void on_step(const Sim&) const {}
 };
 
-/// Writes the histories, the final state and summary.json; prints the result lines.
 /// Writes gauge_<k>.csv for each centre-line gauge (its state and its prediction of the free
 /// surface) and returns their summary entries.
 template <int Dim>
@@ -139,6 +138,8 @@ std::vector<shatter::io::JsonObject> write_gauges(const Options& o,
   return list;
 }
 
+/// Writes the histories, the final state and summary.json (with the gauges' entries); prints the
+/// result lines.
 template <int Dim, bool Axi = false>
 int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
                   const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme,
