@@ -396,7 +396,7 @@ inline Json parse_material(const std::string& text, const Reader& r) {
   Json j;
   try {
     j = Json::parse(text, check, /*allow_exceptions=*/true, /*ignore_comments=*/true);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number overflow
     std::string what = e.what();
     if (const auto k = what.find("] "); what.starts_with("[json.exception") && k != what.npos)
       what = what.substr(k + 2);

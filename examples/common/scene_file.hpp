@@ -147,7 +147,7 @@ class SceneFile : public CLI::Config {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text, nullptr, true, true);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error; out_of_range: 1e999999
       fail(path, fmt::format("is not valid JSON: {}", e.what()));
     }
     if (!j.is_object()) fail(path, "must hold one JSON object { ... }");

@@ -31,6 +31,10 @@ for f in materials/*.json; do { printf '\x01'; cat "$f"; } > "$work/seeds/materi
 printf '\x02--velocity\n700\n--spacing\n1e-3\n--snapshots\n1e-6,2e-6' > "$work/seeds/cli-1"
 printf '\x02--half\noff\n--threads\n2\n--tile-material\nb4c-jh2' > "$work/seeds/cli-2"
 printf '\x02--velocity\n--h-ratio\n1.2' > "$work/seeds/cli-3"
+# A number beyond the doubles (the fuzzer's finding: nlohmann's out_of_range 406, not a
+# parse_error, escaped the readers' catch).
+printf '\x01{"format": "shatter-material", "version": 77e500000000}' > "$work/seeds/material-overflow"
+printf '\x00{"format": "shatter-scene", "version": 1e999999}' > "$work/seeds/scene-overflow"
 printf '\x03\x00\x00\x00' > "$work/seeds/state-1"          # the valid state as it is
 printf '\x03\x10\x00\x01' > "$work/seeds/state-2"          # cut after 16 bytes
 printf '\x03\x40\x01\x00\xff\xff\xff\xff' > "$work/seeds/state-3"  # four bytes overwritten

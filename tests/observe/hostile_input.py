@@ -47,6 +47,8 @@ ROWS = [
     ("flyer_plate", ["--material", "@DIR@/missing.json"], r"missing.json", "a missing material file"),
     ("flyer_plate", ["--material", '{"format": "shatter-material"}'], r"inline material",
      "an incomplete inline material"),
+    ("flyer_plate", ["--material", '{"format": "shatter-material", "version": 77e500000000}'],
+     r"not valid JSON: number overflow parsing '77e500000000'", "a number beyond the doubles in a material"),
     ("flyer_plate", ["--spacing"], r"--spacing", "an option without its value at the end"),
     ("flyer_plate", ["--no-such-option", "1"], r"--no-such-option", "an unknown option"),
     ("flyer_plate", ["--scene", "@DIR@/none.json"], r"none.json", "a missing scene file"),

@@ -141,6 +141,14 @@ void serialize_state(Ar& ar, State<S>& st) {
           ar.fail(fmt::format("array {} has {} values for {} pair-list entries", Tag::label,
                               a.size(), st.pairs.entries()));
     });
+    // Every particle's body exists, and a body's particles lie in its range (the health check
+    // and the material groups index by it; the fuzzer's finding).
+    for (std::size_t i = 0; i < st.particles.body.size(); ++i) {
+      const std::size_t b = st.particles.body[i];
+      if (b >= st.bodies.size() ||
+          (i < st.owned() && (i < st.bodies[b].begin || i >= st.bodies[b].end)))
+        ar.fail("a particle of a body that does not exist or does not hold it");
+    }
     for_each_group(st.groups, [&](auto& g) {
       bool fits = g.end <= st.owned() && g.begin <= g.end;
       if constexpr (requires { g.state.data; })  // models with a state of their own
