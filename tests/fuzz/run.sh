@@ -3,7 +3,10 @@
 # Builds tests/fuzz/fuzz_inputs.cpp with clang's libFuzzer, AddressSanitizer and
 # UndefinedBehaviorSanitizer (Debian's clang-14 and libclang-rt-14-dev) and runs it for a fixed
 # time on a seed corpus of the shipped scenes, the shipped materials and a few command lines.
-#   usage: tests/fuzz/run.sh [SECONDS=60] [WORKDIR=build-fuzz]
+#   usage: tests/fuzz/run.sh [SECONDS=60] [WORKDIR=build-fuzz] [RUNS]
+# With RUNS the run is reproducible: that many inputs from libFuzzer's seed 1 (SECONDS still
+# caps it), the same inputs on every machine for a fresh WORKDIR; CI runs it so, and a finding
+# there is found again here. Without RUNS it fuzzes for SECONDS from a random seed.
 # Exit 0: no crash, no hang (a single input over 10 s), no leak, no sanitizer report, no
 # unexpected exception. A finding leaves its input as WORKDIR/crash-* (or leak-*, timeout-*)
 # and the reproducer: WORKDIR/fuzz_inputs WORKDIR/crash-...
@@ -11,6 +14,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 seconds=${1:-60}
 work=${2:-build-fuzz}
+runs=${3:-}
 cxx=$(command -v clang++-14 || command -v clang++ || true)
 if [ -z "$cxx" ]; then
   echo "fuzz: clang++ not found (scripts/setup-debian.sh installs clang-14)" >&2
@@ -38,10 +42,17 @@ printf '\x00{"format": "shatter-scene", "version": 1e999999}' > "$work/seeds/sce
 printf '\x03\x00\x00\x00' > "$work/seeds/state-1"          # the valid state as it is
 printf '\x03\x10\x00\x01' > "$work/seeds/state-2"          # cut after 16 bytes
 printf '\x03\x40\x01\x00\xff\xff\xff\xff' > "$work/seeds/state-3"  # four bytes overwritten
-echo "fuzz: $n seeds, running for ${seconds} s"
+n=$(find "$work/seeds" -type f | wc -l)
+repeat=()
+if [ -n "$runs" ]; then
+  repeat=(-runs="$runs" -seed=1)
+  echo "fuzz: $n seeds, $runs inputs from seed 1 (at most ${seconds} s)"
+else
+  echo "fuzz: $n seeds, running for ${seconds} s"
+fi
 rc=0
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  "$work/fuzz_inputs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$work/fuzz_inputs" "${repeat[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -max_len=16384 -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "$work/seeds" \
   > "$work/fuzz.log" 2>&1 || rc=$?
 # The progress lines (NEW, REDUCE, pulse) left out; the rest: the start, a report, the stats.
@@ -50,4 +61,4 @@ if [ "$rc" -ne 0 ]; then
   echo "fuzz: FAILED (exit $rc): the input is in $work/ (crash-*, leak-*, timeout-*, oom-*)" >&2
   exit "$rc"
 fi
-echo "fuzz: no finding in ${seconds} s"
+if [ -n "$runs" ]; then echo "fuzz: no finding in $runs inputs"; else echo "fuzz: no finding in ${seconds} s"; fi
