@@ -456,8 +456,7 @@ class CentreLineGauges {
  public:
   CentreLineGauges(const FlyerPlateConfig& cfg, std::vector<double> depths)
       : depths_(std::move(depths)) {
-    const double s = cfg.spacing;
-    const double rear = double(std::max(1L, std::lround(cfg.target_thickness / s))) * s;
+    const double rear = flyer_plate_bodies<Dim>(cfg).second.box.hi[0];  // the free surface
     for (double d : depths_) {
       require(std::isfinite(d) && d >= 0 && d <= rear, "flyer plate", "gauge depth", d,
               fmt::format("[0, target thickness = {:g}]", rear), "m");
