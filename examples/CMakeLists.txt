@@ -130,6 +130,23 @@ if(SHATTER_BUILD_TESTS)
     set_tests_properties(example_kill_${program} example_kill_${program}_outputs
                          PROPERTIES LABELS example TIMEOUT 120 RUN_SERIAL TRUE)
   endwhile()
+  # A run the health check stops (a contact stiffness 1000x the default throws the facing
+  # particles apart at step 1): exit 3, "status": "failed" with the check's message, complete
+  # CSVs and frames, and the summary's last good snapshot present; then read back.
+  add_test(NAME example_health_failure_flyer_plate
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/kill_run.py
+                   --health-failure --out ${kill_out}/health_flyer_plate --
+                   $<TARGET_FILE:flyer_plate> --dim 1 --material elastic --contact-kappa 1e3)
+  add_test(NAME example_health_failure_flyer_plate_outputs
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/check_outputs.py
+                   ${kill_out}/health_flyer_plate --commit ${SHATTER_GIT_COMMIT})
+  set_tests_properties(example_health_failure_flyer_plate PROPERTIES FIXTURES_SETUP
+                                                                     health_flyer_plate)
+  set_tests_properties(example_health_failure_flyer_plate_outputs PROPERTIES FIXTURES_REQUIRED
+                                                                             health_flyer_plate)
+  set_tests_properties(example_health_failure_flyer_plate
+                       example_health_failure_flyer_plate_outputs PROPERTIES LABELS example
+                                                                             TIMEOUT 120)
 endif()
 
 # Checkpoint and restart (tests/observe/restart_run.py): each program run whole, then stopped by
