@@ -10,11 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -529,22 +532,41 @@ inline std::string preset_list() {
 
 }  // namespace detail
 
-/// \brief Calls f(model) with the concrete model type of the material `ref`: (a) a preset name
-/// (exactly presets::visit_preset), (b) the path of a material file, (c) the material's JSON text
-/// itself when it starts with '{' (an inline material of a scene file). `failure = false` gives
-/// the "damage off" variant; a file with "failure": false stays off. The types f sees:
-/// Elastic<Linear>, JH1/JH2/JHB<Polynomial>, JohnsonCook<MieGruneisen or Linear>,
-/// VonMises<Linear or MieGruneisen>. Throws ParameterError naming the file (or "inline
-/// material"), the key path, the value and what was expected.
-template <class F>
-void visit_material(const std::string& ref, F&& f, bool failure = true) {
+/// \brief Every concrete model type a material reference can give (load_material).
+using AnyMaterial = std::variant<detail::mat::Elastic<detail::mat::Linear<double>>,
+                                 detail::mat::JH1<detail::mat::Polynomial<double>>,
+                                 detail::mat::JH2<detail::mat::Polynomial<double>>,
+                                 detail::mat::JHB<detail::mat::Polynomial<double>>,
+                                 detail::mat::JohnsonCook<detail::mat::MieGruneisen<double>>,
+                                 detail::mat::JohnsonCook<detail::mat::Linear<double>>,
+                                 detail::mat::VonMises<detail::mat::Linear<double>>,
+                                 detail::mat::VonMises<detail::mat::MieGruneisen<double>>>;
+
+/// \brief The material `ref` as its concrete model: (a) a preset name (exactly
+/// presets::visit_preset), (b) the path of a material file, (c) the material's JSON text itself
+/// when it starts with '{' (an inline material of a scene file). `failure = false` gives the
+/// "damage off" variant; a file with "failure": false stays off. Throws ParameterError naming
+/// the file (or "inline material"), the key path, the value and what was expected.
+///
+/// Not a template: the reader is compiled once per translation unit, not once per caller's
+/// function object (an example that visits inside every scheme it dispatches would otherwise
+/// compile the whole reader for each).
+inline AnyMaterial load_material(const std::string& ref, bool failure = true) {
   namespace presets = shatter::material::presets;
+  std::optional<AnyMaterial> out;
+  const auto keep = [&](const auto& model) {
+    out.emplace(std::in_place_type<std::decay_t<decltype(model)>>, model);
+  };
   for (auto n : presets::preset_names())
-    if (ref == n) return presets::visit_preset(ref, f, failure);
+    if (ref == n) {
+      presets::visit_preset(ref, keep, failure);
+      return std::move(*out);
+    }
   const auto first = ref.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && ref[first] == '{') {
     const detail::Reader r{"inline material"};
-    return detail::visit_json(detail::parse_material(ref, r), r, f, failure);
+    detail::visit_json(detail::parse_material(ref, r), r, keep, failure);
+    return std::move(*out);
   }
   const detail::Reader r{"material file " + ref};
   std::error_code ec;
@@ -558,7 +580,16 @@ void visit_material(const std::string& ref, F&& f, bool failure = true) {
   std::stringstream text;
   text << in.rdbuf();
   if (!in) r.fail("could not be read");
-  detail::visit_json(detail::parse_material(text.str(), r), r, f, failure);
+  detail::visit_json(detail::parse_material(text.str(), r), r, keep, failure);
+  return std::move(*out);
+}
+
+/// \brief Calls f(model) with the concrete model type of the material `ref` (load_material; the
+/// types f sees are those of AnyMaterial). What f throws passes unchanged.
+template <class F>
+void visit_material(const std::string& ref, F&& f, bool failure = true) {
+  const AnyMaterial model = load_material(ref, failure);
+  std::visit([&](const auto& m) { f(m); }, model);
 }
 
 /// \brief The model's types as a message names them, e.g. "JH2 with EOS POLYNOMIAL".
