@@ -15,16 +15,17 @@ using namespace shatter;
 namespace {
 constexpr double L_ref = 0.5 * (26.52e-3 + 26.56e-3), D_ref = 0.5 * (11.15e-3 + 11.16e-3);
 
-/// The default axisymmetric run (two test cases read it; it takes ~30 s).
-const cases::TaylorResult& default_axisymmetric() {
-  static const cases::TaylorResult r = cases::run_taylor_axisymmetric(cases::TaylorConfig{});
-  return r;
+/// The axisymmetric run at 0.4 mm (R0/8), half the default spacing's resolution (~5 s).
+cases::TaylorResult coarse_axisymmetric() {
+  cases::TaylorConfig cfg;
+  cfg.spacing = 0.4e-3;
+  return cases::run_taylor_axisymmetric(cfg);
 }
 }  // namespace
 
 TEST_CASE("Taylor bar, axisymmetric, default spacing: final length and face diameter of T1",
           "[taylor]") {
-  const auto& r = default_axisymmetric();  // 42crmo4-jc, 0.2 mm (R0/16), alpha 0.1, beta 1
+  const auto r = cases::run_taylor_axisymmetric(cases::TaylorConfig{});  // 0.2 mm (R0/16)
   INFO("L " << r.final_length_m << " m, D " << r.face_diameter_m << " m, eps_p "
             << r.max_plastic_strain << ", T " << r.max_temperature_k << " K, closure "
             << r.energy_closure << ", particles " << r.particles << ", steps " << r.steps);
@@ -40,16 +41,22 @@ TEST_CASE("Taylor bar, axisymmetric, default spacing: final length and face diam
   // Nearly all of it is plastic work by 80 us (the bar has stopped and rebounds elastically).
   CHECK(r.energies.back().plastic_work > 0.85 * r.energies.front().kinetic);
   CHECK(r.energies.back().kinetic < 0.02 * r.energies.front().kinetic);
+  // Refinement 0.4 -> 0.2 mm moves both figures towards the reference (measured: length
+  // +0.26% -> -0.02%, face diameter -7.3% -> -2.2%).
+  const auto coarse = coarse_axisymmetric();
+  INFO("0.4 mm: L " << coarse.final_length_m << " m, D " << coarse.face_diameter_m << " m");
+  REQUIRE(coarse.health_failure.empty());
+  CHECK(std::abs(r.final_length_m / L_ref - 1) < std::abs(coarse.final_length_m / L_ref - 1));
+  CHECK(std::abs(r.face_diameter_m / D_ref - 1) < std::abs(coarse.face_diameter_m / D_ref - 1));
 }
 
-TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing, both converge",
-          "[taylor]") {
+TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing", "[taylor]") {
   // At 0.4 mm (R0/8) both discretisations carry the same SPH error; the formulations must agree
   // within 1% on the length (the issue's cross-check). 3D: a quarter model on two symmetry
   // planes. Coarse for CI; the default spacing's 3D figures are in the example's README.
   cases::TaylorConfig cfg;
   cfg.spacing = 0.4e-3;
-  const auto axi = cases::run_taylor_axisymmetric(cfg);
+  const auto axi = coarse_axisymmetric();
   cfg.formulation = "3d";
   const auto d3 = cases::run_taylor_3d(cfg);
   INFO("axi L " << axi.final_length_m << " D " << axi.face_diameter_m << "; 3D L "
@@ -60,11 +67,8 @@ TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing, b
   CHECK(d3.energy_closure < 0.01);
   // Mass of the quarter lattice times 4 against the cylinder (the lattice's staircase edge).
   CHECK(d3.energies.front().kinetic == Approx(axi.energies.front().kinetic).epsilon(0.05));
-  // Refinement 0.4 -> 0.2 mm moves both figures towards the reference (measured: length
-  // +0.26% -> -0.02%, face diameter -7.3% -> -2.2%; 3D at 0.4 mm 26.585 mm, 0.09% from r-z).
-  const auto& fine = default_axisymmetric();
-  CHECK(std::abs(fine.final_length_m / L_ref - 1) < std::abs(axi.final_length_m / L_ref - 1));
-  CHECK(std::abs(fine.face_diameter_m / D_ref - 1) < std::abs(axi.face_diameter_m / D_ref - 1));
+  // Measured: 3D at 0.4 mm 26.585 mm, 0.09% from r-z. The 3D run's own convergence (26.59 ->
+  // 26.20 mm at 0.2 mm, 2,000 s) is the example README's table, too long for the suite.
 }
 
 TEST_CASE("Taylor bar: friction on the wall holds the face back", "[taylor]") {
