@@ -1,17 +1,25 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (-Og -g1, assertions on), in
-# build-asan/: every test binary and every example program. Any report aborts its test
-# (abort_on_error, -fno-sanitize-recover), leaks included.
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (-Og -g1, assertions on):
+# every test binary and every example program. Any report aborts its test (abort_on_error,
+# -fno-sanitize-recover), leaks included.
 #
-#   scripts/sanitize.sh        CI's set: every test but the long physics runs named in `long`
-#                              below (each over a minute under the sanitizers; their code paths
-#                              are run by the shorter cases of the same scenes), the benchmarks,
-#                              the compile-only and packaging checks and valgrind's (valgrind
-#                              cannot run an ASan binary: its tests run in the Release build)
-#   scripts/sanitize.sh --all  the same build, every test: the long runs too (about 1.5 h on 2
-#                              cores, most of it the two Taylor-bar convergence runs and the
-#                              35 us conoid)
+#   scripts/sanitize.sh        CI's set, in build-asan/: every test but the long physics runs
+#                              named in `long` below (each over a minute under the sanitizers;
+#                              their code paths are run by the shorter cases of the same scenes),
+#                              the benchmarks, the compile-only and packaging checks and
+#                              valgrind's (valgrind cannot run an ASan binary: its tests run in
+#                              the Release build). Two cuts keep it inside CI's time budget:
+#                              UBSan without its alignment, null and vptr checks (a null or
+#                              misaligned access still faults, and ASan reports the fault with
+#                              its stack; shatter has no virtual dispatch outside its exception
+#                              types), and flyer_plate with the default kernel only
+#                              (-DSHATTER_FLYER_ALL_KERNELS=OFF). Measured on examples/deep_target:
+#                              ASan + all of UBSan compiles in 76 s, with the three checks off in
+#                              58 s (ASan alone 50 s, -Og alone 33 s); flyer_plate's build halves.
+#   scripts/sanitize.sh --all  every test, long runs too, in build-asan-all/: all of UBSan and
+#                              every kernel (about 2 h on 2 cores, most of it the two Taylor-bar
+#                              runs and the 35 us conoid)
 #
 # -Og -g1, not -O1 -g: measured on tests/bond, it compiles 2.6x faster (37 against 96 s) and runs
 # 1.26x slower (49 against 39 s); -O0 compiles no faster than -Og and runs over 10x slower (Eigen
@@ -23,6 +31,11 @@ all=0
 [ "${1:-}" = "--all" ] && all=1
 jobs=${JOBS:-$(nproc)}
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+dir=build-asan-all kernels=ON
+if [ $all = 0 ]; then
+  san+=" -fno-sanitize=alignment,null,vptr"
+  dir=build-asan kernels=OFF
+fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 
 # The long physics runs (ctest names; each took 60-2500 s under the sanitizers at -O1 on 2
@@ -40,14 +53,20 @@ long=(
   "Taylor bar: friction on the wall"
   "Taylor bar, axisymmetric, default spacing"
   "Taylor bar: axisymmetric and 3D agree"
+  # The restart runs (each program run whole, then stopped and restarted: 50-160 s each under
+  # the sanitizers). Their Release runs in scripts/test.sh compare the outputs bit for bit; the
+  # checkpoint reader and writer run here in test_checkpoint and the fuzzer, and under valgrind
+  # memcheck in example_valgrind_flyer_plate_restart (Release stage).
+  "example_restart_"
 )
 skip="valgrind|_NOT_BUILT"
 if [ $all = 0 ]; then
   for t in "${long[@]}"; do skip+="|^${t}"; done
 fi
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" -DCMAKE_CXX_FLAGS="$san" \
-  -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=ON -DSHATTER_BUILD_BENCH=OFF
-cmake --build build-asan -j"$jobs"
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \
+  -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=ON -DSHATTER_BUILD_BENCH=OFF \
+  -DSHATTER_FLYER_ALL_KERNELS=$kernels
+cmake --build "$dir" -j"$jobs"
+ctest --test-dir "$dir" --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \
   -E "$skip"

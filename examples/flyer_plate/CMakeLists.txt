@@ -1,6 +1,14 @@
 # SPDX-License-Identifier: MIT
 add_executable(flyer_plate main.cpp)
 target_link_libraries(flyer_plate PRIVATE shatter::cases shatter_build_info CLI11::CLI11)
+# Every kernel is a scheme of its own for each --dim, so --kernel multiplies the program's build
+# time: OFF compiles the default kernel (Wendland C2) only, half the schemes, and refuses any
+# other --kernel by name. The sanitizer build of CI uses it (scripts/sanitize.sh): the kernels
+# differ only in the kernel function, whose own tests (tests/kernel) run there in full.
+option(SHATTER_FLYER_ALL_KERNELS "flyer_plate: compile --kernel cubic-spline and wendland-c4" ON)
+if(NOT SHATTER_FLYER_ALL_KERNELS)
+  target_compile_definitions(flyer_plate PRIVATE SHATTER_FLYER_ONE_KERNEL)
+endif()
 if(NOT SHATTER_BUILD_TESTS)
   return()
 endif()
@@ -88,7 +96,11 @@ flyer_test(riemann_1d flyer_plate --dim 1 --material elastic --end-time 1.6e-6
 expect(riemann_1d "L1 difference from the elastic pulse 0\\.07[0-9]")
 flyer_test(riemann_kernel flyer_plate --dim 1 --dissipation riemann --kernel cubic-spline
            --out ${out}/riemann_kernel)
-expect(riemann_kernel "--dissipation riemann is built with the Wendland C2 kernel only")
+if(SHATTER_FLYER_ALL_KERNELS)
+  expect(riemann_kernel "--dissipation riemann is built with the Wendland C2 kernel only")
+else()
+  expect(riemann_kernel "this build has the Wendland C2 kernel only")
+endif()
 # More threads than cores: accepted, with a warning.
 cmake_host_system_information(RESULT cores QUERY NUMBER_OF_LOGICAL_CORES)
 math(EXPR too_many "${cores} + 1")

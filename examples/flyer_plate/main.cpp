@@ -362,8 +362,10 @@ int by_kernel(const Options& o) {
   // depend on the kernel (bench/README.md): it is compiled for the default kernel only.
   if (o.dissipation == "riemann")
     return by_material<Dim, shatter::kernel::WendlandC2, F, shatter::sph::RiemannDissipation>(o);
+#ifndef SHATTER_FLYER_ONE_KERNEL
   if (o.kernel == "cubic-spline") return by_material<Dim, shatter::kernel::CubicSpline, F>(o);
   if (o.kernel == "wendland-c4") return by_material<Dim, shatter::kernel::WendlandC4, F>(o);
+#endif
   return by_material<Dim, shatter::kernel::WendlandC2, F>(o);
 }
 
@@ -471,6 +473,16 @@ int main(int argc, char** argv) {
   if (!app.count("--beta")) o.cfg.beta = visc;
   o.cfg.kappa_shear = o.cfg.kappa;
   o.cfg.limiter = shatter::sph::limiter_from(o.limiter);
+#ifdef SHATTER_FLYER_ONE_KERNEL
+  if (o.kernel != "wendland-c2") {
+    fmt::print(stderr,
+               "flyer_plate: this build has the Wendland C2 kernel only "
+               "(-DSHATTER_FLYER_ALL_KERNELS=OFF, the sanitizer build of scripts/sanitize.sh), "
+               "not --kernel {}\n",
+               o.kernel);
+    return 2;
+  }
+#endif
   if (o.dissipation == "riemann" && app.count("--kernel") && o.kernel != "wendland-c2") {
     fmt::print(stderr,
                "flyer_plate: --dissipation riemann is built with the Wendland C2 kernel only "
