@@ -47,7 +47,9 @@ foreach(h IN LISTS shatter_public_headers)
 endforeach()
 add_library(shatter_header_check OBJECT EXCLUDE_FROM_ALL ${header_sources})
 target_link_libraries(shatter_header_check PRIVATE shatter_dev)
-target_compile_options(shatter_header_check PRIVATE -Werror)
+# -O0: what is checked is that each header parses and compiles alone, which optimisation does
+# not change; it saves a tenth of the check's time (parsing Eigen dominates).
+target_compile_options(shatter_header_check PRIVATE -Werror -O0)
 add_test(NAME headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target shatter_header_check)
 set_tests_properties(headers_self_contained PROPERTIES LABELS compile_only)
