@@ -68,5 +68,6 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=ON -DSHATTER_BUILD_BENCH=OFF \
   -DSHATTER_FLYER_ALL_KERNELS=$kernels
 cmake --build "$dir" -j"$jobs"
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \
+# One OpenMP thread a test, as in scripts/test.sh (ctest runs $jobs at once).
+OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} ctest --test-dir "$dir" --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \
   -E "$skip"

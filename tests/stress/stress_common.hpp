@@ -21,6 +21,7 @@
 #include <shatter/core/error.hpp>
 #include <shatter/kernel/cubic_spline.hpp>
 #include <shatter/material/presets.hpp>
+#include <shatter/neighbour/cell_list.hpp>
 #include <shatter/observe/energies.hpp>
 #include <shatter/scene/body.hpp>
 #include <shatter/scene/shape.hpp>
@@ -32,8 +33,9 @@ using namespace shatter;
 
 /// \brief Closest approach of two particles and the fastest particle, sampled every `interval`
 /// steps (and at start and end) over the owned particles: pairs in one body (tensile clumping)
-/// and in different bodies (contact) apart. Pairs are found on a grid of cells 1.5 spacings
-/// wide, so distances above 1.5 spacings read as 1.5 spacings.
+/// and in different bodies (contact) apart. Pairs are found by the solver's cell list
+/// (neighbour::CellList) within 1.5 spacings, so distances above 1.5 spacings read as 1.5
+/// spacings.
 template <int Dim>
 class PairMonitor {
  public:
@@ -70,42 +72,21 @@ class PairMonitor {
     const auto& ps = sim.particles();
     const std::size_t n = sim.owned();
     const double cell = 1.5 * s_;
-    // Cell keys, 21 bits a coordinate (a runaway that leaves the grid is the health check's).
-    auto coord = [&](double x) {
-      return std::int64_t(std::clamp(std::floor(x / cell), -1e6, 1e6)) + (std::int64_t(1) << 20);
-    };
-    auto key = [](std::int64_t a, std::int64_t b, std::int64_t c) {
-      return (a << 42) | (b << 21) | c;
-    };
-    std::vector<std::pair<std::int64_t, std::uint32_t>> cells(n);
-    std::vector<std::array<std::int64_t, 3>> ci(n);
     double vmax = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      std::array<std::int64_t, 3> c{coord(0), coord(0), coord(0)};
-      for (int d = 0; d < Dim; ++d) c[d] = coord(double(ps.x[i][d]));
-      ci[i] = c;
-      cells[i] = {key(c[0], c[1], c[2]), std::uint32_t(i)};
-      vmax = std::max(vmax, double(ps.v[i].norm()));
-    }
-    std::sort(cells.begin(), cells.end());
+    for (std::size_t i = 0; i < n; ++i) vmax = std::max(vmax, double(ps.v[i].norm()));
+    const std::span<const Vec<Dim, double>> x(ps.x.data(), n);
+    grid_.build(x, cell);
     double same = cell, other = cell;
-    const int r1 = Dim > 1 ? 1 : 0, r2 = Dim > 2 ? 1 : 0;
+    auto any = [](std::uint32_t, std::uint32_t, double) { return true; };
     for (std::size_t i = 0; i < n; ++i)
-      for (int a = -1; a <= 1; ++a)
-        for (int b = -r1; b <= r1; ++b)
-          for (int c = -r2; c <= r2; ++c) {
-            const std::int64_t k = key(ci[i][0] + a, ci[i][1] + b, ci[i][2] + c);
-            auto it = std::lower_bound(cells.begin(), cells.end(), std::pair{k, std::uint32_t(0)});
-            for (; it != cells.end() && it->first == k; ++it) {
-              const std::uint32_t j = it->second;
-              if (j <= i) continue;
-              const double d = double((ps.x[i] - ps.x[j]).norm());
-              if (ps.body[i] == ps.body[j])
-                same = std::min(same, d);
-              else
-                other = std::min(other, d);
-            }
-          }
+      grid_.visit(x, i, cell * cell, any, [&](std::uint32_t j) {
+        if (j <= i) return;
+        const double d = double((ps.x[i] - ps.x[j]).norm());
+        if (ps.body[i] == ps.body[j])
+          same = std::min(same, d);
+        else
+          other = std::min(other, d);
+      });
     t_.push_back(double(sim.time()));
     same_.push_back(same);
     other_.push_back(other);
@@ -116,6 +97,7 @@ class PairMonitor {
 
   double s_;
   std::size_t interval_;
+  neighbour::CellList<Dim, double> grid_;
   double min_same_ = std::numeric_limits<double>::infinity();
   double min_other_ = std::numeric_limits<double>::infinity();
   double max_speed_ = 0;
