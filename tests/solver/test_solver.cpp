@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The solver layer: the state registry, re-sorting that keeps springs keyed to their pairs, the
-// communication points of the step, rigid walls, the scheme's policy names.
+// communication points of the step, the domain decomposition's parts (bisection, halo, the cut
+// state), rigid walls, the scheme's policy names.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "shatter/observe/gauge.hpp"
 #include "shatter/observe/probes.hpp"
 #include "shatter/scene/body.hpp"
+#include "shatter/solver/decomposition.hpp"
 #include "shatter/solver/simulation.hpp"
 
 using namespace shatter;
@@ -251,7 +253,7 @@ TEST_CASE("The step communicates at its two exchange points and at its global re
   };
   Counter::kinematics = Counter::refreshes = Counter::mins = Counter::anys = 0;
   const auto counted = run(Simulation<Counted2>{});
-  CHECK(Counter::kinematics == 12);     // after each drift
+  CHECK(Counter::kinematics == 12);     // after each first half kick
   CHECK(Counter::refreshes == 12 + 1);  // after each material update, and at initialise
   CHECK(Counter::anys == 12);           // the health check's verdict, every step
   // The time step (initialise + every step) and the health check's runaway limit (once).
@@ -260,6 +262,120 @@ TEST_CASE("The step communicates at its two exchange points and at its global re
   const auto serial = run(Simulation<SchemeDefaults<2>>{});
   CHECK(serial.particles().x == counted.particles().x);
   CHECK(serial.particles().v == counted.particles().v);
+}
+
+namespace {
+std::vector<Vec<2>> jittered_lattice(int nx, int ny, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  std::vector<Vec<2>> x;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) x.push_back(Vec<2>(i + u(rng), j + u(rng)));
+  return x;
+}
+}  // namespace
+
+TEST_CASE("Recursive coordinate bisection splits by count, across the longest extent first",
+          "[solver][decomposition]") {
+  const auto x = jittered_lattice(40, 10, 7);  // 400 points, 40 x 10
+  const std::span<const Vec<2>> xs(x);
+  for (int parts = 1; parts <= 6; ++parts) {
+    const auto owner = solver::bisect_by_count(xs, parts);
+    std::vector<int> count(std::size_t(parts), 0);
+    for (int o : owner) {
+      REQUIRE(o >= 0);
+      REQUIRE(o < parts);
+      ++count[std::size_t(o)];
+    }
+    // Each level rounds a part's share to a whole point: within one point per level of n/p.
+    const double levels = std::ceil(std::log2(double(parts)));
+    for (int c : count) CHECK(std::abs(c - 400.0 / parts) <= std::max(1.0, levels));
+    CHECK(solver::bisect_by_count(xs, parts) == owner);  // the same on every rank
+  }
+  // Two parts: one cut across x (the longest extent), so part 0 lies wholly left of part 1.
+  const auto two = solver::bisect_by_count(xs, 2);
+  double right_of_0 = -1e9, left_of_1 = 1e9;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    (two[i] == 0 ? right_of_0 : left_of_1) =
+        two[i] == 0 ? std::max(right_of_0, x[i][0]) : std::min(left_of_1, x[i][0]);
+  CHECK(right_of_0 <= left_of_1);
+  CHECK_THROWS_AS(solver::bisect_by_count(xs, 0), ParameterError);
+}
+
+TEST_CASE("A rank's halo holds exactly the other ranks' points within its reach (by owner)",
+          "[solver][decomposition]") {
+  const auto x = jittered_lattice(30, 20, 11);
+  const std::span<const Vec<2>> xs(x);
+  const auto owner = solver::bisect_by_count(xs, 4);
+  for (double reach : {0.7, 1.5, 3.2}) {
+    for (int r = 0; r < 4; ++r) {
+      const auto halo = solver::halo_of(xs, std::span<const int>(owner), r, reach);
+      std::vector<std::uint32_t> brute;  // every pair, by distance
+      for (std::uint32_t j = 0; j < x.size(); ++j) {
+        if (owner[j] == r) continue;
+        bool near = false;
+        for (std::uint32_t i = 0; i < x.size() && !near; ++i)
+          near = owner[i] == r && (x[i] - x[j]).norm() < reach;
+        if (near) brute.push_back(j);
+      }
+      std::stable_sort(brute.begin(), brute.end(),
+                       [&](auto a, auto b) { return owner[a] < owner[b]; });
+      CHECK(halo == brute);
+      if (reach > 1.0) CHECK(!halo.empty());  // beyond the lattice spacing: every cut has pairs
+    }
+  }
+}
+
+TEST_CASE("Cutting a state to a rank's particles keeps bodies, groups and arrays consistent",
+          "[solver][decomposition]") {
+  Simulation<Springs2> whole;
+  whole.add_body(scene::box_body<2>("a", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4, Vec<2>(0, 0)),
+                 sic);
+  whole.add_body(scene::box_body<2>("b", Vec<2>(0, 1e-3), Vec<2>(1e-3, 2e-3), 1e-4, Vec<2>(3, 0)),
+                 sic);
+  auto& st = whole.state();
+  const std::size_t n = st.size();  // 200: 100 a body
+  // Owned: every third particle (ascending); ghosts: two of the others, in any order.
+  std::vector<std::uint32_t> keep;
+  for (std::uint32_t i = 0; i < n; i += 3) keep.push_back(i);
+  const std::size_t owned = keep.size();
+  keep.push_back(151);
+  keep.push_back(4);
+  auto v = st.particles.v;
+  solver::keep_particles(st, std::span<const std::uint32_t>(keep), owned);
+  REQUIRE(st.size() == keep.size());
+  CHECK(st.owned() == owned);
+  CHECK(st.ghosts == 2);
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    CHECK(st.particles.id[k] == keep[k]);  // creation ids: the global ids
+    CHECK(st.particles.v[k] == v[keep[k]]);
+  }
+  // Body a held [0, 100): its owned particles 0, 3, ..., 99 are the first 34.
+  CHECK(st.bodies[0].begin == 0);
+  CHECK(st.bodies[0].end == 34);
+  CHECK(st.bodies[1].begin == 34);
+  CHECK(st.bodies[1].end == owned);
+  std::size_t groups = 0;
+  solver::for_each_group(st.groups, [&](auto& g) {
+    CHECK(g.begin == st.bodies[groups].begin);
+    CHECK(g.end == st.bodies[groups].end);
+    ++groups;
+  });
+  CHECK(groups == 2);
+  for (std::size_t i = 0; i < st.owned(); ++i) CHECK(st.particles.body[i] == (i < 34 ? 0 : 1));
+  // The fixed connectivity is built from what the cut state holds; ghosts get no rows.
+  solver::build_fixed_connectivity(st, whole.interaction);
+  CHECK(st.pairs.particles() == st.size());
+  CHECK(st.pairs.entries() > 0);
+  for (std::size_t g = st.owned(); g < st.size(); ++g) CHECK(st.pairs.begin(g) == st.pairs.end(g));
+  // Wrong input is refused by name: owned indices out of order.
+  Simulation<Springs2> other;
+  other.add_body(scene::box_body<2>("a", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4, Vec<2>(0, 0)),
+                 sic);
+  const std::vector<std::uint32_t> unsorted{5, 2, 9};
+  CHECK_THROWS_AS(
+      solver::keep_particles(other.state(), std::span<const std::uint32_t>(unsorted), 3),
+      ParameterError);
 }
 
 namespace {
