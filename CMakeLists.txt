@@ -49,6 +49,17 @@ if(PROJECT_IS_TOP_LEVEL)
                                     ${SHATTER_CCACHE})
   endif()
   find_package(OpenMP)
+  # The MPI communication policy (include/shatter/solver/mpi.hpp): off by default, so the default
+  # build and the header-only core need no MPI. On: target shatter::mpi (the headers and
+  # MPI::MPI_CXX), the examples built on it, and the MPI tests run under mpirun.
+  option(SHATTER_MPI "Build the examples and the MPI tests with the MPI communication policy" OFF)
+  if(SHATTER_MPI)
+    find_package(MPI 3.1 REQUIRED COMPONENTS CXX)
+    add_library(shatter_mpi INTERFACE)
+    add_library(shatter::mpi ALIAS shatter_mpi)
+    target_link_libraries(shatter_mpi INTERFACE shatter::shatter MPI::MPI_CXX)
+    target_compile_definitions(shatter_mpi INTERFACE SHATTER_WITH_MPI=1)
+  endif()
   # Targets inside this project: warnings and OpenMP.
   add_library(shatter_dev INTERFACE)
   target_link_libraries(shatter_dev INTERFACE shatter::shatter)

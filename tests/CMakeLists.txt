@@ -37,6 +37,10 @@ endif()
 # Every public header compiles on its own.
 file(GLOB_RECURSE shatter_public_headers CONFIGURE_DEPENDS
      RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/shatter/*.hpp)
+# The MPI policy's header needs <mpi.h>: checked only in an MPI build.
+if(NOT SHATTER_MPI)
+  list(REMOVE_ITEM shatter_public_headers shatter/solver/mpi.hpp)
+endif()
 set(header_sources "")
 foreach(h IN LISTS shatter_public_headers)
   string(MAKE_C_IDENTIFIER ${h} id)
@@ -47,6 +51,9 @@ foreach(h IN LISTS shatter_public_headers)
 endforeach()
 add_library(shatter_header_check OBJECT EXCLUDE_FROM_ALL ${header_sources})
 target_link_libraries(shatter_header_check PRIVATE shatter_dev)
+if(SHATTER_MPI)
+  target_link_libraries(shatter_header_check PRIVATE shatter::mpi)
+endif()
 # -O0: what is checked is that each header parses and compiles alone, which optimisation does
 # not change; it saves a tenth of the check's time (parsing Eigen dominates).
 target_compile_options(shatter_header_check PRIVATE -Werror -O0)
@@ -70,4 +77,19 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compile_only/CMakeLists.txt)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/package/CMakeLists.txt)
   add_subdirectory(package)
+endif()
+
+# The MPI policy against one process, under mpirun (-DSHATTER_MPI=ON): 2 ranks, and 3, whose
+# bisection is uneven. --oversubscribe: more ranks than cores is allowed (CI has 2).
+if(SHATTER_MPI)
+  add_executable(mpi_flyer_plate mpi/mpi_flyer_plate.cpp)
+  target_link_libraries(mpi_flyer_plate PRIVATE Catch2::Catch2 shatter::cases shatter::mpi)
+  foreach(np 1 2 3)
+    add_test(NAME mpi_flyer_plate_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                     ${MPIEXEC_PREFLAGS} $<TARGET_FILE:mpi_flyer_plate> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(mpi_flyer_plate_np${np} PROPERTIES LABELS mpi
+                         ENVIRONMENT
+                         "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
 endif()

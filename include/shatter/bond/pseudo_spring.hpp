@@ -149,10 +149,13 @@ struct SpringState {
 
   /// Number of broken springs: separated, or cut without failed pairs (each spring is stored
   /// from both ends, counted once). Failed springs that still carry compression are not broken.
-  std::size_t broken() const {
+  std::size_t broken() const { return broken_entries() / 2; }
+  /// Entries of broken springs: twice broken() on one process; under a domain decomposition a
+  /// spring between two ranks has one entry on each, so the ranks' sum halved is the count.
+  std::size_t broken_entries() const {
     std::size_t n = 0;
     for (std::size_t k = 0; k < f.size(); ++k) n += f[k] == 0 && status[k] != SpringStatus::failed;
-    return n / 2;
+    return n;
   }
   /// Number of springs the rule has broken that are failed or separated (counted once).
   std::size_t failed() const {

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <iterator>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -173,14 +174,27 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
 class PvdSeries {
  public:
   void add(double time, std::string file) { items_.emplace_back(time, std::move(file)); }
-  void write(const std::string& path) const {
+  /// \brief Writes the collection. With `parts` > 1 (a run over MPI ranks, each writing its own
+  /// piece of every frame) each frame lists one dataset per part: the items are rank 0's files,
+  /// named ..._r0.vtp, and part q's file is the same name with _r<q>; ParaView shows the parts of
+  /// a time step together.
+  void write(const std::string& path, int parts = 1) const {
     AtomicFile file(path);
     std::FILE* out = file.get();
     fmt::print(out,
                "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
                "<Collection>\n");
-    for (const auto& [t, f] : items_)
-      fmt::print(out, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
+    for (const auto& [t, f] : items_) {
+      if (parts <= 1) {
+        fmt::print(out, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
+        continue;
+      }
+      const std::string stem = f.substr(0, f.size() - std::string_view("_r0.vtp").size());
+      for (int q = 0; q < parts; ++q)
+        fmt::print(out,
+                   "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"{}\" file=\"{}_r{}.vtp\"/>\n", t,
+                   q, stem, q);
+    }
     fmt::print(out, "</Collection>\n</VTKFile>\n");
     file.commit();
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "shatter/core/types.hpp"
+#include "shatter/observe/global.hpp"
 
 namespace shatter::observe {
 
@@ -96,6 +97,8 @@ class EnergyTally {
         if (!heat.empty()) rb.viscous_heat += m * double(heat[i]);
         mom += m * ps.v[i].template cast<double>();
       }
+      for (double* v : {&rb.kinetic, &rb.internal, &rb.plastic_work, &rb.viscous_heat})
+        *v = global_sum(sim, *v);  // over every rank's part of the body
       r.kinetic += rb.kinetic;
       r.internal += rb.internal;
       r.plastic_work += rb.plastic_work;
@@ -107,7 +110,7 @@ class EnergyTally {
     r.boundary_work = double(sim.boundary_work());
     if constexpr (requires { sim.friction_heat(); }) r.friction_heat = double(sim.friction_heat());
     rows_.push_back(r);
-    momentum_.push_back(mom);
+    momentum_.push_back(global_sum(sim, mom));
   }
 
  public:

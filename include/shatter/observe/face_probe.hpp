@@ -14,6 +14,7 @@
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/observe/columns.hpp"
+#include "shatter/observe/global.hpp"
 #include "shatter/observe/particle_ids.hpp"
 
 namespace shatter::observe {
@@ -65,6 +66,8 @@ class FaceProbe {
       lo = lo.cwiseMin(x);
       hi = hi.cwiseMax(x);
     }
+    top = global_max(sim, top);  // over every rank's part of the body
+    for (int d = 0; d < Dim; ++d) lo[d] = global_min(sim, lo[d]), hi[d] = global_max(sim, hi[d]);
     const VecD c = centre_ ? *centre_ : VecD(0.5 * (lo + hi));
     probe_ = ParticleIds{};
     for (std::size_t i = b.begin; i < b.end; ++i) {
@@ -77,7 +80,7 @@ class FaceProbe {
       }
       probe_.ids.push_back(ps.id[i]);
     }
-    require(!probe_.ids.empty(), "FaceProbe", "probe particles", 0.0,
+    require(global_sum(sim, probe_.ids.size()) > 0, "FaceProbe", "probe particles", 0.0,
             "[1, inf) (no particle of the face within the radius)");
     record(sim);
   }
@@ -117,7 +120,7 @@ class FaceProbe {
       m += double(ps.m[i]);
     }
     t_.push_back(double(sim.time()));
-    v_.push_back(mv / m);
+    v_.push_back(global_sum(sim, mv) / global_sum(sim, m));
   }
 
   std::size_t body_;

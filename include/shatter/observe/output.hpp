@@ -17,6 +17,7 @@
 #include "shatter/core/fields.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/io/vtk.hpp"
+#include "shatter/observe/global.hpp"
 #include "shatter/solver/state.hpp"
 
 namespace shatter::observe {
@@ -68,7 +69,9 @@ class VtkSnapshots {
   template <class Sim>
   void on_end(const Sim& sim) {
     if (last_ != double(sim.time())) write(sim);
-    series_.write(dir_ + "/" + prefix_ + ".pvd");
+    // One collection of every rank's pieces, from rank 0 (every rank writes the same frames:
+    // the schedule follows the simulated time, which all share).
+    if (rank_of(sim) == 0) series_.write(dir_ + "/" + prefix_ + ".pvd", ranks_of(sim));
   }
   std::size_t written() const { return series_.size(); }
   /// The last frame written between steps (on the schedule or at the start), as its file name:
@@ -138,7 +141,10 @@ class VtkSnapshots {
           eps.values[i] = double(g.model.plastic_strain(g.state[i - g.begin]));
     });
     for (auto* extra : {&sigma, &vm, &eps, &dmg, &springs}) fields.push_back(std::move(*extra));
-    const std::string name = fmt::format("{}_{:04d}.vtp", prefix_, series_.size());
+    // Under MPI each rank writes its own particles as one piece of the frame.
+    const std::string name =
+        ranks_of(sim) > 1 ? fmt::format("{}_{:04d}_r{}.vtp", prefix_, series_.size(), rank_of(sim))
+                          : fmt::format("{}_{:04d}.vtp", prefix_, series_.size());
     io::write_vtp(dir_ + "/" + name, xyz, fields, format_);
     series_.add(double(sim.time()), name);
     last_ = double(sim.time());
@@ -188,6 +194,7 @@ class Progress {
   using Clock = std::chrono::steady_clock;
   template <class Sim>
   void print(const Sim& sim, Clock::time_point now) const {
+    if (rank_of(sim) != 0) return;  // one line per run, from rank 0
     const double frac = t_end_ > 0 ? double(sim.time()) / t_end_ : 1.0;
     const double el = std::chrono::duration<double>(now - start_).count();
     const double eta = frac > 0 ? el * (1 - frac) / frac : 0.0;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "shatter/core/error.hpp"
+#include "shatter/observe/global.hpp"
 
 namespace shatter::observe {
 
@@ -22,7 +23,8 @@ class ParticleIds {
     if (index_.size() != ids.size() || version_ != sim.layout_version()) {
       const auto& ps = sim.particles();
       std::unordered_map<std::uint32_t, std::size_t> where;
-      for (std::size_t i = 0; i < ps.size(); ++i) where[ps.id[i]] = i;
+      // Owned particles only: a ghost carries the id of the particle it copies.
+      for (std::size_t i = 0; i < owned_particles(sim); ++i) where[ps.id[i]] = i;
       index_.clear();
       for (auto id : ids) {
         const auto it = where.find(id);

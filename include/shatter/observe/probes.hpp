@@ -103,7 +103,7 @@ class BodyMeanVelocity {
       m += double(ps.m[i]);
     }
     t_.push_back(double(sim.time()));
-    v_.push_back(mv / m);
+    v_.push_back(global_sum(sim, mv) / global_sum(sim, m));
   }
 
  public:

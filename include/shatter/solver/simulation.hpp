@@ -83,6 +83,10 @@ class Simulation : public Policies<S> {
     resort(st_, this->interaction);
     ++clock_.layout_version;
     make_ghosts(st_, *this);
+    // A distributed run: each rank keeps its part of the whole scene and a halo of ghosts
+    // (solver/mpi.hpp), before the pairs are built from them.
+    if constexpr (requires { this->communication.decompose(st_, Real(0)); })
+      if (this->communication.ranks() > 1) this->communication.decompose(st_, halo_reach());
     if constexpr (S::Interaction::fixed) build_fixed_connectivity(st_, this->interaction);
     evaluate(st_, clock_, *this, search_);
     set_correction_floors(st_, *this);
@@ -188,13 +192,14 @@ class Simulation : public Policies<S> {
   /// the energy their conservative forces store now [J] (both 0 without boundaries).
   double boundary_work() const {
     if constexpr (S::Boundaries::enabled)
-      return this->boundaries.work();
+      return this->communication.sum(this->boundaries.work());
     else
       return 0.0;
   }
   double boundary_energy() const {
     if constexpr (S::Boundaries::enabled)
-      return this->boundaries.energy(st_.particles, std::span<const Real>(st_.spacing));
+      return this->communication.sum(
+          this->boundaries.energy(st_.particles, std::span<const Real>(st_.spacing)));
     else
       return 0.0;
   }
@@ -219,14 +224,23 @@ class Simulation : public Policies<S> {
     static_assert(S::Bonds::enabled, "springs(): this scheme has no pseudo-spring bonds");
     return st_.springs;
   }
-  std::size_t broken_springs() const { return solver::broken_springs(st_); }
+  /// Springs broken over the whole scene (every rank's, under a domain decomposition).
+  std::size_t broken_springs() const {
+    if constexpr (S::Bonds::enabled)
+      return this->communication.sum(st_.springs.broken_entries()) / 2;
+    else
+      return 0;
+  }
   std::vector<Real> intact_fraction() const { return solver::intact_fraction(st_); }
   std::vector<Real> damage_field() const { return solver::damage_field(st_); }
-  Real contact_energy() const { return solver::contact_energy(st_, this->contact); }
+  /// Energy in the contact springs [J], of the whole scene.
+  Real contact_energy() const {
+    return this->communication.sum(solver::contact_energy(st_, this->contact));
+  }
   /// Heat contact friction has put into the particles so far [J] (0 without contact).
   double friction_heat() const {
     if constexpr (requires { this->contact.friction_heat(); })
-      return this->contact.friction_heat();
+      return this->communication.sum(this->contact.friction_heat());
     else
       return 0.0;
   }
@@ -263,6 +277,17 @@ class Simulation : public Policies<S> {
       d += fmt::format("; body '{}' [{}, {})", b.name, b.begin, b.end);
     d += fmt::format("; {} bonded interfaces", st_.interfaces.size());
     return d;
+  }
+
+  /// \brief The reach of a distributed run's halo before its margin [m]: the farthest any pair
+  /// of the step may be apart, the search radius (fixed connectivity, kernel support) or the
+  /// contact candidates' (1 + skin) spacings.
+  Real halo_reach() const {
+    Real r = search_radius(st_, this->interaction);
+    if constexpr (S::Contact::enabled)
+      for (const auto& b : st_.bodies)
+        r = std::max(r, b.spacing * (Real(1) + Real(this->contact.skin)));
+    return r;
   }
 
   /// True when the scheme stores spring arrays (compile-time; for the zero-cost check).

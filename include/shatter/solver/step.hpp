@@ -4,11 +4,11 @@
 // the whole sequence; each phase above it is a free function over the state and the policies it
 // uses:
 //   kick                        v += dt/2 a
+//   exchange_kinematics         communication: ghosts of x, v, m, h, rho (serial: nothing)
 //   old stress power            e += dt/2 sigma^n : L / rho with the configuration of the last
 //                               force pass (energy closes where factors and corrections change)
-//   drift                       x += dt v
-//   exchange_kinematics         communication: ghosts of x, v, m, h, rho (serial: nothing);
-//                               mirror ghosts of symmetry planes
+//   drift                       x += dt v (ghosts too: their owners' new positions); mirror
+//                               ghosts of symmetry planes
 //   neighbours                  ordinary SPH rebuilds its list (re-sorting by cell every few
 //                               steps); fixed connectivity keeps the list of t = 0; contact
 //                               candidates (solver/neighbours.hpp)
@@ -502,11 +502,12 @@ double mass_dot(const State<S>& st, const Policies<S>& pol,
 /// and that of the power method's iterate converges to it: Golub & Van Loan, Matrix
 /// Computations, 4th ed., sec. 8.2.1; explicit stabilised solvers bound their step the same way,
 /// from a power-method estimate of the spectral radius: Sommeijer, Shampine & Verwer 1998, J.
-/// Comput. Appl. Math. 88:315, RKC.) Not with ghosts (their mode would have to be mirrored), nor
+/// Comput. Appl. Math. 88:315, RKC.) Not with mirror ghosts (their mode would have to be
+/// mirrored; a distributed run's halo ghosts get their owners' mode before each product), nor
 /// where D u vanishes, nor with `spectral_step` off: the fields are cleared, the ratio is 0 and
 /// time_step keeps Gershgorin's bound.
 template <Scheme S>
-void dissipation_spectrum(State<S>& st, Clock<typename S::Real>& clock, const Policies<S>& pol,
+void dissipation_spectrum(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
                           bool iterate) {
   if constexpr (sph::is_pairwise<typename S::Viscosity>) {
     using Real = typename S::Real;
@@ -519,13 +520,19 @@ void dissipation_spectrum(State<S>& st, Clock<typename S::Real>& clock, const Po
       u.clear(), y.clear();
       clock.dissipation_ratio = 0;
     };
-    if (st.ghosts > 0 || !pol.viscosity.spectral_step) return none();
-    const bool fresh = u.size() != n || y.size() != n;
+    // Ghosts of another rank get their owners' mode before every application of D; mirror
+    // ghosts (one process) would need it mirrored, which is not done.
+    constexpr bool halo = requires {
+      pol.communication.exchange_array(u);
+    };
+    if ((st.ghosts > 0 && !halo) || !pol.viscosity.spectral_step) return none();
+    const bool fresh = pol.communication.any(u.size() != n || y.size() != n);
     if (!fresh && !(iterate && clock.steps % detail::spectrum_interval == 0)) return;
     sph::PairInputs<dim, Real> in;
     in.shear_speed = st.template get<field::ShearSpeed>().data();
     if constexpr (S::Correction::enabled) in.moment = st.template get<field::MomentMatrix>().data();
     const auto apply = [&] {
+      if constexpr (halo) pol.communication.exchange_array(u);
       detail::for_each_list(
           st, [&](std::size_t begin, std::size_t end, const neighbour::PairList& pairs, auto w) {
             sph::dissipation_operator<typename S::Kernel, typename S::Correction>(
@@ -536,7 +543,8 @@ void dissipation_spectrum(State<S>& st, Clock<typename S::Real>& clock, const Po
     if (fresh) {
       u.resize(n), y.resize(n);
       for (std::size_t i = 0; i < n; ++i)
-        for (int a = 0; a < dim; ++a) u[i][a] = Real(detail::start_value(i * dim + a));
+        for (int a = 0; a < dim; ++a)  // by creation id: the same start on any decomposition
+          u[i][a] = Real(detail::start_value(std::size_t(ps.id[i]) * dim + a));
       apply();
       iterations = detail::spectrum_start_iterations;
     }
@@ -591,7 +599,12 @@ template <Scheme S>
 typename S::Real time_step(const State<S>& st, const Clock<typename S::Real>& clock,
                            const Policies<S>& pol) {
   using Real = typename S::Real;
-  Real dt = pol.integrator.stable_dt(st.particles);
+  Real dt = [&] {
+    if constexpr (requires { pol.integrator.stable_dt(st.particles, st.owned()); })
+      return pol.integrator.stable_dt(st.particles, st.owned());
+    else
+      return pol.integrator.stable_dt(st.particles);
+  }();
   if constexpr (sph::is_pairwise<typename S::Viscosity>) {
     // The Riemann dissipation is explicit damping: stable for dt < 2 / lambda, lambda the
     // largest eigenvalue of its first-order operator (sph::dissipation_operator), kept at 0.9
@@ -660,9 +673,11 @@ void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   using Real = typename S::Real;
   const Real dt = std::min(clock.dt, max_dt);
   pol.integrator.kick(st.particles, Real(0.5) * dt);
+  // Before the stress power, which reads the neighbours' velocities after the kick; ghosts then
+  // drift with their owners' velocities, which gives their owners' positions bit for bit.
+  pol.communication.exchange_kinematics(st);
   old_stress_power(st, dt);
   pol.integrator.drift(st.particles, dt);
-  pol.communication.exchange_kinematics(st);
   boundary_exchange_kinematics(st, pol);
   neighbours(st, clock, pol, search, dt);
   update_bonds(st, pol);

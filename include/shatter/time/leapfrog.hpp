@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Kick-drift-kick leapfrog and CFL time-step control.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,11 +33,13 @@ struct Leapfrog {
   void drift(Particles<Dim, Real>& ps, Real dt) const {
     parallel_for(0, ps.size(), [&](std::size_t i) { ps.x[i] += dt * ps.v[i]; });
   }
-  /// CFL limit [s].
+  /// CFL limit [s] over particles [0, n) (the owned ones: a ghost's velocity dates from the last
+  /// exchange, half a kick ago).
   template <int Dim, class Real>
-  Real stable_dt(const Particles<Dim, Real>& ps) const {
+  Real stable_dt(const Particles<Dim, Real>& ps,
+                 std::size_t n = std::numeric_limits<std::size_t>::max()) const {
     const Real m =
-        parallel_min<Real>(0, ps.size(), std::numeric_limits<Real>::infinity(),
+        parallel_min<Real>(0, std::min(n, ps.size()), std::numeric_limits<Real>::infinity(),
                            [&](std::size_t i) { return ps.h[i] / (ps.c[i] + ps.v[i].norm()); });
     return Real(cfl) * m;
   }

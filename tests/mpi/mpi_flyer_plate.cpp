@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: MIT
+// The MPI communication policy (solver/mpi.hpp) against one process, run under
+// `mpirun -np N` (CTest: mpi_flyer_plate_np2, np3). Every rank runs the same scene twice: on
+// one process (solver::Serial, the reference) and decomposed over all ranks (solver::Mpi). The
+// two differ only in the order of sums (a particle's row holds its owned neighbours before its
+// ghosts; reductions add the ranks' partial sums), so the histories must agree to round-off.
+#define CATCH_CONFIG_RUNNER
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <shatter/bond/rules.hpp>
+#include <shatter/material/presets.hpp>
+#include <shatter/solver/mpi.hpp>
+
+#include "flyer_plate/case.hpp"
+
+using namespace shatter;
+
+namespace {
+
+// The example's spall scheme (examples/flyer_plate): JH-1 SiC, pseudo-springs that break with the
+// mean damage, penalty contact between flyer and target.
+template <class Comm>
+struct Spall2 : SchemeDefaults<2> {
+  using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Communication = Comm;
+};
+using Serial2 = Spall2<solver::Serial>;
+using Mpi2 = Spall2<solver::Mpi>;
+// The low-dissipation scheme: the Riemann dissipation, whose step bound comes from a power
+// iteration on its operator (solver::dissipation_spectrum), the mode exchanged on the halo.
+template <class Comm>
+struct Riemann2 : SchemeDefaults<2> {
+  using Viscosity = sph::RiemannDissipation;
+  using Communication = Comm;
+};
+
+int rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+int ranks() {
+  int p = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &p);
+  return p;
+}
+
+// A narrow 2D plate (the chapter's shot at 148 m/s, 0.25 mm spacing, 40 mm wide: 38 x 160 rows),
+// to 2.5 us: past the spall, which breaks springs.
+cases::FlyerPlateConfig small_plate() {
+  cases::FlyerPlateConfig cfg;
+  cfg.spacing = 0.25e-3;
+  cfg.width = 40e-3;
+  cfg.end_time = 2.5e-6;
+  return cfg;
+}
+
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b,
+                               double scale) {
+  double d = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    d = std::max(d, std::abs(a[k] - b[k]) / scale);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("MPI: the decomposition splits the particles by count and the halo holds every pair",
+          "[mpi]") {
+  const auto cfg = small_plate();
+  const auto jh1 = material::presets::sic_jh1();
+  Simulation<Mpi2> sim;
+  cases::add_flyer_plate_bodies(sim, cfg, jh1, jh1);
+  sim.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
+  const std::size_t whole = sim.particles().size();
+  sim.initialise();
+  const std::size_t owned = sim.owned();
+  // Recursive bisection by count: every rank within one particle per level of the mean.
+  const double mean = double(whole) / ranks();
+  CHECK(std::abs(double(owned) - mean) <= 2.0);
+  CHECK(sim.communication.sum(owned) == whole);
+  CHECK(sim.communication.ranks() == ranks());
+  // Each owned particle appears once over the ranks: the creation ids partition 0..whole-1.
+  std::vector<std::uint32_t> ids(sim.particles().id.begin(),
+                                 sim.particles().id.begin() + long(owned));
+  auto all = sim.communication.gather(ids);
+  std::sort(all.begin(), all.end());
+  REQUIRE(all.size() == whole);
+  for (std::size_t k = 0; k < whole; ++k) REQUIRE(all[k] == k);
+  // The fixed connectivity of a rank equals the whole scene's rows: build the one-process scene
+  // and compare every owned particle's neighbours by creation id.
+  Simulation<Serial2> ref;
+  cases::add_flyer_plate_bodies(ref, cfg, jh1, jh1);
+  ref.initialise();
+  const auto& ps = sim.particles();
+  std::vector<std::size_t> where(whole);
+  for (std::size_t i = 0; i < ref.particles().size(); ++i) where[ref.particles().id[i]] = i;
+  std::size_t rows_checked = 0, ghost_entries = 0;
+  for (std::size_t i = 0; i < owned; ++i) {
+    std::vector<std::uint32_t> mine, theirs;
+    for (auto k = sim.pairs().begin(i); k < sim.pairs().end(i); ++k) {
+      mine.push_back(ps.id[sim.pairs().index[k]]);
+      ghost_entries += sim.pairs().index[k] >= owned;
+    }
+    const std::size_t r = where[ps.id[i]];
+    for (auto k = ref.pairs().begin(r); k < ref.pairs().end(r); ++k)
+      theirs.push_back(ref.particles().id[ref.pairs().index[k]]);
+    std::sort(mine.begin(), mine.end());
+    std::sort(theirs.begin(), theirs.end());
+    rows_checked += mine == theirs;
+  }
+  CHECK(rows_checked == owned);
+  if (ranks() > 1) {
+    CHECK(sim.communication.peers() >= 1);
+    CHECK(sim.communication.sum(ghost_entries) > 0);  // some pairs cross a cut
+  }
+  // After the first evaluation the ghosts hold their owners' values: every ghost's position,
+  // and pressure equal the owner's, found by creation id on the owner.
+  const auto owner_x = sim.communication.gather(
+      std::vector<Vec<2, double>>(ps.x.begin(), ps.x.begin() + long(owned)));
+  const auto owner_sigma = sim.communication.gather(std::vector<double>([&] {
+    std::vector<double> s;
+    for (std::size_t i = 0; i < owned; ++i) s.push_back(ps.p[i]);
+    return s;
+  }()));
+  const auto owner_id = sim.communication.gather(ids);
+  std::vector<std::size_t> at(whole);
+  for (std::size_t k = 0; k < owner_id.size(); ++k) at[owner_id[k]] = k;
+  std::size_t equal = 0;
+  for (std::size_t g = owned; g < ps.size(); ++g) {
+    const std::size_t k = at[ps.id[g]];
+    equal += ps.x[g] == owner_x[k] && ps.p[g] == owner_sigma[k];
+  }
+  CHECK(equal == ps.size() - owned);
+}
+
+TEST_CASE("MPI: the flyer plate with spall on N ranks equals one process to round-off", "[mpi]") {
+  const auto cfg = small_plate();
+  const auto jh1 = material::presets::sic_jh1();
+  const auto one = cases::run_flyer_plate<Serial2>(cfg, jh1);
+  Simulation<Mpi2> sim;
+  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, jh1, jh1);
+  sim.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
+  const auto many = cases::run_flyer_plate_in(cfg, sim, mats);
+  REQUIRE(one.status == "completed");
+  REQUIRE(many.status == "completed");
+  // The same steps: the time step is a global minimum, exact under any sum order.
+  CHECK(many.steps == one.steps);
+  REQUIRE(many.time.size() == one.time.size());
+  const double dt_diff = max_relative_difference(many.time, one.time, cfg.end_time);
+  const double v_diff = max_relative_difference(many.velocity, one.velocity, cfg.velocity);
+  double e0 = 0;
+  for (const auto& e : one.energies) e0 = std::max(e0, e.total());
+  std::vector<double> ke1, ke2, ie1, ie2;
+  for (const auto& e : one.energies) ke1.push_back(e.kinetic), ie1.push_back(e.internal);
+  for (const auto& e : many.energies) ke2.push_back(e.kinetic), ie2.push_back(e.internal);
+  const double ke_diff = max_relative_difference(ke1, ke2, e0);
+  const double ie_diff = max_relative_difference(ie1, ie2, e0);
+  if (rank() == 0)
+    std::printf(
+        "mpi flyer plate, %d ranks, %zu particles, %zu steps: max |dv|/v %.3e, |dt| %.3e, "
+        "|dKE|/E %.3e, |dIE|/E %.3e; broken springs %zu (one process %zu); halo bytes sent "
+        "by rank 0 %.3e over %llu exchanges; wall %.2f s (one process %.2f s)\n",
+        ranks(), one.particles, one.steps, v_diff, dt_diff, ke_diff, ie_diff, many.broken_springs,
+        one.broken_springs, double(sim.communication.bytes_sent()),
+        (unsigned long long)sim.communication.exchanges(), many.wall_time_s, one.wall_time_s);
+  // Round-off, amplified by the run's nonlinearity (yield, damage, spring breaking): measured
+  // below 1e-10 on 2 and 3 ranks (see the printed line).
+  CHECK(v_diff < 1e-9);
+  CHECK(dt_diff < 1e-12);
+  CHECK(ke_diff < 1e-9);
+  CHECK(ie_diff < 1e-9);
+  // The same damage: the run spalls (springs fail at the mid-plane), and the ranks together hold
+  // the same failed particles and the same spall plane as the one process.
+  const auto damaged = [](const auto& r) {
+    std::size_t n = 0;
+    for (double d : r.final_damage) n += d >= 1.0;
+    return n;
+  };
+  const std::size_t failed_one = damaged(one);
+  const std::size_t failed_many = damaged(many);  // the final fields hold every rank's
+  if (rank() == 0)
+    std::printf("failed particles %zu (one process %zu), spall plane %.6e m (%.6e m)\n",
+                failed_many, failed_one, many.spall_plane_position_m, one.spall_plane_position_m);
+  CHECK(failed_one > 0);
+  CHECK(failed_many == failed_one);
+  CHECK(many.max_damage == one.max_damage);
+  REQUIRE(std::isfinite(one.spall_plane_position_m));
+  CHECK(many.spall_plane_position_m == Approx(one.spall_plane_position_m).epsilon(1e-9));
+  CHECK(many.broken_springs == one.broken_springs);
+  CHECK(many.final_x.size() == one.final_x.size());
+  CHECK(many.l1_difference == Approx(one.l1_difference).epsilon(1e-9));
+}
+
+TEST_CASE("MPI: the Riemann dissipation's spectral step bound is the one process's", "[mpi]") {
+  auto cfg = small_plate();
+  cfg.end_time = 1.5e-6;
+  const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
+  const auto one = cases::run_flyer_plate<Riemann2<solver::Serial>>(cfg, sic);
+  Simulation<Riemann2<solver::Mpi>> sim;
+  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, sic, sic);
+  sim.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
+  const auto many = cases::run_flyer_plate_in(cfg, sim, mats);
+  REQUIRE(one.status == "completed");
+  REQUIRE(many.status == "completed");
+  // The power method's ratio is a global Rayleigh quotient: the same steps, and the same
+  // history to round-off (with Gershgorin's bound instead the run takes ~1.5 times the steps).
+  CHECK(many.steps == one.steps);
+  REQUIRE(many.time.size() == one.time.size());
+  const double v_diff = max_relative_difference(many.velocity, one.velocity, cfg.velocity);
+  if (rank() == 0)
+    std::printf("mpi riemann flyer plate, %d ranks: %zu steps (one process %zu), max |dv|/v %.3e\n",
+                ranks(), many.steps, one.steps, v_diff);
+  CHECK(v_diff < 1e-9);
+  CHECK(sim.clock().dissipation_ratio > 0);  // the spectral bound, not Gershgorin's fallback
+  CHECK(sim.clock().dissipation_ratio < 1);
+}
+
+TEST_CASE("MPI: a particle that travels past the halo margin stops the run with a message",
+          "[mpi]") {
+  auto cfg = small_plate();
+  cfg.end_time = 0.4e-6;
+  const auto jh1 = material::presets::sic_jh1();
+  Simulation<Mpi2> sim;
+  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, jh1, jh1);
+  sim.communication.halo_margin = 0.5 * cfg.velocity * cfg.end_time;  // a quarter of the travel
+  const auto r = cases::run_flyer_plate_in(cfg, sim, mats);
+  if (ranks() > 1) {
+    CHECK(r.status == "failed");
+    CHECK_THAT(r.stopped, Catch::Matchers::Contains("halo margin"));
+  } else {
+    CHECK(r.status == "completed");  // one rank: no halo, nothing to check
+  }
+}
+
+int main(int argc, char* argv[]) {
+  solver::MpiEnvironment mpi(argc, argv);
+  // Every rank reports (its failures too); all of them fail the run if one does.
+  const int failed = Catch::Session().run(argc, argv);
+  int any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return any;
+}
