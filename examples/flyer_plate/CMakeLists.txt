@@ -9,6 +9,10 @@ option(SHATTER_FLYER_ALL_KERNELS "flyer_plate: compile --kernel cubic-spline and
 if(NOT SHATTER_FLYER_ALL_KERNELS)
   target_compile_definitions(flyer_plate PRIVATE SHATTER_FLYER_ONE_KERNEL)
 endif()
+# -DSHATTER_MPI=ON: the same program on the MPI communication policy (mpirun -np N flyer_plate).
+if(SHATTER_MPI)
+  target_link_libraries(flyer_plate PRIVATE shatter::mpi)
+endif()
 if(NOT SHATTER_BUILD_TESTS)
   return()
 endif()
@@ -125,3 +129,43 @@ expect(script_help "Usage: bash scripts/flyer-plate.sh.*2D plane")
 set_tests_properties(example_flyer_plate_script_help PROPERTIES FAIL_REGULAR_EXPRESSION
                                                                 "BUILT|setup-debian:")
 set_tests_properties(${tests} PROPERTIES LABELS example TIMEOUT 60)
+
+# Under MPI: the 2D spall run on 2 ranks against the same program on one, to round-off in the
+# free-surface history and the energies, the same damage and spall plane; the snapshot
+# collection lists both ranks' pieces.
+if(SHATTER_MPI)
+  set(mpi_env "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  set(mpi_run --dim 2 --spacing 0.25e-3 --width 20e-3 --end-time 2.5e-6 --snapshot-interval 1e-6)
+  foreach(np 1 2)
+    add_test(NAME example_flyer_plate_mpi_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                     $<TARGET_FILE:flyer_plate> ${mpi_run} --out ${out}/mpi_np${np})
+    set_tests_properties(example_flyer_plate_mpi_np${np} PROPERTIES LABELS mpi
+                         ENVIRONMENT "${mpi_env}" FIXTURES_SETUP flyer_mpi_np${np})
+  endforeach()
+  add_test(NAME example_flyer_plate_mpi_equal COMMAND ${py} -c "import csv, json
+def rows(d, f): return [list(map(float, r)) for r in list(csv.reader(open('${out}/' + d + '/' + f)))[1:]]
+def diff(f, scale_col):
+    a, b = rows('mpi_np1', f), rows('mpi_np2', f)
+    assert len(a) == len(b) and len(a) > 10, (f, len(a), len(b))
+    scale = max(abs(r[scale_col]) for r in a)
+    return max(abs(x - y) for p, q in zip(a, b) for x, y in zip(p, q)) / scale
+dv, de = diff('free_surface_velocity.csv', 1), diff('energies.csv', 5)
+one, two = (json.load(open('${out}/' + d + '/summary.json')) for d in ('mpi_np1', 'mpi_np2'))
+print('relative difference: free surface %.3e, energies %.3e' % (dv, de))
+# The CSV files hold 8 significant digits: a value 1e-14 off (tests/mpi) may round across a
+# last digit, so one unit there (1e-7 of the largest) is what round-off can show.
+assert dv < 1e-7 and de < 1e-7, (dv, de)
+assert two['parameters']['mpi_ranks'] == 2 and one['parameters']['mpi_ranks'] == 1
+for k in ('particles', 'steps', 'max_damage', 'broken_springs', 'spall_signal'):
+    assert one[k] == two[k], (k, one[k], two[k])
+assert abs(one['spall_plane_position_m'] - two['spall_plane_position_m']) < 1e-12, 'spall plane'
+assert two['halo_bytes_per_step'] > 0 and one['halo_bytes_per_step'] == 0
+fs = list(csv.reader(open('${out}/mpi_np2/final_state.csv')))
+assert len(fs) - 1 == one['particles'], ('final state rows', len(fs) - 1)
+pvd = open('${out}/mpi_np2/flyer_plate.pvd').read()
+assert 'part=\"1\" file=\"flyer_plate_0001_r1.vtp\"' in pvd, pvd[:400]
+print('mpi run equals the one-process run')")
+  set_tests_properties(example_flyer_plate_mpi_equal PROPERTIES LABELS mpi
+                       FIXTURES_REQUIRED "flyer_mpi_np1;flyer_mpi_np2")
+endif()

@@ -145,6 +145,8 @@ struct FlyerPlateResult {
   std::size_t particles = 0, steps = 0, probe_particles = 0, correction_fallbacks = 0;
   std::size_t contact_searches = 0;  ///< contact-candidate searches over the run
   std::size_t bytes = 0;             ///< heap bytes of the state and search grid at the end
+  int ranks = 1;                     ///< MPI ranks the run was decomposed over
+  double halo_bytes_per_step = 0;    ///< MPI: halo bytes all ranks sent, per step
   double wall_time_s = 0;
   /// How the run ended: "completed", "failed" (the health check) or "interrupted" (a stop
   /// request: SIGINT, SIGTERM); `stopped` says why when not completed. The histories hold what
@@ -366,12 +368,19 @@ FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulat
   r.flyer_velocity = flyer_v.velocity();
   r.energies = energies.rows();
   r.momentum = energies.momentum();
-  r.particles = sim.particles().size();
+  // Over the whole scene (every rank's part of it under MPI; with the mirror ghosts of r-z on one
+  // process, as before).
+  r.particles =
+      S::Communication::enabled ? sim.communication.sum(sim.owned()) : sim.particles().size();
   r.steps = sim.step_count();
-  r.probe_particles = probe.particles();
-  r.correction_fallbacks = sim.correction_fallbacks();
+  r.probe_particles = sim.communication.sum(probe.particles());
+  r.correction_fallbacks = sim.communication.sum(sim.correction_fallbacks());
   r.contact_searches = sim.contact_searches();
-  r.bytes = sim.bytes();
+  r.bytes = sim.communication.sum(sim.bytes());
+  r.ranks = sim.communication.ranks();
+  if constexpr (requires { sim.communication.bytes_sent(); })
+    r.halo_bytes_per_step = double(sim.communication.sum(sim.communication.bytes_sent())) /
+                            double(std::max<std::size_t>(1, r.steps));
   // Exact solution with the lattice's actual thicknesses (rows x spacing).
   const double w = std::lround(cfg.flyer_thickness / cfg.spacing) * cfg.spacing;
   const double wt = std::lround(cfg.target_thickness / cfg.spacing) * cfg.spacing;
@@ -406,13 +415,21 @@ FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulat
   const auto& ps = sim.particles();
   const auto damage = sim.damage_field();
   const auto intact = sim.intact_fraction();
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  // The final fields of this rank's own particles (all of them, mirror ghosts too, on one process).
+  const std::size_t final_n = S::Communication::enabled ? sim.owned() : ps.size();
+  for (std::size_t i = 0; i < final_n; ++i) {
     r.final_x.push_back(ps.x[i].template cast<double>());
     r.final_damage.push_back(double(damage[i]));
     r.final_intact.push_back(double(intact[i]));
     r.final_body.push_back(int(ps.body[i]));
     r.max_damage = std::max(r.max_damage, double(damage[i]));
   }
+  r.max_damage = -sim.communication.min(-r.max_damage);
+  // Every rank's particles (their own order, rank after rank) on every rank.
+  r.final_x = sim.communication.gather(r.final_x);
+  r.final_damage = sim.communication.gather(r.final_damage);
+  r.final_intact = sim.communication.gather(r.final_intact);
+  r.final_body = sim.communication.gather(r.final_body);
   if constexpr (S::Bonds::enabled) {
     // Midpoints of the target's broken springs near the centre line; the rear face from the
     // probe particles' current positions (the scab moves rigidly, distances are kept).
@@ -422,17 +439,22 @@ FlyerPlateResult<S::dim> run_flyer_plate_in(const FlyerPlateConfig& cfg, Simulat
     double rear = -1e300;
     for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.body[i] == tb) rear = std::max(rear, double(ps.x[i][0]));
+    rear = -sim.communication.min(-rear);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (ps.body[i] != tb) continue;
       for (std::uint32_t k = pl.begin(i); k < pl.end(i); ++k) {
         const std::uint32_t j = pl.index[k];
-        if (j < i || f[k] > 0 || ps.body[j] != tb) continue;
+        // Each spring once, from the end of the lower creation id (a spring across ranks too);
+        // none to a mirror ghost (r-z), whose spring is the image of one counted already.
+        const bool mirror = !S::Communication::enabled && j >= sim.owned();
+        if (mirror || ps.id[j] < ps.id[i] || f[k] > 0 || ps.body[j] != tb) continue;
         const Vec<dim, double> mid = 0.5 * (ps.x[i] + ps.x[j]).template cast<double>();
         bool central = true;
         for (int d = 1; d < dim; ++d) central = central && std::abs(mid[d]) <= 0.25 * cfg.extent(d);
         if (central) mids.push_back(mid[0]);
       }
     }
+    mids = sim.communication.gather(mids);  // every rank's springs
     if (!mids.empty()) {
       std::nth_element(mids.begin(), mids.begin() + mids.size() / 2, mids.end());
       r.spall_plane_position_m = rear + 0.5 * cfg.spacing - mids[mids.size() / 2];

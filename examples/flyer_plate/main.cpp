@@ -2,7 +2,9 @@
 // Flyer-plate spall test (chapter section 7.4, figs. 7.11-7.12): SiC flyer on a SiC target at
 // 148 m/s, 2D plane strain by default (1D uniaxial strain and 3D too), JH-1 with pseudo-springs.
 // Writes the target's free-surface velocity, energies, a summary with the spall figures, the final
-// damage field and VTK snapshots; plot.py draws them over the exact elastic pulse.
+// damage field and VTK snapshots; plot.py draws them over the exact elastic pulse. Built with
+// -DSHATTER_MPI=ON it runs under `mpirun -np N` too (solver/mpi.hpp): the same options, the
+// outputs written once by rank 0, the VTK snapshots one piece per rank.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -24,6 +26,9 @@
 #include <shatter/material/presets.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
+#ifdef SHATTER_WITH_MPI
+#include <shatter/solver/mpi.hpp>
+#endif
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
@@ -47,6 +52,8 @@ struct Options {
   double rho = 3215.0, E = 449e9, nu = 0.16;  // SiC (chapter section 7.4)
   double snapshot_interval = 0.25e-6;
   std::vector<double> gauge_depths;  ///< [m] below the target's free surface (CentreLineGauges)
+  double halo_margin = 0;            ///< MPI halo beyond the step's reach [m]; 0: 2.2 v t_end
+  int rank = 0, ranks = 1;           ///< MPI (one process: 0 of 1)
   sc::CheckpointOptions checkpoint;
   shatter::observe::CheckpointPlan plan;  // from `checkpoint` and the scene (main)
   const std::string& flyer() const { return flyer_material.empty() ? material : flyer_material; }
@@ -69,6 +76,9 @@ struct Scheme : shatter::SchemeDefaults<Dim> {
                                         shatter::boundary::None,
                                         shatter::boundary::SymmetryPlanes<Dim, double, F>>;
   using Bonds = shatter::bond::PseudoSpring<shatter::bond::MeanDamage>;
+#ifdef SHATTER_WITH_MPI
+  using Communication = shatter::solver::Mpi;
+#endif
   using Materials =
       m::Set<m::Elastic<m::Linear<double>>, m::JH1<m::Polynomial<double>>,
              m::JH2<m::Polynomial<double>>, m::JHB<m::Polynomial<double>>,
@@ -81,8 +91,10 @@ struct StartLine {
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   template <class Sim>
   void on_start(const Sim& sim) const {
-    fmt::print(stderr, "[  0.0%] set up {} particles in {:.2f} s; stepping, dt = {:.3e} s\n",
-               sim.particles().size(),
+    const std::size_t n =
+        sim.communication.ranks() > 1 ? sim.communication.sum(sim.owned()) : sim.particles().size();
+    if (sim.communication.rank() != 0) return;
+    fmt::print(stderr, "[  0.0%] set up {} particles in {:.2f} s; stepping, dt = {:.3e} s\n", n,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                double(sim.dt()));
   }
@@ -213,6 +225,7 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("cfl", o.cfg.cfl)
       .set("contact_kappa", o.cfg.contact_kappa)
       .set("threads", shatter::thread_count())
+      .set("mpi_ranks", r.ranks)
       .set("cores", sc::machine_cores());
   params.set("density_kg_per_m3", r.target_density);
   if (o.flyer() == "elastic" || o.target() == "elastic")
@@ -255,6 +268,7 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
       .set("contact_searches", r.contact_searches)
       .set("max_damage", r.max_damage)
       .set("correction_fallbacks", r.correction_fallbacks)
+      .set("halo_bytes_per_step", r.halo_bytes_per_step)
       .set("recovery", recovery)
       .set("gauges", gauges)
       .set("parameters", params);
@@ -300,7 +314,7 @@ void visit_material(const Options& o, const std::string& name, F&& f) {
 
 /// Throws (nothing allocated yet) if the scene needs more memory than the machine has free or
 /// more particles or springs than 32-bit indices address; else prints the setup line.
-void check_fits(const sc::FlyerPlateEstimate& est, int dim, double end_time) {
+void check_fits(const sc::FlyerPlateEstimate& est, int dim, double end_time, bool print) {
   const double avail = sc::available_memory_bytes();
   const std::string need = fmt::format("{:.4g} particles, {:.4g} springs, about {}", est.particles,
                                        est.entries, sc::human_bytes(est.bytes));
@@ -315,6 +329,7 @@ void check_fits(const sc::FlyerPlateEstimate& est, int dim, double end_time) {
         fmt::format("the scene needs {}: more than the 2^32 - 1 particles or springs that 32-bit "
                     "indices address; not started",
                     need));
+  if (!print) return;
   fmt::print("{}D: {} of {} available, dt ~{:.3e} s, ~{:.0f} steps to {:.3g} s\n", dim, need,
              sc::human_bytes(avail), est.dt, est.steps, end_time);
   std::fflush(stdout);
@@ -342,15 +357,22 @@ int by_material(const Options& o) {
     shatter::Simulation<S> probe;
     est = sc::estimate_flyer_plate(o.cfg, probe, add_bodies(probe, sc::probe_config(o.cfg)));
   }
-  check_fits(est, Dim, o.cfg.end_time);
+  check_fits(est, Dim, o.cfg.end_time, o.rank == 0);
   shatter::Simulation<S> sim;
   const sc::PlateMaterials mats = add_bodies(sim, o.cfg);
+#ifdef SHATTER_WITH_MPI
+  // No two particles of a flyer-plate scene close faster than the impact velocity, so none moves
+  // farther from where it started than v t_end; twice that, and a tenth more.
+  sim.communication.halo_margin =
+      o.halo_margin > 0 ? o.halo_margin : 2.2 * o.cfg.velocity * o.cfg.end_time;
+#endif
   ob::Progress progress(o.cfg.end_time);
   ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval,
                              sc::vtk_format(o.vtk_format));
   ob::Checkpoints checkpoints(o.plan);
   const auto r =
       sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots, gauges, checkpoints);
+  if (sim.communication.rank() != 0) return sc::exit_status(r.status);  // rank 0 writes
   return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>(),
                                                     sc::recovery_json(checkpoints, snapshots),
                                                     write_gauges(o, r, gauges));
@@ -381,6 +403,9 @@ int by_dim(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef SHATTER_WITH_MPI
+  shatter::solver::MpiEnvironment mpi(argc, argv);
+#endif
   Options o;
   CLI::App app{
       "Flyer-plate impact on SiC (pseudo-spring SPH, shatter), chapter section 7.4. SI units "
@@ -461,6 +486,15 @@ int main(int argc, char** argv) {
   sc::option(app, "--threads", o.threads, "OpenMP threads (0: all)")->check(sc::threads_option());
   sc::add_checkpoint_options(app, o.checkpoint);
   sc::add_scene_options(app, "flyer_plate");
+#ifdef SHATTER_WITH_MPI
+  app.add_option("--halo-margin", o.halo_margin,
+                 "MPI: the halo's reach beyond the step's pairs [m]; twice the farthest a "
+                 "particle travels (a run stops with a message past half of it) [default: 2.2 "
+                 "velocity x end time]")
+      ->check(sc::non_negative("m"));
+  o.rank = shatter::solver::Mpi{}.rank();
+  o.ranks = shatter::solver::Mpi{}.ranks();
+#endif
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
   sc::warn_threads("flyer_plate", o.threads);
@@ -493,10 +527,22 @@ int main(int argc, char** argv) {
   if (o.dissipation == "riemann") o.kernel = "wendland-c2";
   return cases::guarded("flyer_plate", [&] {
     o.cfg.validate(o.dim == "axisymmetric" ? 2 : std::stoi(o.dim));
+    if (o.ranks > 1) {  // what the MPI policy does not do yet (solver/mpi.hpp)
+      shatter::require(o.gauge_depths.empty(), "flyer_plate", "--gauge-depth under MPI",
+                       double(o.gauge_depths.size()),
+                       "none yet (gauges read one rank's particles)");
+      shatter::require(o.checkpoint.every == 0 && o.checkpoint.restart.empty(), "flyer_plate",
+                       "--checkpoint-every / --restart under MPI", o.checkpoint.every,
+                       "none yet (checkpoints of a decomposed run are not implemented)");
+      shatter::require(o.dim != "axisymmetric", "flyer_plate", "--dim axisymmetric under MPI",
+                       o.ranks,
+                       "one rank (its axis is a symmetry plane, whose mirror ghosts the "
+                       "MPI policy does not make yet)");
+    }
     o.plan = sc::checkpoint_plan(o.checkpoint, o.out, app, o.cfg.end_time, "flyer_plate");
     std::filesystem::create_directories(o.out);
     shatter::set_thread_count(o.threads);
-    sc::write_run_json(o.out, app, argc, argv);
+    if (o.rank == 0) sc::write_run_json(o.out, app, argc, argv);
     return by_dim(o);
   });
 }
