@@ -17,6 +17,7 @@ packages=(
   clang-format                    # the format check in .ci/run
   clang-14 libclang-rt-14-dev     # libFuzzer for tests/fuzz/run.sh (the input readers)
   valgrind                        # memcheck of one example run (example_valgrind_*)
+  libopenmpi-dev openmpi-bin      # the MPI build and its tests (scripts/mpi-test.sh)
 )
 
 missing=()
