@@ -39,3 +39,16 @@ endforeach()
 if(TARGET stress_table)
   target_include_directories(stress_table PRIVATE ${PROJECT_SOURCE_DIR}/tests/stress)
 endif()
+
+# MPI scaling (-DSHATTER_MPI=ON): mpirun -np N mpi_scaling; smoke test on 2 ranks, label mpi.
+if(SHATTER_MPI)
+  add_executable(mpi_scaling mpi/mpi_scaling.cpp)
+  target_link_libraries(mpi_scaling PRIVATE shatter::cases shatter::mpi CLI11::CLI11)
+  if(SHATTER_BUILD_TESTS)
+    add_test(NAME bench_smoke_mpi_scaling
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
+                     $<TARGET_FILE:mpi_scaling> --smoke)
+    set_tests_properties(bench_smoke_mpi_scaling PROPERTIES LABELS "bench;mpi" ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
+endif()
