@@ -69,6 +69,27 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
   return d;
 }
 
+// The flyer plate of `model` in `sim` (a scheme on solver::Mpi), its halo margin `margin` times
+// the impact velocity times the end time (2.2: twice the farthest a particle travels, and a
+// tenth more).
+template <class S, class Model>
+cases::FlyerPlateResult<2> run_decomposed(const cases::FlyerPlateConfig& cfg, const Model& model,
+                                          Simulation<S>& sim, double margin = 2.2) {
+  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, model, model);
+  sim.communication.halo_margin = margin * cfg.velocity * cfg.end_time;
+  return cases::run_flyer_plate_in(cfg, sim, mats);
+}
+
+// Both runs completed, in the same steps (the time step is a global minimum), with their
+// samples at the same times.
+void require_same_steps(const cases::FlyerPlateResult<2>& one,
+                        const cases::FlyerPlateResult<2>& many) {
+  REQUIRE(one.status == "completed");
+  REQUIRE(many.status == "completed");
+  CHECK(many.steps == one.steps);
+  REQUIRE(many.time.size() == one.time.size());
+}
+
 }  // namespace
 
 TEST_CASE("MPI: the decomposition splits the particles by count and the halo holds every pair",
@@ -145,14 +166,8 @@ TEST_CASE("MPI: the flyer plate with spall on N ranks equals one process to roun
   const auto jh1 = material::presets::sic_jh1();
   const auto one = cases::run_flyer_plate<Serial2>(cfg, jh1);
   Simulation<Mpi2> sim;
-  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, jh1, jh1);
-  sim.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
-  const auto many = cases::run_flyer_plate_in(cfg, sim, mats);
-  REQUIRE(one.status == "completed");
-  REQUIRE(many.status == "completed");
-  // The same steps: the time step is a global minimum, exact under any sum order.
-  CHECK(many.steps == one.steps);
-  REQUIRE(many.time.size() == one.time.size());
+  const auto many = run_decomposed(cfg, jh1, sim);
+  require_same_steps(one, many);
   const double dt_diff = max_relative_difference(many.time, one.time, cfg.end_time);
   const double v_diff = max_relative_difference(many.velocity, one.velocity, cfg.velocity);
   double e0 = 0;
@@ -204,15 +219,10 @@ TEST_CASE("MPI: the Riemann dissipation's spectral step bound is the one process
   const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
   const auto one = cases::run_flyer_plate<Riemann2<solver::Serial>>(cfg, sic);
   Simulation<Riemann2<solver::Mpi>> sim;
-  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, sic, sic);
-  sim.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
-  const auto many = cases::run_flyer_plate_in(cfg, sim, mats);
-  REQUIRE(one.status == "completed");
-  REQUIRE(many.status == "completed");
+  const auto many = run_decomposed(cfg, sic, sim);
   // The power method's ratio is a global Rayleigh quotient: the same steps, and the same
   // history to round-off (with Gershgorin's bound instead the run takes ~1.5 times the steps).
-  CHECK(many.steps == one.steps);
-  REQUIRE(many.time.size() == one.time.size());
+  require_same_steps(one, many);
   const double v_diff = max_relative_difference(many.velocity, one.velocity, cfg.velocity);
   if (rank() == 0)
     std::printf("mpi riemann flyer plate, %d ranks: %zu steps (one process %zu), max |dv|/v %.3e\n",
@@ -228,9 +238,9 @@ TEST_CASE("MPI: a particle that travels past the halo margin stops the run with 
   cfg.end_time = 0.4e-6;
   const auto jh1 = material::presets::sic_jh1();
   Simulation<Mpi2> sim;
-  const auto mats = cases::add_flyer_plate_bodies(sim, cfg, jh1, jh1);
-  sim.communication.halo_margin = 0.5 * cfg.velocity * cfg.end_time;  // a quarter of the travel
-  const auto r = cases::run_flyer_plate_in(cfg, sim, mats);
+  // Travel allowed: half the margin, 0.25 v t_end; the flyer's rear moves at v until the
+  // release from the impact reaches it (w / C_l = 0.26 us), about 0.6 v t_end.
+  const auto r = run_decomposed(cfg, jh1, sim, 0.5);
   if (ranks() > 1) {
     CHECK(r.status == "failed");
     CHECK_THAT(r.stopped, Catch::Matchers::Contains("halo margin"));
