@@ -14,6 +14,8 @@
 
 #include <shatter/bond/rules.hpp>
 #include <shatter/material/presets.hpp>
+#include <shatter/observe/energies.hpp>
+#include <shatter/scene/body.hpp>
 #include <shatter/solver/mpi.hpp>
 
 #include "flyer_plate/case.hpp"
@@ -78,6 +80,53 @@ cases::FlyerPlateResult<2> run_decomposed(const cases::FlyerPlateConfig& cfg, co
   const auto mats = cases::add_flyer_plate_bodies(sim, cfg, model, model);
   sim.communication.halo_margin = margin * cfg.velocity * cfg.end_time;
   return cases::run_flyer_plate_in(cfg, sim, mats);
+}
+
+// A steel rod on a SiC block at 700 m/s (2D): the impact regime of the deep-target case, with
+// Johnson-Cook steel, JH-1 SiC, pseudo-springs and contact between the bodies across the ranks'
+// cuts.
+template <class Comm>
+struct Impact2 : SchemeDefaults<2> {
+  using Materials = material::Set<material::JH1<material::Polynomial<double>>,
+                                  material::JohnsonCook<material::MieGruneisen<double>>>;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Communication = Comm;
+};
+
+// What the impact test compares: energies, momentum and damage over the whole scene.
+struct ImpactRecord {
+  std::vector<observe::EnergyRecord> energies;
+  std::vector<Vec<2, double>> momentum;
+  std::size_t steps = 0, failed = 0;
+  double tip = 0, max_damage = 0;
+};
+
+template <class S>
+ImpactRecord run_impact(double margin) {
+  const double s = 0.4e-3, t_end = 2.0e-6, v = 700.0;
+  Simulation<S> sim;
+  sim.add_body(scene::box_body<2>("target", Vec<2>(0, -10e-3), Vec<2>(8e-3, 10e-3), s),
+               material::presets::sic_jh1());
+  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, -2e-3), Vec<2>(0, 2e-3), s, Vec<2>(v, 0)),
+               material::presets::steel4340_jc());
+  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
+  observe::EnergyTally<2> energies(5);
+  sim.run(t_end, energies);
+  ImpactRecord r;
+  r.energies = energies.rows();
+  r.momentum = energies.momentum();
+  r.steps = sim.step_count();
+  const auto d = sim.damage_field();
+  double tip = -1e300, dmax = 0;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    r.failed += d[i] >= 1;
+    dmax = std::max(dmax, double(d[i]));
+    if (sim.particles().body[i] == 1) tip = std::max(tip, double(sim.particles().x[i][0]));
+  }
+  r.failed = sim.communication.sum(r.failed);
+  r.max_damage = -sim.communication.min(-dmax);
+  r.tip = -sim.communication.min(-tip);
+  return r;
 }
 
 // Both runs completed, in the same steps (the time step is a global minimum), with their
@@ -230,6 +279,37 @@ TEST_CASE("MPI: the Riemann dissipation's spectral step bound is the one process
   CHECK(v_diff < 1e-9);
   CHECK(sim.clock().dissipation_ratio > 0);  // the spectral bound, not Gershgorin's fallback
   CHECK(sim.clock().dissipation_ratio < 1);
+}
+
+TEST_CASE("MPI: a steel rod on SiC at 700 m/s on N ranks equals one process to round-off",
+          "[mpi]") {
+  const auto one = run_impact<Impact2<solver::Serial>>(0);
+  const auto many = run_impact<Impact2<solver::Mpi>>(2.2);
+  CHECK(many.steps == one.steps);
+  REQUIRE(many.energies.size() == one.energies.size());
+  double scale = 0, de = 0, dp = 0;
+  for (const auto& e : one.energies) scale = std::max(scale, e.total());
+  for (std::size_t k = 0; k < one.energies.size(); ++k) {
+    const auto &a = one.energies[k], &b = many.energies[k];
+    for (auto [x, y] : {std::pair{a.kinetic, b.kinetic},
+                        {a.internal, b.internal},
+                        {a.contact, b.contact},
+                        {a.plastic_work, b.plastic_work}})
+      de = std::max(de, std::abs(x - y) / scale);
+    dp = std::max(dp, (one.momentum[k] - many.momentum[k]).norm() / one.momentum[0].norm());
+  }
+  if (rank() == 0)
+    std::printf(
+        "mpi impact, %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, failed "
+        "particles %zu (%zu), max damage %.6f (%.6f), rod tip %.9e m (%.9e m)\n",
+        ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.max_damage,
+        one.max_damage, many.tip, one.tip);
+  CHECK(de < 1e-9);
+  CHECK(dp < 1e-9);
+  CHECK(one.failed > 0);  // the ceramic fails under the rod
+  CHECK(many.failed == one.failed);
+  CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
+  CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
 }
 
 TEST_CASE("MPI: a particle that travels past the halo margin stops the run with a message",
