@@ -533,7 +533,8 @@ int main(int argc, char** argv) {
                        "none yet (gauges read one rank's particles)");
       shatter::require(o.checkpoint.every == 0 && o.checkpoint.restart.empty(), "flyer_plate",
                        "--checkpoint-every / --restart under MPI", o.checkpoint.every,
-                       "none yet (checkpoints of a decomposed run are not implemented)");
+                       "none yet (the example names its checkpoints by step alone; the library "
+                       "writes one file a rank with io::write_checkpoint)");
       shatter::require(o.dim != "axisymmetric", "flyer_plate", "--dim axisymmetric under MPI",
                        o.ranks,
                        "one rank (its axis is a symmetry plane, whose mirror ghosts the "

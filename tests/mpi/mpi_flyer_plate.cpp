@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <shatter/bond/rules.hpp>
+#include <shatter/io/checkpoint.hpp>
 #include <shatter/material/presets.hpp>
 #include <shatter/observe/energies.hpp>
 #include <shatter/scene/body.hpp>
@@ -310,6 +311,46 @@ TEST_CASE("MPI: a steel rod on SiC at 700 m/s on N ranks equals one process to r
   CHECK(many.failed == one.failed);
   CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
   CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
+}
+
+TEST_CASE("MPI: a checkpoint of every rank restarts on as many ranks bit for bit", "[mpi]") {
+  auto cfg = small_plate();
+  cfg.end_time = 1.0e-6;
+  const auto jh1 = material::presets::sic_jh1();
+  const auto make = [&](Simulation<Mpi2>& sim) {
+    cases::add_flyer_plate_bodies(sim, cfg, jh1, jh1);
+    cases::configure(sim, cfg);
+    sim.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
+  };
+  const std::string file = fmt::format("mpi_checkpoint_{}_of_{}.bin", rank(), ranks());
+  Simulation<Mpi2> a, b;
+  make(a);
+  make(b);
+  a.initialise();
+  for (int k = 0; k < 60; ++k) a.step();  // into the impact: stress and damage in the halo
+  io::write_checkpoint(file, a, "mpi test");
+  io::read_checkpoint(file, b);
+  CHECK(b.owned() == a.owned());
+  CHECK(b.particles().size() == a.particles().size());
+  for (int k = 0; k < 60; ++k) {
+    a.step();
+    b.step();
+  }
+  CHECK(b.step_count() == a.step_count());
+  CHECK(b.particles().x == a.particles().x);
+  CHECK(b.particles().v == a.particles().v);
+  CHECK(b.particles().e == a.particles().e);
+  CHECK(b.communication.bytes_sent() == a.communication.bytes_sent());
+  // On another rank count (here one rank of its own communicator) the file is refused by name.
+  if (ranks() > 1) {
+    Simulation<Mpi2> alone;
+    alone.communication.comm = MPI_COMM_SELF;
+    cases::add_flyer_plate_bodies(alone, cfg, jh1, jh1);
+    CHECK_THROWS_WITH(io::read_checkpoint(file, alone),
+                      Catch::Contains("the scheme or scene differs") &&
+                          Catch::Contains(fmt::format("{} ranks", ranks())));
+  }
+  std::remove(file.c_str());
 }
 
 TEST_CASE("MPI: a particle that travels past the halo margin stops the run with a message",

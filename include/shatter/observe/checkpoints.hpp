@@ -14,6 +14,7 @@
 
 #include "shatter/core/error.hpp"
 #include "shatter/io/checkpoint.hpp"
+#include "shatter/observe/global.hpp"
 
 namespace shatter::observe {
 
@@ -55,6 +56,13 @@ class Checkpoints {
 
   template <class Sim, class... Obs>
   bool resume(Sim& sim, Obs&... obs) {
+    // Its files are named by step alone, so ranks would write over one another (a decomposed
+    // run writes one file a rank with io::write_checkpoint; solver/mpi.hpp).
+    if (ranks_of(sim) > 1)
+      require(plan_.every == 0 && plan_.restart.empty(), "Checkpoints",
+              "a checkpoint schedule or restart under MPI ranks", double(ranks_of(sim)),
+              "none (one file a rank: io::write_checkpoint / read_checkpoint)");
+    multi_ = ranks_of(sim) > 1;
     set_next(double(sim.time()));
     if (plan_.restart.empty()) return false;
     resumed_ = io::read_checkpoint(plan_.restart, sim, obs...);
@@ -66,7 +74,7 @@ class Checkpoints {
   void after_step(Sim& sim, Obs&... obs) {
     const double t = double(sim.time());
     const bool due = plan_.every > 0 && t >= next_ * (1 - 1e-12);
-    if (!due && !(plan_.on_stop && stop_requested())) return;
+    if (!due && !(plan_.on_stop && !multi_ && stop_requested())) return;
     const std::string path = fmt::format("{}/checkpoint-{:08d}.bin", plan_.dir, sim.step_count());
     const auto t0 = std::chrono::steady_clock::now();
     bytes_ = io::write_checkpoint(path, sim, plan_.meta, obs...);
@@ -104,6 +112,7 @@ class Checkpoints {
   std::uint64_t bytes_ = 0;
   double seconds_ = 0;
   std::optional<io::CheckpointInfo> resumed_;
+  bool multi_ = false;  // a run over several MPI ranks: no checkpoint on a stop request
 };
 
 }  // namespace shatter::observe

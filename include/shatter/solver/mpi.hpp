@@ -27,8 +27,9 @@
 // where it started (two particles then cannot have closed more than the margin), and stops the
 // run with a message naming the margin when one has. Not yet: migration and re-balancing, bodies
 // that rebuild their neighbour list every step (sph::PerBody with ListKind::all, ordinary SPH),
-// bonded interfaces, symmetry planes, checkpoints; each is refused with a message where it would
-// enter.
+// bonded interfaces, symmetry planes; each is refused with a message where it would enter.
+// Checkpoints: one file a rank (io::write_checkpoint with a path of the rank's own), restarted on
+// as many ranks (serialize_layout); on another rank count they are refused.
 #include <mpi.h>
 
 #include <algorithm>
@@ -213,6 +214,8 @@ class Mpi {
       }
       peers_.push_back(std::move(peer));
     }
+    scene_ranges_.clear();
+    for (const auto& b : st.bodies) scene_ranges_.emplace_back(b.begin, b.end);
     keep_particles(st, std::span<const std::uint32_t>(keep), owned);
     x0_.resize(owned * std::size_t(S::dim));
     for (std::size_t i = 0; i < owned; ++i)
@@ -265,13 +268,47 @@ class Mpi {
   /// Owner of every particle of the whole scene at the decomposition (by creation id).
   const std::vector<int>& owners() const { return owner_; }
 
-  /// Checkpoints under MPI are not written yet: refused with a message.
-  template <class Ar>
-  void serialize(Ar&) {
-    if (decomposed_ && ranks() > 1)
-      throw Error(
-          "checkpoints of a run decomposed over MPI ranks are not implemented yet (issue 17); "
-          "run without --checkpoint-every or on one rank");
+  /// The whole scene's body ranges at the decomposition (empty before).
+  const std::vector<std::pair<std::size_t, std::size_t>>& scene_ranges() const {
+    return scene_ranges_;
+  }
+
+  /// \brief The decomposition in a checkpoint (one file a rank, written by every rank): the
+  /// rank and rank count (a checkpoint restarts on as many ranks, each reading its own file),
+  /// the peers and their send lists, the ranges of the rank's bodies and material groups, the
+  /// start positions of the travel check and the tallies. Read back before the state registry,
+  /// into a simulation that holds the whole scene (bodies added, not initialised).
+  template <class Ar, Scheme S>
+  void serialize_layout(Ar& ar, State<S>& st) {
+    int r = ranks() > 1 ? rank() : 0, p = ranks();
+    const int here_r = r, here_p = p;
+    ar(p, r);
+    if constexpr (Ar::loading)
+      if (p != here_p || r != here_r)
+        ar.fail(fmt::format("it is rank {} of {} ranks' checkpoint; this is rank {} of {}", r, p,
+                            here_r, here_p));
+    ar(decomposed_, halo_margin, owner_, x0_, travel_limit_, particles_, bytes_sent_, exchanges_);
+    std::uint64_t peers = peers_.size();
+    ar(peers);
+    if constexpr (Ar::loading) peers_.assign(peers, Peer{});
+    for (auto& peer : peers_) ar(peer.rank, peer.send, peer.recv_begin, peer.recv_count);
+    std::vector<std::size_t> ranges;  // bodies' then groups' local [begin, end)
+    for (const auto& b : st.bodies) ranges.insert(ranges.end(), {b.begin, b.end});
+    for_each_group(st.groups, [&](auto& g) { ranges.insert(ranges.end(), {g.begin, g.end}); });
+    const std::size_t count = ranges.size();
+    std::vector<std::size_t> scene;
+    for (const auto& [b, e] : scene_ranges_) scene.insert(scene.end(), {b, e});
+    ar(ranges, scene);
+    if constexpr (Ar::loading) {
+      if (ranges.size() != count || scene.size() % 2 != 0)
+        ar.fail("a decomposition with other bodies or material groups");
+      std::size_t k = 0;
+      for (auto& b : st.bodies) b.begin = ranges[k++], b.end = ranges[k++];
+      for_each_group(st.groups, [&](auto& g) { g.begin = ranges[k++], g.end = ranges[k++]; });
+      scene_ranges_.clear();
+      for (std::size_t q = 0; q < scene.size(); q += 2)
+        scene_ranges_.emplace_back(scene[q], scene[q + 1]);
+    }
   }
 
  private:
@@ -384,6 +421,7 @@ class Mpi {
   static constexpr int tag_ = 0x5a17;
   std::vector<Peer> peers_;
   std::vector<int> owner_;
+  std::vector<std::pair<std::size_t, std::size_t>> scene_ranges_;
   std::vector<double> x0_;
   double travel_limit_ = 0;
   std::size_t particles_ = 0;

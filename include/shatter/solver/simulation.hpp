@@ -126,7 +126,12 @@ class Simulation : public Policies<S> {
         step(t_end - clock_.t);
         (obs.on_step(*this), ...);
         (after_step_of(obs, obs...), ...);
-        if (const int signal = stop_requested())
+        int signal = stop_requested();
+        // Every rank stops after the same step (a signal may reach the ranks of mpirun at
+        // different steps, and one rank stopping alone would leave the others waiting).
+        if constexpr (S::Communication::enabled)
+          signal = this->communication.any(signal != 0) ? std::max(signal, 1) : 0;
+        if (signal)
           throw Interrupted(fmt::format("interrupted by signal {} at t = {:.6e} s, step {}", signal,
                                         double(clock_.t), clock_.steps));
       }
@@ -257,6 +262,12 @@ class Simulation : public Policies<S> {
     archive::check_text(ar, checkpoint_description(), "scheme or scene");
     ar.label("clock");
     ar(clock_);
+    // A decomposed run: the rank's part of the scene (its particle and body ranges, ghosts and
+    // peers), restored before the state, which is checked against it.
+    if constexpr (requires { this->communication.serialize_layout(ar, st_); }) {
+      ar.label("domain decomposition");
+      this->communication.serialize_layout(ar, st_);
+    }
     solver::serialize_state(ar, st_);
     ar.label("policies");
     const auto each = [&](auto& p) {
@@ -270,11 +281,21 @@ class Simulation : public Policies<S> {
   }
   /// What a checkpoint checks before it restores: dimension, precision, every policy's name and
   /// each body's name and particle range.
+  /// A decomposed run names the whole scene's body ranges and its rank count: its checkpoint
+  /// (one file a rank) restarts on as many ranks, after the same bodies were added.
   std::string checkpoint_description() const {
     std::string d = fmt::format("real {} bytes", sizeof(Real));
     for (const auto& [what, name] : policy_names<S>()) d += fmt::format(", {} {}", what, name);
-    for (const auto& b : st_.bodies)
-      d += fmt::format("; body '{}' [{}, {})", b.name, b.begin, b.end);
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;
+    for (const auto& b : st_.bodies) ranges.emplace_back(b.begin, b.end);
+    if constexpr (requires { this->communication.scene_ranges(); }) {
+      if (!this->communication.scene_ranges().empty()) ranges = this->communication.scene_ranges();
+      if (this->communication.ranks() > 1)
+        d += fmt::format(", {} ranks", this->communication.ranks());
+    }
+    for (std::size_t k = 0; k < st_.bodies.size(); ++k)
+      d += fmt::format("; body '{}' [{}, {})", st_.bodies[k].name, ranges[k].first,
+                       ranges[k].second);
     d += fmt::format("; {} bonded interfaces", st_.interfaces.size());
     return d;
   }
