@@ -189,7 +189,10 @@ class PvdSeries {
         fmt::print(out, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
         continue;
       }
-      const std::string stem = f.substr(0, f.size() - std::string_view("_r0.vtp").size());
+      constexpr std::string_view piece0 = "_r0.vtp";
+      require(f.size() > piece0.size() && f.ends_with(piece0), "PvdSeries", "a frame of rank 0",
+              0.0, "a file named <stem>_r0.vtp (observe::VtkSnapshots under MPI)");
+      const std::string stem = f.substr(0, f.size() - piece0.size());
       for (int q = 0; q < parts; ++q)
         fmt::print(out,
                    "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"{}\" file=\"{}_r{}.vtp\"/>\n", t,

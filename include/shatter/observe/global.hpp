@@ -3,7 +3,7 @@
 // Reductions of an observer's tallies over the ranks of a distributed run, through the
 // simulation's communication policy (solver/communication.hpp): on one process each is the
 // value itself. Every rank calls them at the same point, in the same order.
-#include <limits>
+#include <cstddef>
 
 #include "shatter/core/types.hpp"
 
@@ -20,7 +20,7 @@ T global_sum(const Sim& sim, T x) {
 /// Component-wise sum of a vector over the ranks.
 template <class Sim, int Dim>
 Vec<Dim, double> global_sum(const Sim& sim, Vec<Dim, double> x) {
-  for (int d = 0; d < Dim; ++d) x[d] = global_sum(sim, double(x[d]));
+  for (int d = 0; d < Dim; ++d) x[d] = global_sum(sim, x[d]);
   return x;
 }
 /// Smallest x over the ranks.

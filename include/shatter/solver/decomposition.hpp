@@ -10,13 +10,12 @@
 // LAMMPS' `balance rcb` use it: split the longest extent of the box at the particle count that
 // gives each half its share of the ranks, and recurse.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <span>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"

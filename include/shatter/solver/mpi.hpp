@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <numeric>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -134,11 +135,10 @@ class Mpi {
     const double t0 = MPI_Wtime();
     const int p = ranks();
     const int bytes = int(local.size() * sizeof(T));
-    std::vector<int> counts(static_cast<std::size_t>(p)), displs(static_cast<std::size_t>(p), 0);
+    std::vector<int> counts(static_cast<std::size_t>(p)), displs(static_cast<std::size_t>(p));
     detail::mpi_check(MPI_Allgather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, comm),
                       "MPI_Allgather");
-    for (int r = 1; r < p; ++r)
-      displs[std::size_t(r)] = displs[std::size_t(r - 1)] + counts[std::size_t(r - 1)];
+    std::exclusive_scan(counts.begin(), counts.end(), displs.begin(), 0);
     std::vector<T> all(std::size_t(displs.back() + counts.back()) / sizeof(T));
     detail::mpi_check(MPI_Allgatherv(local.data(), bytes, MPI_BYTE, all.data(), counts.data(),
                                      displs.data(), MPI_BYTE, comm),
@@ -175,25 +175,22 @@ class Mpi {
           "Mpi", "the scene rank " + std::to_string(q) + " built", checks[2 * std::size_t(q) + 1],
           fmt::format("the same particles as rank {} ({})", r, x.size()));
     const std::span<const Vec<S::dim, Real>> xs(x);
-    owner_ = bisect_by_count(xs, p);
+    const std::vector<int> owner = bisect_by_count(xs, p);
     std::vector<std::uint32_t> keep;
     for (std::uint32_t i = 0; i < x.size(); ++i)
-      if (owner_[i] == r) keep.push_back(i);
+      if (owner[i] == r) keep.push_back(i);
     const std::size_t owned = keep.size();
-    const Real halo = reach + Real(halo_margin);
     const std::vector<std::uint32_t> ghosts =
-        halo_of(xs, std::span<const int>(owner_), r, halo > Real(0) ? halo : Real(1));
+        halo_of(xs, std::span<const int>(owner), r, reach + Real(halo_margin));
     keep.insert(keep.end(), ghosts.begin(), ghosts.end());
     // What each rank needs from each other: counts, then the global indices (in its ghost order).
     std::vector<int> want(std::size_t(p), 0), give(std::size_t(p), 0);
-    for (auto g : ghosts) ++want[std::size_t(owner_[g])];
+    for (auto g : ghosts) ++want[std::size_t(owner[g])];
     detail::mpi_check(MPI_Alltoall(want.data(), 1, MPI_INT, give.data(), 1, MPI_INT, comm),
                       "MPI_Alltoall");
-    std::vector<int> wdispl(std::size_t(p), 0), gdispl(std::size_t(p), 0);
-    for (int q = 1; q < p; ++q) {
-      wdispl[std::size_t(q)] = wdispl[std::size_t(q - 1)] + want[std::size_t(q - 1)];
-      gdispl[std::size_t(q)] = gdispl[std::size_t(q - 1)] + give[std::size_t(q - 1)];
-    }
+    std::vector<int> wdispl(static_cast<std::size_t>(p)), gdispl(static_cast<std::size_t>(p));
+    std::exclusive_scan(want.begin(), want.end(), wdispl.begin(), 0);
+    std::exclusive_scan(give.begin(), give.end(), gdispl.begin(), 0);
     std::vector<std::uint32_t> asked(std::size_t(gdispl.back() + give.back()));
     detail::mpi_check(MPI_Alltoallv(ghosts.data(), want.data(), wdispl.data(), MPI_UINT32_T,
                                     asked.data(), give.data(), gdispl.data(), MPI_UINT32_T, comm),
@@ -222,7 +219,6 @@ class Mpi {
       for (int d = 0; d < S::dim; ++d)
         x0_[i * S::dim + std::size_t(d)] = double(st.particles.x[i][d]);
     travel_limit_ = 0.5 * halo_margin;
-    particles_ = x.size();
     decomposed_ = true;
   }
 
@@ -263,11 +259,6 @@ class Mpi {
   }
   /// Ranks this one exchanges ghosts with.
   std::size_t peers() const { return peers_.size(); }
-  /// Particles of the whole scene at the decomposition.
-  std::size_t scene_particles() const { return particles_; }
-  /// Owner of every particle of the whole scene at the decomposition (by creation id).
-  const std::vector<int>& owners() const { return owner_; }
-
   /// The whole scene's body ranges at the decomposition (empty before).
   const std::vector<std::pair<std::size_t, std::size_t>>& scene_ranges() const {
     return scene_ranges_;
@@ -287,7 +278,7 @@ class Mpi {
       if (p != here_p || r != here_r)
         ar.fail(fmt::format("it is rank {} of {} ranks' checkpoint; this is rank {} of {}", r, p,
                             here_r, here_p));
-    ar(decomposed_, halo_margin, owner_, x0_, travel_limit_, particles_, bytes_sent_, exchanges_);
+    ar(decomposed_, halo_margin, x0_, travel_limit_, bytes_sent_, exchanges_);
     std::uint64_t peers = peers_.size();
     ar(peers);
     if constexpr (Ar::loading) peers_.assign(peers, Peer{});
@@ -420,11 +411,9 @@ class Mpi {
 
   static constexpr int tag_ = 0x5a17;
   std::vector<Peer> peers_;
-  std::vector<int> owner_;
   std::vector<std::pair<std::size_t, std::size_t>> scene_ranges_;
   std::vector<double> x0_;
   double travel_limit_ = 0;
-  std::size_t particles_ = 0;
   std::uint64_t bytes_sent_ = 0, exchanges_ = 0;
   mutable std::uint64_t reductions_ = 0;
   mutable double reduce_seconds_ = 0;

@@ -526,7 +526,9 @@ void dissipation_spectrum(State<S>& st, Clock<typename S::Real>& clock, Policies
       pol.communication.exchange_array(u);
     };
     if ((st.ghosts > 0 && !halo) || !pol.viscosity.spectral_step) return none();
-    const bool fresh = pol.communication.any(u.size() != n || y.size() != n);
+    // Every rank decides alike (no reduction): particle counts are fixed once decomposed, and
+    // none() follows global values only.
+    const bool fresh = u.size() != n || y.size() != n;
     if (!fresh && !(iterate && clock.steps % detail::spectrum_interval == 0)) return;
     sph::PairInputs<dim, Real> in;
     in.shear_speed = st.template get<field::ShearSpeed>().data();
