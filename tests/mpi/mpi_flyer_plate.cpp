@@ -100,6 +100,8 @@ struct ImpactRecord {
   std::vector<Vec<2, double>> momentum;
   std::size_t steps = 0, failed = 0;
   double tip = 0, max_damage = 0;
+  unsigned long long migrations = 0, migrated = 0;
+  double imbalance = 1;
 };
 
 template <class S>
@@ -108,7 +110,7 @@ ImpactRecord run_impact(double margin) {
   Simulation<S> sim;
   sim.add_body(scene::box_body<2>("target", Vec<2>(0, -10e-3), Vec<2>(8e-3, 10e-3), s),
                material::presets::sic_jh1());
-  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, -2e-3), Vec<2>(0, 2e-3), s, Vec<2>(v, 0)),
+  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, -1.2e-3), Vec<2>(0, 2.8e-3), s, Vec<2>(v, 0)),
                material::presets::steel4340_jc());
   if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
   observe::EnergyTally<2> energies(5);
@@ -127,6 +129,11 @@ ImpactRecord run_impact(double margin) {
   r.failed = sim.communication.sum(r.failed);
   r.max_damage = -sim.communication.min(-dmax);
   r.tip = -sim.communication.min(-tip);
+  if constexpr (S::Communication::enabled) {
+    r.migrations = sim.communication.migrations();
+    r.migrated = sim.communication.sum(sim.communication.migrated());
+    r.imbalance = sim.communication.imbalance();
+  }
   return r;
 }
 
@@ -138,6 +145,68 @@ void require_same_steps(const cases::FlyerPlateResult<2>& one,
   REQUIRE(many.status == "completed");
   CHECK(many.steps == one.steps);
   REQUIRE(many.time.size() == one.time.size());
+}
+
+// The spall plate decomposed with halo margin `margin` (times v t_end) against one process.
+void check_spall_plate(double margin, const char* what) {
+  const auto cfg = small_plate();
+  const auto jh1 = material::presets::sic_jh1();
+  const auto one = cases::run_flyer_plate<Serial2>(cfg, jh1);
+  Simulation<Mpi2> sim;
+  const auto many = run_decomposed(cfg, jh1, sim, margin);
+  require_same_steps(one, many);
+  const double dt_diff = max_relative_difference(many.time, one.time, cfg.end_time);
+  const double v_diff = max_relative_difference(many.velocity, one.velocity, cfg.velocity);
+  double e0 = 0;
+  for (const auto& e : one.energies) e0 = std::max(e0, e.total());
+  std::vector<double> ke1, ke2, ie1, ie2;
+  for (const auto& e : one.energies) ke1.push_back(e.kinetic), ie1.push_back(e.internal);
+  for (const auto& e : many.energies) ke2.push_back(e.kinetic), ie2.push_back(e.internal);
+  const double ke_diff = max_relative_difference(ke1, ke2, e0);
+  const double ie_diff = max_relative_difference(ie1, ie2, e0);
+  const auto moved = (unsigned long long)sim.communication.sum(sim.communication.migrated());
+  if (rank() == 0)
+    std::printf(
+        "mpi flyer plate (%s), %d ranks, %zu particles, %zu steps: max |dv|/v %.3e, |dt| %.3e, "
+        "|dKE|/E %.3e, |dIE|/E %.3e; broken springs %zu (one process %zu); halo bytes sent "
+        "by rank 0 %.3e over %llu exchanges; %llu migrations (%llu particles moved, all ranks); wall "
+        "%.2f s (one process %.2f s)\n",
+        what, ranks(), one.particles, one.steps, v_diff, dt_diff, ke_diff, ie_diff, many.broken_springs,
+        one.broken_springs, double(sim.communication.bytes_sent()),
+        (unsigned long long)sim.communication.exchanges(),
+        (unsigned long long)sim.communication.migrations(), moved, many.wall_time_s, one.wall_time_s);
+  // Round-off, amplified by the run's nonlinearity (yield, damage, spring breaking): measured
+  // below 1e-10 on 2 and 3 ranks (see the printed line).
+  CHECK(v_diff < 1e-9);
+  CHECK(dt_diff < 1e-12);
+  CHECK(ke_diff < 1e-9);
+  CHECK(ie_diff < 1e-9);
+  // The same damage: the run spalls (springs fail at the mid-plane), and the ranks together hold
+  // the same failed particles and the same spall plane as the one process.
+  const auto damaged = [](const auto& r) {
+    std::size_t n = 0;
+    for (double d : r.final_damage) n += d >= 1.0;
+    return n;
+  };
+  const std::size_t failed_one = damaged(one);
+  const std::size_t failed_many = damaged(many);  // the final fields hold every rank's
+  if (rank() == 0)
+    std::printf("failed particles %zu (one process %zu), spall plane %.6e m (%.6e m)\n",
+                failed_many, failed_one, many.spall_plane_position_m, one.spall_plane_position_m);
+  CHECK(failed_one > 0);
+  CHECK(failed_many == failed_one);
+  CHECK(many.max_damage == one.max_damage);
+  REQUIRE(std::isfinite(one.spall_plane_position_m));
+  CHECK(many.spall_plane_position_m == Approx(one.spall_plane_position_m).epsilon(1e-9));
+  CHECK(many.broken_springs == one.broken_springs);
+  CHECK(many.final_x.size() == one.final_x.size());
+  CHECK(many.l1_difference == Approx(one.l1_difference).epsilon(1e-9));
+  if (margin < 0.5 && ranks() > 1) {
+    // The travel check cut the domain again. (Cuts by count along the plate's width follow
+    // the material: few or no particles change rank; the scattering test moves them all.)
+    CHECK(sim.communication.migrations() >= 5);
+  }
+  if (margin > 2) CHECK(sim.communication.migrations() == 0);  // twice the travel: none
 }
 
 }  // namespace
@@ -212,55 +281,85 @@ TEST_CASE("MPI: the decomposition splits the particles by count and the halo hol
 }
 
 TEST_CASE("MPI: the flyer plate with spall on N ranks equals one process to round-off", "[mpi]") {
-  const auto cfg = small_plate();
+  check_spall_plate(2.2, "static halo");
+}
+
+TEST_CASE("MPI: particles migrate to new ranks and the spall plate still equals one process",
+          "[mpi]") {
+  // A margin of 0.1 v t_end: the domain is cut again every 0.05 v t_end of travel (about
+  // 18 um, a 14th of the spacing), some 20 times in the run; the springs travel with their
+  // particles, keyed by creation id, with their damage.
+  check_spall_plate(0.1, "migrating");
+}
+
+TEST_CASE("MPI: particles scattered over the ranks every 25 steps run as on one process",
+          "[mpi]") {
+  // The hardest migration: every 25 steps each particle goes to rank (7 g + k) mod P (g its
+  // place in the gathered scene, k the migration), so nearly all change rank, with their
+  // springs, damage and model state, and every rank's halo is most of the scene. The spall plate
+  // to 1.5 us (into the spall), stepped alike on one process.
+  auto cfg = small_plate();
+  cfg.end_time = 1.5e-6;
   const auto jh1 = material::presets::sic_jh1();
-  const auto one = cases::run_flyer_plate<Serial2>(cfg, jh1);
-  Simulation<Mpi2> sim;
-  const auto many = run_decomposed(cfg, jh1, sim);
-  require_same_steps(one, many);
-  const double dt_diff = max_relative_difference(many.time, one.time, cfg.end_time);
-  const double v_diff = max_relative_difference(many.velocity, one.velocity, cfg.velocity);
-  double e0 = 0;
-  for (const auto& e : one.energies) e0 = std::max(e0, e.total());
-  std::vector<double> ke1, ke2, ie1, ie2;
-  for (const auto& e : one.energies) ke1.push_back(e.kinetic), ie1.push_back(e.internal);
-  for (const auto& e : many.energies) ke2.push_back(e.kinetic), ie2.push_back(e.internal);
-  const double ke_diff = max_relative_difference(ke1, ke2, e0);
-  const double ie_diff = max_relative_difference(ie1, ie2, e0);
+  Simulation<Serial2> one;
+  Simulation<Mpi2> many;
+  cases::add_flyer_plate_bodies(one, cfg, jh1, jh1);
+  cases::add_flyer_plate_bodies(many, cfg, jh1, jh1);
+  cases::configure(one, cfg);
+  cases::configure(many, cfg);
+  many.communication.halo_margin = 2.2 * cfg.velocity * cfg.end_time;
+  many.communication.rebalance_threshold = 0;
+  one.initialise();
+  many.initialise();
+  int k = 0;
+  while (one.time() < cfg.end_time) {
+    one.step();
+    many.step();
+    if (ranks() > 1 && one.step_count() % 25 == 0)  // one rank: no decomposition to move
+      many.communication.migrate_to(many.state(), [&](auto x, auto, int parts) {
+        std::vector<int> owner(x.size());
+        for (std::size_t g = 0; g < x.size(); ++g) owner[g] = int((7 * g + std::size_t(k)) % std::size_t(parts));
+        return owner;
+      }), ++k;
+  }
+  CHECK(many.step_count() == one.step_count());
+  // Every particle's velocity and damage, by creation id, against the one process's.
+  std::vector<double> v_many(3 * one.owned(), 0.0);
+  const auto d_many = many.damage_field();
+  for (std::size_t i = 0; i < many.owned(); ++i) {
+    const std::size_t id = many.particles().id[i];
+    v_many[3 * id] = many.particles().v[i][0];
+    v_many[3 * id + 1] = many.particles().v[i][1];
+    v_many[3 * id + 2] = d_many[i];
+  }
+  v_many = many.communication.gather(v_many);  // every rank's slots; each id is set on one rank
+  std::vector<double> v_all(3 * one.owned(), 0.0);
+  for (int q = 0; q < ranks(); ++q)
+    for (std::size_t j = 0; j < v_all.size(); ++j) v_all[j] += v_many[std::size_t(q) * v_all.size() + j];
+  const auto d_one = one.damage_field();
+  double dv = 0, dd = 0;
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < one.owned(); ++i) {
+    const std::size_t id = one.particles().id[i];
+    dv = std::max({dv, std::abs(v_all[3 * id] - one.particles().v[i][0]) / cfg.velocity,
+                   std::abs(v_all[3 * id + 1] - one.particles().v[i][1]) / cfg.velocity});
+    dd = std::max(dd, std::abs(v_all[3 * id + 2] - double(d_one[i])));
+    failed += d_one[i] >= 1;
+  }
+  const auto moved = (unsigned long long)many.communication.sum(many.communication.migrated());
   if (rank() == 0)
-    std::printf(
-        "mpi flyer plate, %d ranks, %zu particles, %zu steps: max |dv|/v %.3e, |dt| %.3e, "
-        "|dKE|/E %.3e, |dIE|/E %.3e; broken springs %zu (one process %zu); halo bytes sent "
-        "by rank 0 %.3e over %llu exchanges; wall %.2f s (one process %.2f s)\n",
-        ranks(), one.particles, one.steps, v_diff, dt_diff, ke_diff, ie_diff, many.broken_springs,
-        one.broken_springs, double(sim.communication.bytes_sent()),
-        (unsigned long long)sim.communication.exchanges(), many.wall_time_s, one.wall_time_s);
-  // Round-off, amplified by the run's nonlinearity (yield, damage, spring breaking): measured
-  // below 1e-10 on 2 and 3 ranks (see the printed line).
-  CHECK(v_diff < 1e-9);
-  CHECK(dt_diff < 1e-12);
-  CHECK(ke_diff < 1e-9);
-  CHECK(ie_diff < 1e-9);
-  // The same damage: the run spalls (springs fail at the mid-plane), and the ranks together hold
-  // the same failed particles and the same spall plane as the one process.
-  const auto damaged = [](const auto& r) {
-    std::size_t n = 0;
-    for (double d : r.final_damage) n += d >= 1.0;
-    return n;
-  };
-  const std::size_t failed_one = damaged(one);
-  const std::size_t failed_many = damaged(many);  // the final fields hold every rank's
-  if (rank() == 0)
-    std::printf("failed particles %zu (one process %zu), spall plane %.6e m (%.6e m)\n",
-                failed_many, failed_one, many.spall_plane_position_m, one.spall_plane_position_m);
-  CHECK(failed_one > 0);
-  CHECK(failed_many == failed_one);
-  CHECK(many.max_damage == one.max_damage);
-  REQUIRE(std::isfinite(one.spall_plane_position_m));
-  CHECK(many.spall_plane_position_m == Approx(one.spall_plane_position_m).epsilon(1e-9));
-  CHECK(many.broken_springs == one.broken_springs);
-  CHECK(many.final_x.size() == one.final_x.size());
-  CHECK(many.l1_difference == Approx(one.l1_difference).epsilon(1e-9));
+    std::printf("mpi scattered, %d ranks: %zu steps, %llu migrations, %llu particles moved, "
+                "max |dv|/v %.3e, max |dD| %.3e, failed particles %zu\n",
+                ranks(), many.step_count(), (unsigned long long)many.communication.migrations(),
+                moved, dv, dd, failed);
+  CHECK(failed > 0);
+  CHECK(dv < 1e-9);
+  CHECK(dd < 1e-6);
+  CHECK(many.broken_springs() == one.broken_springs());
+  if (ranks() > 1) {
+    CHECK(many.communication.migrations() == std::uint64_t(k));
+    CHECK(moved > std::uint64_t(k) * one.owned() / 4);
+  }
 }
 
 TEST_CASE("MPI: the Riemann dissipation's spectral step bound is the one process's", "[mpi]") {
@@ -282,10 +381,10 @@ TEST_CASE("MPI: the Riemann dissipation's spectral step bound is the one process
   CHECK(sim.clock().dissipation_ratio < 1);
 }
 
-TEST_CASE("MPI: a steel rod on SiC at 700 m/s on N ranks equals one process to round-off",
-          "[mpi]") {
+// The rod impact decomposed with halo margin `margin` (times v t_end) against one process.
+void check_impact(double margin, const char* what) {
   const auto one = run_impact<Impact2<solver::Serial>>(0);
-  const auto many = run_impact<Impact2<solver::Mpi>>(2.2);
+  const auto many = run_impact<Impact2<solver::Mpi>>(margin);
   CHECK(many.steps == one.steps);
   REQUIRE(many.energies.size() == one.energies.size());
   double scale = 0, de = 0, dp = 0;
@@ -301,17 +400,35 @@ TEST_CASE("MPI: a steel rod on SiC at 700 m/s on N ranks equals one process to r
   }
   if (rank() == 0)
     std::printf(
-        "mpi impact, %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, failed "
-        "particles %zu (%zu), max damage %.6f (%.6f), rod tip %.9e m (%.9e m)\n",
-        ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.max_damage,
-        one.max_damage, many.tip, one.tip);
+        "mpi impact (%s), %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, failed "
+        "particles %zu (%zu), max damage %.6f (%.6f), rod tip %.9e m (%.9e m); %llu migrations, "
+        "%llu particles moved, work imbalance %.3f\n",
+        what, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.max_damage,
+        one.max_damage, many.tip, one.tip, many.migrations, many.migrated, many.imbalance);
   CHECK(de < 1e-9);
   CHECK(dp < 1e-9);
   CHECK(one.failed > 0);  // the ceramic fails under the rod
   CHECK(many.failed == one.failed);
   CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
   CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
+  if (margin < 0.5 && ranks() > 1) {
+    CHECK(many.migrations >= 5);
+    CHECK(many.migrated > 0);
+  }
 }
+
+TEST_CASE("MPI: a steel rod on SiC at 700 m/s on N ranks equals one process to round-off",
+          "[mpi]") {
+  check_impact(2.2, "static halo");
+}
+
+TEST_CASE("MPI: the rod impact migrates particles across ranks and equals one process", "[mpi]") {
+  // A margin of 0.05 v t_end (70 um, a sixth of the spacing): the domain is cut again every
+  // 35 um of the rod's travel, weighted by each particle's pair and contact entries; contact
+  // and failed springs cross the moving cuts.
+  check_impact(0.05, "migrating");
+}
+
 
 TEST_CASE("MPI: a checkpoint of every rank restarts on as many ranks bit for bit", "[mpi]") {
   auto cfg = small_plate();
@@ -353,14 +470,15 @@ TEST_CASE("MPI: a checkpoint of every rank restarts on as many ranks bit for bit
   std::remove(file.c_str());
 }
 
-TEST_CASE("MPI: a particle that travels past the halo margin stops the run with a message",
+TEST_CASE("MPI: without migration a particle past the halo margin stops the run with a message",
           "[mpi]") {
   auto cfg = small_plate();
   cfg.end_time = 0.4e-6;
   const auto jh1 = material::presets::sic_jh1();
   Simulation<Mpi2> sim;
   // Travel allowed: half the margin, 0.25 v t_end; the flyer's rear moves at v until the
-  // release from the impact reaches it (w / C_l = 0.26 us), about 0.6 v t_end.
+  // release from the impact reaches it (w / C_l = 0.26 us), about 0.6 v t_end. Migration off.
+  sim.communication.migration = false;
   const auto r = run_decomposed(cfg, jh1, sim, 0.5);
   if (ranks() > 1) {
     CHECK(r.status == "failed");

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstring>
 #include <map>
 #include <random>
 #include <set>
@@ -20,7 +21,9 @@
 #include "shatter/observe/gauge.hpp"
 #include "shatter/observe/probes.hpp"
 #include "shatter/scene/body.hpp"
+#include "shatter/material/presets.hpp"
 #include "shatter/solver/decomposition.hpp"
+#include "shatter/solver/migration.hpp"
 #include "shatter/solver/simulation.hpp"
 
 using namespace shatter;
@@ -800,4 +803,141 @@ TEST_CASE("A stop request ends a run after its current step, with on_end run and
   CHECK(sim.step_count() >= 4);
   CHECK_THROWS_AS((request_stop(SIGTERM), sim.run(sim.clock().t + sim.clock().dt)), Interrupted);
   request_stop(0);
+}
+
+TEST_CASE("Bisection by weight gives each part its share of the work", "[solver][decomposition]") {
+  const auto x = jittered_lattice(40, 10, 5);
+  const std::span<const Vec<2>> xs(x);
+  // Equal weights: the parts of bisect_by_count, to a point a level.
+  std::vector<double> one(x.size(), 1.0);
+  for (int parts = 1; parts <= 5; ++parts) {
+    const auto owner = solver::bisect_by_weight(xs, std::span<const double>(one), parts);
+    std::vector<int> count(std::size_t(parts), 0);
+    for (int o : owner) ++count[std::size_t(o)];
+    const double levels = std::ceil(std::log2(double(parts)));
+    for (int c : count) CHECK(std::abs(c - 400.0 / parts) <= std::max(1.0, levels));
+  }
+  // The right quarter (x >= 30) weighs 7 a point: 100 points of weight 700 against 300 of 300.
+  // Two parts of 500 each: the left part takes all 300 light points and 200 / 7 of the heavy.
+  std::vector<double> w(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) w[i] = x[i][0] >= 29.5 ? 7.0 : 1.0;
+  const auto two = solver::bisect_by_weight(xs, std::span<const double>(w), 2);
+  double w0 = 0, w1 = 0;
+  std::size_t n0 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    (two[i] == 0 ? w0 : w1) += w[i];
+    n0 += two[i] == 0;
+  }
+  CHECK(std::abs(w0 - w1) <= 7.0);  // within one heavy point
+  CHECK(n0 > 300);                  // by count it would have been 200
+  CHECK(solver::bisect_by_weight(xs, std::span<const double>(w), 2) == two);
+  // Every part gets a point while there are enough, whatever the weights.
+  std::vector<double> skew(x.size(), 1.0);
+  skew[0] = 1e9;
+  for (int parts : {2, 3, 7}) {
+    const auto o = solver::bisect_by_weight(xs, std::span<const double>(skew), parts);
+    std::set<int> used(o.begin(), o.end());
+    CHECK(int(used.size()) == parts);
+  }
+  std::vector<double> bad(x.size(), 1.0);
+  bad[3] = 0;
+  CHECK_THROWS_AS(solver::bisect_by_weight(xs, std::span<const double>(bad), 2), ParameterError);
+}
+
+namespace {
+// JH-1 SiC with springs: model state (damage, plastic strain) and spring damage to migrate.
+struct Jh2 : SchemeDefaults<2> {
+  using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+};
+Simulation<Jh2> jh_impact() {
+  Simulation<Jh2> sim;
+  const auto jh1 = material::presets::sic_jh1();
+  sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(3e-3, 3e-3), 1e-4), jh1);
+  sim.add_body(
+      scene::box_body<2>("flyer", Vec<2>(-1e-3, 1e-3), Vec<2>(0, 2e-3), 1e-4, Vec<2>(900, 0)),
+      jh1);
+  sim.initialise();
+  for (int k = 0; k < 60; ++k) sim.step();  // into the impact: damage and failed springs
+  return sim;
+}
+using Spring = std::tuple<std::uint16_t, float, std::uint8_t>;
+std::map<SpringKey, Spring> springs_of(const solver::State<Jh2>& st) {
+  std::map<SpringKey, Spring> out;
+  for (std::size_t i = 0; i < st.owned(); ++i)
+    for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k)
+      out[{st.particles.id[i], st.particles.id[st.pairs.index[k]]}] = {
+          st.springs.f[k], st.springs.r0[k], std::uint8_t(st.springs.status[k])};
+  return out;
+}
+}  // namespace
+
+TEST_CASE("Migration records rebuild a state that runs on as the original did",
+          "[solver][decomposition]") {
+  auto a = jh_impact(), b = jh_impact();
+  auto& st = b.state();
+  const std::size_t n = st.owned();
+  const auto springs = springs_of(st);
+  const auto groups = solver::group_of_bodies(st);
+  const std::uint64_t mask = solver::particle_arrays(st);
+  // Every particle packed, last first, and rebuilt: the records' order is not the state's.
+  std::vector<unsigned char> bytes;
+  for (std::size_t i = n; i-- > 0;)
+    solver::pack_record(st, i, mask, std::span<const std::uint32_t>(groups), bytes);
+  // A cut record is refused by name.
+  {
+    auto c = jh_impact();
+    const std::vector<unsigned char> cut(bytes.begin(), bytes.end() - 3);
+    CHECK_THROWS_AS(solver::unpack_records(c.state(), std::span<const unsigned char>(cut), n, mask,
+                                           std::span<const std::uint32_t>(groups)),
+                    ParameterError);
+  }
+  const auto rows = solver::unpack_records(st, std::span<const unsigned char>(bytes), n, mask,
+                                           std::span<const std::uint32_t>(groups));
+  solver::restore_rows(st, rows, mask);
+  REQUIRE(st.owned() == n);
+  // Ordered by body, then creation id; every value where its id is, bit for bit.
+  const auto& pa = a.state().particles;
+  std::vector<std::size_t> where(n);
+  for (std::size_t i = 0; i < n; ++i) where[pa.id[i]] = i;
+  for (std::size_t i = 1; i < n; ++i)
+    CHECK(std::pair{st.particles.body[i - 1], st.particles.id[i - 1]} <
+          std::pair{st.particles.body[i], st.particles.id[i]});
+  std::size_t same = 0;
+  const auto& da = a.state().get<field::Damage>();
+  const auto& db = st.get<field::Damage>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = where[st.particles.id[i]];
+    same += st.particles.x[i] == pa.x[j] && st.particles.v[i] == pa.v[j] &&
+            st.particles.S[i].matrix() == pa.S[j].matrix() && db[i] == da[j];
+  }
+  CHECK(same == n);
+  CHECK(springs_of(st) == springs);
+  double dmax = 0;
+  for (float d : db) dmax = std::max(dmax, double(d));
+  CHECK(dmax > 0.5);  // the state that moved was damaged
+  // The model states moved with their particles (JH-1: damage in the model state).
+  std::size_t model_same = 0;
+  solver::for_each_group(st.groups, [&](auto& g) {
+    solver::for_each_group(a.state().groups, [&](auto& ga) {
+      if (ga.begin != a.state().bodies[st.particles.body[g.begin]].begin) return;
+      for (std::size_t i = g.begin; i < g.end; ++i) {
+        const auto& mine = g.state[i - g.begin];
+        const auto& theirs = ga.state[where[st.particles.id[i]] - ga.begin];
+        model_same += std::memcmp(&mine, &theirs, sizeof(mine)) == 0;
+      }
+    });
+  });
+  CHECK(model_same == n);
+  // Run on: the same run to round-off (rows now sum in another order).
+  for (int k = 0; k < 40; ++k) {
+    a.step();
+    b.step();
+  }
+  double dv = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    dv = std::max(dv, (st.particles.v[i] - pa.v[where[st.particles.id[i]]]).norm() / 900.0);
+  CHECK(dv < 1e-10);
+  CHECK(b.broken_springs() == a.broken_springs());
+  CHECK(b.step_count() == a.step_count());
 }

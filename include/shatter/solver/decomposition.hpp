@@ -17,6 +17,8 @@
 #include <span>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "shatter/core/error.hpp"
 #include "shatter/core/types.hpp"
 #include "shatter/solver/state.hpp"
@@ -60,6 +62,63 @@ std::vector<int> bisect_by_count(std::span<const Vec<Dim, Real>> x, int parts) {
     std::nth_element(b, b + k, b + n, [&](std::uint32_t i, std::uint32_t j) {
       return x[i][axis] < x[j][axis] || (x[i][axis] == x[j][axis] && i < j);
     });
+    todo.push_back({p.first, p.first + k, p.rank, left});
+    todo.push_back({p.first + k, p.last, p.rank + left, p.ranks - left});
+  }
+  return owner;
+}
+
+/// \brief Recursive coordinate bisection of `x` into `parts` sets of nearly equal total weight
+/// (`w`, one positive weight a point: the work it costs a step). Each cut lies along the longest
+/// extent of its box, at the first point where the running weight (points in the order of that
+/// coordinate, ties by index) reaches the share of the first half of the ranks. Every part gets
+/// at least one point while there are as many points as parts. With equal weights it cuts where
+/// bisect_by_count does, to a point.
+template <int Dim, class Real>
+std::vector<int> bisect_by_weight(std::span<const Vec<Dim, Real>> x, std::span<const double> w,
+                                  int parts) {
+  require(parts >= 1, "bisect_by_weight", "parts", double(parts), "[1, inf)");
+  require(w.size() == x.size(), "bisect_by_weight", "weights", double(w.size()),
+          fmt::format("one a point ({})", x.size()));
+  for (double v : w)
+    require(v > 0 && std::isfinite(v), "bisect_by_weight", "weight", v, "(0, inf)");
+  std::vector<int> owner(x.size(), 0);
+  std::vector<std::uint32_t> idx(x.size());
+  std::iota(idx.begin(), idx.end(), 0u);
+  struct Part {
+    std::size_t first, last;
+    int rank, ranks;
+  };
+  std::vector<Part> todo{{0, idx.size(), 0, parts}};
+  while (!todo.empty()) {
+    const Part p = todo.back();
+    todo.pop_back();
+    if (p.ranks == 1 || p.last == p.first) {
+      for (std::size_t k = p.first; k < p.last; ++k) owner[idx[k]] = p.rank;
+      continue;
+    }
+    Vec<Dim, Real> lo = x[idx[p.first]], hi = lo;
+    for (std::size_t k = p.first; k < p.last; ++k) {
+      lo = lo.cwiseMin(x[idx[k]]);
+      hi = hi.cwiseMax(x[idx[k]]);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const int left = p.ranks / 2;
+    auto* b = idx.data() + p.first;
+    const std::size_t n = p.last - p.first;
+    std::sort(b, b + n, [&](std::uint32_t i, std::uint32_t j) {
+      return x[i][axis] < x[j][axis] || (x[i][axis] == x[j][axis] && i < j);
+    });
+    double total = 0;
+    for (std::size_t k = 0; k < n; ++k) total += w[b[k]];
+    const double share = total * double(left) / double(p.ranks);
+    std::size_t k = 0;
+    for (double run = 0; k < n && run + 0.5 * w[b[k]] < share; ++k) run += w[b[k]];
+    // Enough points on each side for its ranks, while there are enough at all.
+    const std::size_t at_least = std::min<std::size_t>(std::size_t(left), n),
+                      at_most = n - std::min<std::size_t>(std::size_t(p.ranks - left), n);
+    k = at_least <= at_most ? std::clamp(k, at_least, at_most) : at_least;
     todo.push_back({p.first, p.first + k, p.rank, left});
     todo.push_back({p.first + k, p.last, p.rank + left, p.ranks - left});
   }

@@ -19,15 +19,20 @@
 //                        give different ranks different roundings, and a time step or a
 //                        stability ratio must agree on all of them).
 //
-// The decomposition is Lagrangian and static: a particle stays on its rank for the whole run,
-// and the halo is chosen once, at t = 0, with a margin beyond the reach the step needs (the
-// fixed connectivity radius, the contact search radius). Fixed connectivity never changes, so
-// its pairs stay within the halo; contact pairs form between particles that move towards each
-// other, so every exchange checks that no particle has moved more than half the margin from
-// where it started (two particles then cannot have closed more than the margin), and stops the
-// run with a message naming the margin when one has. Not yet: migration and re-balancing, bodies
-// that rebuild their neighbour list every step (sph::PerBody with ListKind::all, ordinary SPH),
-// bonded interfaces, symmetry planes; each is refused with a message where it would enter.
+// Between cuts the decomposition is Lagrangian: a particle stays on its rank, and the halo
+// holds, beyond the reach the step needs (the fixed connectivity radius, the contact search
+// radius), a margin `halo_margin`. Fixed connectivity never changes, so its pairs stay within the
+// halo; contact pairs form between particles that move towards each other, so every exchange
+// checks that no particle has moved more than half the margin since the last cut (two particles
+// then cannot have closed more than the margin). When one has, the domain is cut again
+// (migrate): recursive bisection of where the particles are now, weighted by each one's work,
+// every particle sent to its new owner with its springs keyed by creation id
+// (solver/migration.hpp), and a new halo. The same check re-balances: when the work of the
+// busiest rank passes `rebalance_threshold` times the mean, the domain is cut again too. With
+// `migration` off, a particle past half the margin stops the run with a message naming the
+// margin. Not yet: bodies that rebuild their neighbour list every step (sph::PerBody with
+// ListKind::all, ordinary SPH), bonded interfaces, symmetry planes; each is refused with a
+// message where it would enter.
 // Checkpoints: one file a rank (io::write_checkpoint with a path of the rank's own), restarted on
 // as many ranks (serialize_layout); on another rank count they are refused.
 #include <mpi.h>
@@ -46,6 +51,7 @@
 #include "shatter/core/archive.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/solver/decomposition.hpp"
+#include "shatter/solver/migration.hpp"
 #include "shatter/solver/state.hpp"
 
 namespace shatter::solver {
@@ -99,6 +105,13 @@ class Mpi {
 
   MPI_Comm comm = MPI_COMM_WORLD;
   double halo_margin = 0;  ///< [m]
+  /// Whether particles that have travelled half the margin are migrated (the domain is cut
+  /// again and every particle goes to its new owner with its springs); off, such a run stops.
+  bool migration = true;
+  /// The imbalance of work (max over ranks / mean of owned particles + their pair-list and
+  /// contact entries) above which the domain is cut again, each particle weighted by its work;
+  /// 0: never for imbalance alone.
+  double rebalance_threshold = 1.25;
 
   int rank() const {
     int r = 0;
@@ -183,50 +196,160 @@ class Mpi {
     const std::vector<std::uint32_t> ghosts =
         halo_of(xs, std::span<const int>(owner), r, reach + Real(halo_margin));
     keep.insert(keep.end(), ghosts.begin(), ghosts.end());
-    // What each rank needs from each other: counts, then the global indices (in its ghost order).
-    std::vector<int> want(std::size_t(p), 0), give(std::size_t(p), 0);
+    // What each rank needs from each other, by creation id (in its ghost order).
+    std::vector<int> want(std::size_t(p), 0);
     for (auto g : ghosts) ++want[std::size_t(owner[g])];
-    detail::mpi_check(MPI_Alltoall(want.data(), 1, MPI_INT, give.data(), 1, MPI_INT, comm),
-                      "MPI_Alltoall");
-    std::vector<int> wdispl(static_cast<std::size_t>(p)), gdispl(static_cast<std::size_t>(p));
-    std::exclusive_scan(want.begin(), want.end(), wdispl.begin(), 0);
-    std::exclusive_scan(give.begin(), give.end(), gdispl.begin(), 0);
-    std::vector<std::uint32_t> asked(std::size_t(gdispl.back() + give.back()));
-    detail::mpi_check(MPI_Alltoallv(ghosts.data(), want.data(), wdispl.data(), MPI_UINT32_T,
-                                    asked.data(), give.data(), gdispl.data(), MPI_UINT32_T, comm),
-                      "MPI_Alltoallv");
-    peers_.clear();
-    for (int q = 0; q < p; ++q) {
-      if (q == r || (want[std::size_t(q)] == 0 && give[std::size_t(q)] == 0)) continue;
-      Peer peer;
-      peer.rank = q;
-      peer.recv_begin = owned + std::size_t(wdispl[std::size_t(q)]);
-      peer.recv_count = std::size_t(want[std::size_t(q)]);
-      for (int k = 0; k < give[std::size_t(q)]; ++k) {
-        const std::uint32_t g = asked[std::size_t(gdispl[std::size_t(q)] + k)];
-        const auto it = std::lower_bound(keep.begin(), keep.begin() + std::ptrdiff_t(owned), g);
-        require(it != keep.begin() + std::ptrdiff_t(owned) && *it == g, "Mpi",
-                "a ghost asked of this rank", double(g), "a particle it owns");
-        peer.send.push_back(std::uint32_t(it - keep.begin()));
-      }
-      peers_.push_back(std::move(peer));
-    }
+    std::vector<std::uint32_t> wanted, owned_ids;
+    for (auto g : ghosts) wanted.push_back(st.particles.id[g]);
+    for (std::size_t k = 0; k < owned; ++k) owned_ids.push_back(st.particles.id[keep[k]]);
+    set_peers(owned, want, wanted, owned_ids);
     scene_ranges_.clear();
     for (const auto& b : st.bodies) scene_ranges_.emplace_back(b.begin, b.end);
+    body_group_ = group_of_bodies(st);
     keep_particles(st, std::span<const std::uint32_t>(keep), owned);
-    x0_.resize(owned * std::size_t(S::dim));
-    for (std::size_t i = 0; i < owned; ++i)
-      for (int d = 0; d < S::dim; ++d)
-        x0_[i * S::dim + std::size_t(d)] = double(st.particles.x[i][d]);
-    travel_limit_ = 0.5 * halo_margin;
+    reach_ = double(reach);
+    start_travel(st);
     decomposed_ = true;
+  }
+
+  /// \brief Cuts the domain again from where the particles are now and sends every owned
+  /// particle that changes rank to its new owner (solver/migration.hpp: its whole state, its
+  /// model state, its springs keyed by their partners' creation ids); then the halo of the new
+  /// part (the reach and margin of the decomposition, and every particle a spring of an owned
+  /// particle joins, however far it has gone) and the interaction list in the new indices. The
+  /// cut is weighted by each particle's work (1 + its pair-list and contact entries), so it
+  /// re-balances too. Collective; called by the travel check, and by tests.
+  template <Scheme S>
+  void migrate(State<S>& st) {
+    migrate_to(
+        st, [](const auto& x, const auto& w, int parts) { return bisect_by_weight(x, w, parts); });
+  }
+
+  /// \brief migrate() to the owners `cut(x, w, ranks)` gives: x and w the positions and work of
+  /// every particle of the scene (spans, the same order on every rank), the result a rank for
+  /// each, the same on every rank (a test scatters the particles over the ranks this way).
+  template <Scheme S, class Cut>
+  void migrate_to(State<S>& st, Cut&& cut) {
+    using Real = typename S::Real;
+    constexpr int dim = S::dim;
+    require(decomposed_, "Mpi::migrate", "decomposed", 0, "a run decomposed first");
+    require(st.ghosts == ghosts(), "Mpi::migrate", "ghosts besides the halo",
+            double(st.ghosts - ghosts()), "none (mirror ghosts are refused under MPI)");
+    const double t0 = MPI_Wtime();
+    const int p = ranks(), r = rank();
+    const std::size_t own = st.owned();
+    // Where every rank's particles are, their ids and work, in rank order.
+    std::vector<double> mine(own * (dim + 1));
+    std::vector<std::uint32_t> my_ids(own);
+    for (std::size_t i = 0; i < own; ++i) {
+      for (int d = 0; d < dim; ++d)
+        mine[i * (dim + 1) + std::size_t(d)] = double(st.particles.x[i][d]);
+      mine[i * (dim + 1) + dim] = work_of(st, i);
+      my_ids[i] = st.particles.id[i];
+    }
+    const std::vector<double> all = gather(mine);
+    const std::vector<std::uint32_t> ids = gather(my_ids);
+    const std::vector<std::uint64_t> counts = gather(std::vector<std::uint64_t>{own});
+    const std::size_t total = ids.size();
+    std::vector<Vec<dim, Real>> X(total);
+    std::vector<double> W(total);
+    for (std::size_t g = 0; g < total; ++g) {
+      for (int d = 0; d < dim; ++d) X[g][d] = Real(all[g * (dim + 1) + std::size_t(d)]);
+      W[g] = all[g * (dim + 1) + dim];
+    }
+    const std::vector<int> owner =
+        cut(std::span<const Vec<dim, Real>>(X), std::span<const double>(W), p);
+    require(owner.size() == total, "Mpi::migrate", "owners", double(owner.size()),
+            fmt::format("one a particle ({})", total));
+    for (int q : owner) require(q >= 0 && q < p, "Mpi::migrate", "owner", q, "a rank");
+    std::size_t first = 0;  // this rank's first particle in the gathered order
+    for (int q = 0; q < r; ++q) first += std::size_t(counts[std::size_t(q)]);
+    // Every rank sends records of the same arrays.
+    const std::uint64_t mask = particle_arrays(st);
+    for (std::uint64_t m : gather(std::vector<std::uint64_t>{mask}))
+      require(m == mask, "Mpi::migrate", "arrays of the ranks' states", double(m),
+              fmt::format("the same on every rank ({:#x})", mask));
+    // Records to the new owners.
+    std::vector<std::vector<unsigned char>> out(static_cast<std::size_t>(p));
+    std::vector<int> send_counts(2 * std::size_t(p), 0), recv_counts(2 * std::size_t(p), 0);
+    std::uint64_t moved = 0;
+    for (std::size_t i = 0; i < own; ++i) {
+      const int q = owner[first + i];
+      pack_record(st, i, mask, std::span<const std::uint32_t>(body_group_), out[std::size_t(q)]);
+      ++send_counts[2 * std::size_t(q) + 1];
+      moved += q != r;
+    }
+    for (int q = 0; q < p; ++q) send_counts[2 * std::size_t(q)] = int(out[std::size_t(q)].size());
+    detail::mpi_check(
+        MPI_Alltoall(send_counts.data(), 2, MPI_INT, recv_counts.data(), 2, MPI_INT, comm),
+        "MPI_Alltoall");
+    const auto np = static_cast<std::size_t>(p);
+    std::vector<int> sbytes(np), rbytes(np), sdispl(np), rdispl(np);
+    std::size_t records = 0;
+    for (int q = 0; q < p; ++q) {
+      sbytes[std::size_t(q)] = send_counts[2 * std::size_t(q)];
+      rbytes[std::size_t(q)] = recv_counts[2 * std::size_t(q)];
+      records += std::size_t(recv_counts[2 * std::size_t(q) + 1]);
+    }
+    std::exclusive_scan(sbytes.begin(), sbytes.end(), sdispl.begin(), 0);
+    std::exclusive_scan(rbytes.begin(), rbytes.end(), rdispl.begin(), 0);
+    std::vector<unsigned char> send, recv(std::size_t(rdispl.back() + rbytes.back()));
+    for (const auto& o : out) send.insert(send.end(), o.begin(), o.end());
+    detail::mpi_check(MPI_Alltoallv(send.data(), sbytes.data(), sdispl.data(), MPI_BYTE,
+                                    recv.data(), rbytes.data(), rdispl.data(), MPI_BYTE, comm),
+                      "MPI_Alltoallv");
+    migrated_bytes_ += send.size() - out[std::size_t(r)].size();
+    out.clear();
+    const KeyedRows rows = unpack_records(st, std::span<const unsigned char>(recv), records, mask,
+                                          std::span<const std::uint32_t>(body_group_));
+    const std::size_t owned = st.size();
+    // The new halo: within reach of the new part, and every partner of its springs.
+    std::vector<std::uint32_t> halo =
+        halo_of(std::span<const Vec<dim, Real>>(X), std::span<const int>(owner), r,
+                Real(reach_ + halo_margin));
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> by_id(total);  // (id, gathered index)
+    for (std::uint32_t g = 0; g < total; ++g) by_id[g] = {ids[g], g};
+    std::sort(by_id.begin(), by_id.end());
+    std::vector<char> in_halo(total, 0);
+    for (auto g : halo) in_halo[g] = 1;
+    for (std::uint32_t id : rows.partner) {
+      const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair{id, std::uint32_t(0)});
+      require(it != by_id.end() && it->first == id, "Mpi::migrate",
+              "a spring's partner (creation id)", double(id), "a particle of some rank");
+      const std::uint32_t g = it->second;
+      if (owner[g] != r && !in_halo[g]) {
+        in_halo[g] = 1;
+        halo.push_back(g);
+      }
+    }
+    std::sort(halo.begin(), halo.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return owner[a] != owner[b] ? owner[a] < owner[b] : a < b;
+    });
+    // Ask each owner for its particles by creation id.
+    std::vector<std::uint32_t> wanted(halo.size());
+    for (std::size_t k = 0; k < halo.size(); ++k) wanted[k] = ids[halo[k]];
+    std::vector<int> want(std::size_t(p), 0);
+    for (auto g : halo) ++want[std::size_t(owner[g])];
+    std::vector<std::uint32_t> owned_ids(owned);
+    for (std::size_t i = 0; i < owned; ++i) owned_ids[i] = st.particles.id[i];
+    set_peers(owned, want, wanted, owned_ids);
+    resize_particle_arrays(st, owned + halo.size(), mask);
+    st.ghosts = halo.size();
+    exchange(st);
+    restore_rows(st, rows, mask);
+    start_travel(st);
+    ++migrations_;
+    migrated_ += moved;
+    migrate_seconds_ += MPI_Wtime() - t0;
   }
 
   template <Scheme S>
   void exchange_kinematics(State<S>& st) {
     if (!decomposed_) return;
-    check_travel(st);
-    exchange(st);
+    if (needs_migration(st))
+      migrate(st);  // the new halo comes with it
+    else
+      exchange(st);
   }
   template <Scheme S>
   void refresh(State<S>& st) {
@@ -251,6 +374,14 @@ class Mpi {
   /// reduction waits for the slowest rank, so this also holds the load imbalance.
   std::uint64_t reductions() const { return reductions_; }
   double reduce_seconds() const { return reduce_seconds_; }
+  /// Migrations (re-cuts of the domain) so far, the particles that changed rank in them (this
+  /// rank's), the bytes of records it sent and its wall time in them [s].
+  std::uint64_t migrations() const { return migrations_; }
+  std::uint64_t migrated() const { return migrated_; }
+  std::uint64_t migrated_bytes() const { return migrated_bytes_; }
+  double migrate_seconds() const { return migrate_seconds_; }
+  /// The imbalance of work at the last check: max over ranks over the mean (1: balanced).
+  double imbalance() const { return imbalance_; }
   /// Ghost particles this rank holds.
   std::size_t ghosts() const {
     std::size_t g = 0;
@@ -278,7 +409,8 @@ class Mpi {
       if (p != here_p || r != here_r)
         ar.fail(fmt::format("it is rank {} of {} ranks' checkpoint; this is rank {} of {}", r, p,
                             here_r, here_p));
-    ar(decomposed_, halo_margin, x0_, travel_limit_, bytes_sent_, exchanges_);
+    ar(decomposed_, halo_margin, x0_, travel_limit_, bytes_sent_, exchanges_, reach_, body_group_,
+       migrations_, migrated_, migrated_bytes_, imbalance_);
     std::uint64_t peers = peers_.size();
     ar(peers);
     if constexpr (Ar::loading) peers_.assign(peers, Peer{});
@@ -315,9 +447,30 @@ class Mpi {
     return gather(std::vector<T>{local});
   }
 
+  // One pass's work at particle i: the particle and its pair-list and contact entries.
   template <Scheme S>
-  void check_travel(const State<S>& st) {
-    double far = 0;
+  static double work_of(const State<S>& st, std::size_t i) {
+    double w = 1;
+    if (i < st.pairs.particles()) w += st.pairs.end(i) - st.pairs.begin(i);
+    if (i < st.contact.pairs.particles()) w += st.contact.pairs.end(i) - st.contact.pairs.begin(i);
+    return w;
+  }
+
+  template <Scheme S>
+  void start_travel(const State<S>& st) {
+    x0_.resize(st.owned() * std::size_t(S::dim));
+    for (std::size_t i = 0; i < st.owned(); ++i)
+      for (int d = 0; d < S::dim; ++d)
+        x0_[i * S::dim + std::size_t(d)] = double(st.particles.x[i][d]);
+    travel_limit_ = 0.5 * halo_margin;
+  }
+
+  /// Whether the domain must be cut again (one gather): a particle has moved more than half the
+  /// margin since the last cut (a contact pair across ranks could be missed), or the imbalance
+  /// of work passes rebalance_threshold. Without migration the first stops the run.
+  template <Scheme S>
+  bool needs_migration(const State<S>& st) {
+    double far = 0, work = 0;
     for (std::size_t i = 0; i < st.owned(); ++i) {
       double d2 = 0;
       for (int d = 0; d < S::dim; ++d) {
@@ -325,15 +478,67 @@ class Mpi {
         d2 += u * u;
       }
       far = std::max(far, d2);
+      work += work_of(st, i);
     }
-    far = std::sqrt(-min(-far));
-    if (far > travel_limit_)
-      throw HealthError(fmt::format(
-          "MPI halo: a particle has moved {:.4g} m from where it started, more than half the "
-          "halo margin ({:.4g} m), so a contact pair across ranks could be missed; the "
-          "decomposition is static (no migration yet): raise Mpi::halo_margin (--halo-margin) "
-          "to at least twice the travel",
-          far, travel_limit_));
+    const std::vector<double> all = gather(std::vector<double>{far, work});
+    double most = 0, sum = 0;
+    far = 0;
+    for (std::size_t q = 0; q < all.size(); q += 2) {
+      far = std::max(far, all[q]);
+      most = std::max(most, all[q + 1]);
+      sum += all[q + 1];
+    }
+    far = std::sqrt(far);
+    imbalance_ = sum > 0 ? most * double(all.size() / 2) / sum : 1.0;
+    if (far > travel_limit_) {
+      if (!migration)
+        throw HealthError(fmt::format(
+            "MPI halo: a particle has moved {:.4g} m from where it started, more than half the "
+            "halo margin ({:.4g} m), so a contact pair across ranks could be missed; migration "
+            "is off (Mpi::migration): raise Mpi::halo_margin (--halo-margin) to at least twice "
+            "the travel, or allow migration",
+            far, travel_limit_));
+      return true;
+    }
+    return rebalance_threshold > 0 && imbalance_ > rebalance_threshold;
+  }
+
+  // The peers of a new halo: `want[q]` ghosts from rank q, `wanted` their creation ids (by owner,
+  // in ghost order); each rank answers with the local indices of the ids asked of it.
+  void set_peers(std::size_t owned, const std::vector<int>& want,
+                 const std::vector<std::uint32_t>& wanted,
+                 const std::vector<std::uint32_t>& owned_ids) {
+    const int p = ranks(), r = rank();
+    std::vector<int> give(std::size_t(p), 0);
+    detail::mpi_check(MPI_Alltoall(want.data(), 1, MPI_INT, give.data(), 1, MPI_INT, comm),
+                      "MPI_Alltoall");
+    std::vector<int> wdispl(static_cast<std::size_t>(p)), gdispl(static_cast<std::size_t>(p));
+    std::exclusive_scan(want.begin(), want.end(), wdispl.begin(), 0);
+    std::exclusive_scan(give.begin(), give.end(), gdispl.begin(), 0);
+    std::vector<std::uint32_t> asked(std::size_t(gdispl.back() + give.back()));
+    detail::mpi_check(MPI_Alltoallv(wanted.data(), want.data(), wdispl.data(), MPI_UINT32_T,
+                                    asked.data(), give.data(), gdispl.data(), MPI_UINT32_T, comm),
+                      "MPI_Alltoallv");
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> local(owned);  // (id, index)
+    for (std::uint32_t i = 0; i < owned; ++i) local[i] = {owned_ids[i], i};
+    std::sort(local.begin(), local.end());
+    peers_.clear();
+    for (int q = 0; q < p; ++q) {
+      if (q == r || (want[std::size_t(q)] == 0 && give[std::size_t(q)] == 0)) continue;
+      Peer peer;
+      peer.rank = q;
+      peer.recv_begin = owned + std::size_t(wdispl[std::size_t(q)]);
+      peer.recv_count = std::size_t(want[std::size_t(q)]);
+      for (int k = 0; k < give[std::size_t(q)]; ++k) {
+        const std::uint32_t id = asked[std::size_t(gdispl[std::size_t(q)] + k)];
+        const auto it =
+            std::lower_bound(local.begin(), local.end(), std::pair{id, std::uint32_t(0)});
+        require(it != local.end() && it->first == id, "Mpi", "a ghost asked of this rank",
+                double(id), "a particle it owns");
+        peer.send.push_back(it->second);
+      }
+      peers_.push_back(std::move(peer));
+    }
   }
 
   template <Scheme S>
@@ -413,7 +618,9 @@ class Mpi {
   std::vector<Peer> peers_;
   std::vector<std::pair<std::size_t, std::size_t>> scene_ranges_;
   std::vector<double> x0_;
-  double travel_limit_ = 0;
+  std::vector<std::uint32_t> body_group_;
+  double travel_limit_ = 0, reach_ = 0, imbalance_ = 1, migrate_seconds_ = 0;
+  std::uint64_t migrations_ = 0, migrated_ = 0, migrated_bytes_ = 0;
   std::uint64_t bytes_sent_ = 0, exchanges_ = 0;
   mutable std::uint64_t reductions_ = 0;
   mutable double reduce_seconds_ = 0;

@@ -677,7 +677,14 @@ void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   pol.integrator.kick(st.particles, Real(0.5) * dt);
   // Before the stress power, which reads the neighbours' velocities after the kick; ghosts then
   // drift with their owners' velocities, which gives their owners' positions bit for bit.
-  pol.communication.exchange_kinematics(st);
+  if constexpr (requires { pol.communication.migrations(); }) {
+    // A migration (solver/mpi.hpp) changes the indices: observers look their particles up again.
+    const auto migrations = pol.communication.migrations();
+    pol.communication.exchange_kinematics(st);
+    if (pol.communication.migrations() != migrations) ++clock.layout_version;
+  } else {
+    pol.communication.exchange_kinematics(st);
+  }
   old_stress_power(st, dt);
   pol.integrator.drift(st.particles, dt);
   boundary_exchange_kinematics(st, pol);
