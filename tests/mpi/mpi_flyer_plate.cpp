@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <shatter/bond/rules.hpp>
+#include <shatter/boundary/symmetry_plane.hpp>
 #include <shatter/io/checkpoint.hpp>
 #include <shatter/material/presets.hpp>
 #include <shatter/observe/energies.hpp>
@@ -110,8 +111,9 @@ ImpactRecord run_impact(double margin) {
   Simulation<S> sim;
   sim.add_body(scene::box_body<2>("target", Vec<2>(0, -10e-3), Vec<2>(8e-3, 10e-3), s),
                material::presets::sic_jh1());
-  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, -1.2e-3), Vec<2>(0, 2.8e-3), s, Vec<2>(v, 0)),
-               material::presets::steel4340_jc());
+  sim.add_body(
+      scene::box_body<2>("rod", Vec<2>(-8e-3, -1.2e-3), Vec<2>(0, 2.8e-3), s, Vec<2>(v, 0)),
+      material::presets::steel4340_jc());
   if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
   observe::EnergyTally<2> energies(5);
   sim.run(t_end, energies);
@@ -169,12 +171,14 @@ void check_spall_plate(double margin, const char* what) {
     std::printf(
         "mpi flyer plate (%s), %d ranks, %zu particles, %zu steps: max |dv|/v %.3e, |dt| %.3e, "
         "|dKE|/E %.3e, |dIE|/E %.3e; broken springs %zu (one process %zu); halo bytes sent "
-        "by rank 0 %.3e over %llu exchanges; %llu migrations (%llu particles moved, all ranks); wall "
+        "by rank 0 %.3e over %llu exchanges; %llu migrations (%llu particles moved, all ranks); "
+        "wall "
         "%.2f s (one process %.2f s)\n",
-        what, ranks(), one.particles, one.steps, v_diff, dt_diff, ke_diff, ie_diff, many.broken_springs,
-        one.broken_springs, double(sim.communication.bytes_sent()),
+        what, ranks(), one.particles, one.steps, v_diff, dt_diff, ke_diff, ie_diff,
+        many.broken_springs, one.broken_springs, double(sim.communication.bytes_sent()),
         (unsigned long long)sim.communication.exchanges(),
-        (unsigned long long)sim.communication.migrations(), moved, many.wall_time_s, one.wall_time_s);
+        (unsigned long long)sim.communication.migrations(), moved, many.wall_time_s,
+        one.wall_time_s);
   // Round-off, amplified by the run's nonlinearity (yield, damage, spring breaking): measured
   // below 1e-10 on 2 and 3 ranks (see the printed line).
   CHECK(v_diff < 1e-9);
@@ -292,8 +296,7 @@ TEST_CASE("MPI: particles migrate to new ranks and the spall plate still equals 
   check_spall_plate(0.1, "migrating");
 }
 
-TEST_CASE("MPI: particles scattered over the ranks every 25 steps run as on one process",
-          "[mpi]") {
+TEST_CASE("MPI: particles scattered over the ranks every 25 steps run as on one process", "[mpi]") {
   // The hardest migration: every 25 steps each particle goes to rank (7 g + k) mod P (g its
   // place in the gathered scene, k the migration), so nearly all change rank, with their
   // springs, damage and model state, and every rank's halo is most of the scene. The spall plate
@@ -316,11 +319,13 @@ TEST_CASE("MPI: particles scattered over the ranks every 25 steps run as on one 
     one.step();
     many.step();
     if (ranks() > 1 && one.step_count() % 25 == 0)  // one rank: no decomposition to move
-      many.communication.migrate_to(many.state(), [&](auto x, auto, int parts) {
+      many.migrate_to([&](auto x, auto, int parts) {
         std::vector<int> owner(x.size());
-        for (std::size_t g = 0; g < x.size(); ++g) owner[g] = int((7 * g + std::size_t(k)) % std::size_t(parts));
+        for (std::size_t g = 0; g < x.size(); ++g)
+          owner[g] = int((7 * g + std::size_t(k)) % std::size_t(parts));
         return owner;
-      }), ++k;
+      }),
+          ++k;
   }
   CHECK(many.step_count() == one.step_count());
   // Every particle's velocity and damage, by creation id, against the one process's.
@@ -335,7 +340,8 @@ TEST_CASE("MPI: particles scattered over the ranks every 25 steps run as on one 
   v_many = many.communication.gather(v_many);  // every rank's slots; each id is set on one rank
   std::vector<double> v_all(3 * one.owned(), 0.0);
   for (int q = 0; q < ranks(); ++q)
-    for (std::size_t j = 0; j < v_all.size(); ++j) v_all[j] += v_many[std::size_t(q) * v_all.size() + j];
+    for (std::size_t j = 0; j < v_all.size(); ++j)
+      v_all[j] += v_many[std::size_t(q) * v_all.size() + j];
   const auto d_one = one.damage_field();
   double dv = 0, dd = 0;
   std::size_t failed = 0;
@@ -348,10 +354,11 @@ TEST_CASE("MPI: particles scattered over the ranks every 25 steps run as on one 
   }
   const auto moved = (unsigned long long)many.communication.sum(many.communication.migrated());
   if (rank() == 0)
-    std::printf("mpi scattered, %d ranks: %zu steps, %llu migrations, %llu particles moved, "
-                "max |dv|/v %.3e, max |dD| %.3e, failed particles %zu\n",
-                ranks(), many.step_count(), (unsigned long long)many.communication.migrations(),
-                moved, dv, dd, failed);
+    std::printf(
+        "mpi scattered, %d ranks: %zu steps, %llu migrations, %llu particles moved, "
+        "max |dv|/v %.3e, max |dD| %.3e, failed particles %zu\n",
+        ranks(), many.step_count(), (unsigned long long)many.communication.migrations(), moved, dv,
+        dd, failed);
   CHECK(failed > 0);
   CHECK(dv < 1e-9);
   CHECK(dd < 1e-6);
@@ -400,7 +407,8 @@ void check_impact(double margin, const char* what) {
   }
   if (rank() == 0)
     std::printf(
-        "mpi impact (%s), %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, failed "
+        "mpi impact (%s), %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, "
+        "failed "
         "particles %zu (%zu), max damage %.6f (%.6f), rod tip %.9e m (%.9e m); %llu migrations, "
         "%llu particles moved, work imbalance %.3f\n",
         what, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.max_damage,
@@ -429,6 +437,106 @@ TEST_CASE("MPI: the rod impact migrates particles across ranks and equals one pr
   check_impact(0.05, "migrating");
 }
 
+namespace {
+// The rod impact as a half model: the plane y = 0 of symmetry through the rod's axis, by
+// mirror ghosts (the deep-target case's set-up), the cut across the rod's path.
+template <class Comm>
+struct HalfImpact2 : Impact2<Comm> {
+  using Boundaries = boundary::SymmetryPlanes<2>;
+};
+
+// An observer that scatters the particles over the ranks every `every` steps (rank 5 g + k
+// mod P, g the particle's place in the gathered scene, k the migration), between two steps.
+template <class S>
+struct Scatter {
+  int every = 0, k = 0;
+  void on_step(const Simulation<S>&) {}
+  template <class... Obs>
+  void after_step(Simulation<S>& sm, Obs&...) {
+    if constexpr (S::Communication::enabled)
+      if (every > 0 && sm.communication.ranks() > 1 && sm.step_count() % every == 0) {
+        sm.migrate_to([&](auto x, auto, int parts) {
+          std::vector<int> owner(x.size());
+          for (std::size_t g = 0; g < x.size(); ++g)
+            owner[g] = int((5 * g + std::size_t(k)) % std::size_t(parts));
+          return owner;
+        });
+        ++k;
+      }
+  }
+};
+
+template <class S>
+ImpactRecord run_half_impact(double margin, int scatter_every) {
+  const double s = 0.4e-3, t_end = 2.0e-6, v = 700.0;
+  Simulation<S> sim;
+  sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(8e-3, 8e-3), s),
+               material::presets::sic_jh1());
+  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0)),
+               material::presets::steel4340_jc());
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
+  observe::EnergyTally<2> energies(5);
+  Scatter<S> scatter{scatter_every};
+  sim.run(t_end, energies, scatter);
+  ImpactRecord r;
+  r.energies = energies.rows();
+  r.momentum = energies.momentum();
+  r.steps = sim.step_count();
+  const auto d = sim.damage_field();
+  double tip = -1e300, dmax = 0;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    r.failed += d[i] >= 1;
+    dmax = std::max(dmax, double(d[i]));
+    if (sim.particles().body[i] == 1) tip = std::max(tip, double(sim.particles().x[i][0]));
+  }
+  r.failed = sim.communication.sum(r.failed);
+  r.max_damage = -sim.communication.min(-dmax);
+  r.tip = -sim.communication.min(-tip);
+  if constexpr (S::Communication::enabled) {
+    r.migrations = sim.communication.migrations();
+    r.migrated = sim.communication.sum(sim.communication.migrated());
+  }
+  return r;
+}
+}  // namespace
+
+TEST_CASE(
+    "MPI: a half model with a symmetry plane migrates its mirror ghosts and equals one process",
+    "[mpi]") {
+  const auto one = run_half_impact<HalfImpact2<solver::Serial>>(0, 0);
+  for (auto [margin, every] : {std::pair{2.2, 0}, {0.05, 0}, {2.2, 30}}) {
+    const auto many = run_half_impact<HalfImpact2<solver::Mpi>>(margin, every);
+    CHECK(many.steps == one.steps);
+    REQUIRE(many.energies.size() == one.energies.size());
+    double scale = 0, de = 0, dp = 0;
+    for (const auto& e : one.energies) scale = std::max(scale, e.total());
+    for (std::size_t k = 0; k < one.energies.size(); ++k) {
+      const auto &a = one.energies[k], &b = many.energies[k];
+      for (auto [x, y] : {std::pair{a.kinetic, b.kinetic},
+                          {a.internal, b.internal},
+                          {a.contact, b.contact},
+                          {a.plastic_work, b.plastic_work}})
+        de = std::max(de, std::abs(x - y) / scale);
+      dp = std::max(dp, (one.momentum[k] - many.momentum[k]).norm() / one.momentum[0].norm());
+    }
+    if (rank() == 0)
+      std::printf(
+          "mpi half model (margin %.2f v t, scattered every %d steps), %d ranks: %zu steps (%zu), "
+          "max |dE|/E %.3e, |dp|/p %.3e, failed %zu (%zu), rod tip %.9e m (%.9e m), %llu "
+          "migrations, %llu particles moved\n",
+          margin, every, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.tip,
+          one.tip, many.migrations, many.migrated);
+    CHECK(de < 1e-9);
+    CHECK(dp < 1e-9);
+    CHECK(one.failed > 0);
+    CHECK(many.failed == one.failed);
+    CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
+    CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
+    if (ranks() > 1 && (margin < 0.5 || every > 0)) CHECK(many.migrations >= 5);
+    if (ranks() > 1 && every > 0) CHECK(many.migrated > 1000);
+  }
+}
 
 TEST_CASE("MPI: a checkpoint of every rank restarts on as many ranks bit for bit", "[mpi]") {
   auto cfg = small_plate();

@@ -16,12 +16,12 @@
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/rigid_wall.hpp"
 #include "shatter/boundary/symmetry_plane.hpp"
+#include "shatter/material/presets.hpp"
 #include "shatter/material/wave_speed.hpp"
 #include "shatter/observe/energies.hpp"
 #include "shatter/observe/gauge.hpp"
 #include "shatter/observe/probes.hpp"
 #include "shatter/scene/body.hpp"
-#include "shatter/material/presets.hpp"
 #include "shatter/solver/decomposition.hpp"
 #include "shatter/solver/migration.hpp"
 #include "shatter/solver/simulation.hpp"
@@ -855,8 +855,7 @@ Simulation<Jh2> jh_impact() {
   const auto jh1 = material::presets::sic_jh1();
   sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(3e-3, 3e-3), 1e-4), jh1);
   sim.add_body(
-      scene::box_body<2>("flyer", Vec<2>(-1e-3, 1e-3), Vec<2>(0, 2e-3), 1e-4, Vec<2>(900, 0)),
-      jh1);
+      scene::box_body<2>("flyer", Vec<2>(-1e-3, 1e-3), Vec<2>(0, 2e-3), 1e-4, Vec<2>(900, 0)), jh1);
   sim.initialise();
   for (int k = 0; k < 60; ++k) sim.step();  // into the impact: damage and failed springs
   return sim;
@@ -883,7 +882,8 @@ TEST_CASE("Migration records rebuild a state that runs on as the original did",
   // Every particle packed, last first, and rebuilt: the records' order is not the state's.
   std::vector<unsigned char> bytes;
   for (std::size_t i = n; i-- > 0;)
-    solver::pack_record(st, i, mask, std::span<const std::uint32_t>(groups), bytes);
+    solver::pack_record(st, i, mask, std::span<const std::uint32_t>(groups), bytes,
+                        solver::CreationIdKey<Jh2>{st});
   // A cut record is refused by name.
   {
     auto c = jh_impact();
@@ -894,7 +894,7 @@ TEST_CASE("Migration records rebuild a state that runs on as the original did",
   }
   const auto rows = solver::unpack_records(st, std::span<const unsigned char>(bytes), n, mask,
                                            std::span<const std::uint32_t>(groups));
-  solver::restore_rows(st, rows, mask);
+  solver::restore_rows(st, rows, mask, solver::CreationIdKey<Jh2>{st});
   REQUIRE(st.owned() == n);
   // Ordered by body, then creation id; every value where its id is, bit for bit.
   const auto& pa = a.state().particles;

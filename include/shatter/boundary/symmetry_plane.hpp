@@ -107,6 +107,63 @@ class SymmetryPlanes {
     return source_.size();
   }
 
+  /// \brief The key of particle j, a real one or a ghost: the creation id of the real particle
+  /// it images, and above bit 32 the set of planes it is mirrored across (bit q: plane q; 0 for
+  /// a real particle). A domain decomposition keys the springs to ghosts by it, which the indices
+  /// and the ghosts' own ids (numbered per process) cannot do.
+  std::uint64_t key_of(const Particles<Dim, Real>& ps, std::size_t j) const {
+    std::uint64_t planes = 0;
+    while (j >= owned_) {
+      const std::size_t k = j - owned_;
+      planes |= std::uint64_t(1) << plane_[k];
+      j = source_[k];
+    }
+    return std::uint64_t(ps.id[j]) | planes << 32;
+  }
+  /// The keys of the ghosts of bodies on fixed connectivity (those made once, at t = 0).
+  std::vector<std::uint64_t> ghost_keys(const Particles<Dim, Real>& ps) const {
+    std::vector<std::uint64_t> keys(fixed_);
+    for (std::size_t k = 0; k < fixed_; ++k) keys[k] = key_of(ps, owned_ + k);
+    return keys;
+  }
+  /// \brief The keys of every ghost the run keeps (ghost_keys of the whole scene: a decomposed
+  /// run gathers every rank's): remake_ghosts makes exactly these, for the particles present.
+  void set_ghost_table(std::vector<std::uint64_t> keys) {
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    table_ = std::move(keys);
+  }
+  /// \brief Makes the ghosts again after the particles changed (a migration: new particles,
+  /// new indices, no ghosts of their own yet): of every particle whose image across a plane is
+  /// in the table set_ghost_table gave, plane by plane as make_ghosts orders them, the images of
+  /// images for the corners included. So the ghosts of t = 0 stay the run's ghosts, wherever
+  /// their sources have gone since. Bodies that rebuild their list are refused. Returns the
+  /// ghosts made.
+  std::size_t remake_ghosts(Particles<Dim, Real>& ps) {
+    require(std::none_of(rebuilt_.begin(), rebuilt_.end(), [](char r) { return r != 0; }),
+            "SymmetryPlanes::remake_ghosts", "bodies that rebuild their list", 1,
+            "none (their ghosts are made again every step)");
+    owned_ = ps.size();
+    source_.clear();
+    plane_.clear();
+    for (std::size_t q = 0; q < planes_.size(); ++q) {
+      const std::size_t first = ps.size(), before = source_.size();
+      for (std::size_t i = 0; i < first; ++i) {
+        const std::uint64_t key = key_of(ps, i), bit = std::uint64_t(1) << (32 + q);
+        if (!(key & bit) && std::binary_search(table_.begin(), table_.end(), key | bit)) {
+          source_.push_back(std::uint32_t(i));
+          plane_.push_back(std::uint16_t(q));
+        }
+      }
+      place(ps, q, first, before);
+    }
+    fixed_ = source_.size();
+    mirror_kinematics(ps);
+    mirror_stress(ps);
+    changed_ = true;
+    return source_.size();
+  }
+
   /// \brief After the drift: ghost x, v, m, h, rho from their sources. The ghosts of bodies that
   /// rebuild their list are made again first (particles move towards and away from the planes);
   /// a particle of such a body that crossed a plane is reflected back across it (position and
@@ -193,7 +250,7 @@ class SymmetryPlanes {
   /// The ghosts' bookkeeping (checkpoints; the planes are set up by the scene).
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(source_, plane_, reach_, rebuilt_, owned_, fixed_, next_id_, changed_);
+    ar(source_, plane_, reach_, rebuilt_, owned_, fixed_, next_id_, changed_, table_);
   }
 
  private:
@@ -213,19 +270,26 @@ class SymmetryPlanes {
         source_.push_back(std::uint32_t(i));
         plane_.push_back(std::uint16_t(q));
       }
-      ps.resize(first + (source_.size() - before));
-      for (std::size_t k = before; k < source_.size(); ++k) {
-        const std::size_t g = owned_ + k, i = source_[k];
-        ps.body[g] = ps.body[i];
-        ps.id[g] = next_id_ + std::uint32_t(k);
-        ps.x[g] = ps.x[i] - Real(2) * (ps.x[i] - pl.point).dot(pl.normal) * pl.normal;
-      }
+      place(ps, q, first, before);
+    }
+  }
+
+  /// The ghosts [before, source_.size()) of plane q, at the end of the first `first` particles.
+  void place(Particles<Dim, Real>& ps, std::size_t q, std::size_t first, std::size_t before) {
+    const auto& pl = planes_[q];
+    ps.resize(first + (source_.size() - before));
+    for (std::size_t k = before; k < source_.size(); ++k) {
+      const std::size_t g = owned_ + k, i = source_[k];
+      ps.body[g] = ps.body[i];
+      ps.id[g] = next_id_ + std::uint32_t(k);
+      ps.x[g] = ps.x[i] - Real(2) * (ps.x[i] - pl.point).dot(pl.normal) * pl.normal;
     }
   }
 
   std::vector<Plane<Dim, Real>> planes_;
   std::vector<std::uint32_t> source_;
   std::vector<std::uint16_t> plane_;
+  std::vector<std::uint64_t> table_;  // keys of the ghosts kept (a decomposed run's, key_of)
   std::vector<Real> reach_;
   std::vector<char> rebuilt_;
   std::size_t owned_ = 0, fixed_ = 0;

@@ -83,8 +83,8 @@ requires BodyDescription<B, S::dim, typename S::Real> std::size_t add_body(State
 }
 
 /// \brief Mirror ghosts of a boundary that keeps them (boundary::SymmetryPlanes), made once
-/// after the first re-sort: reach is each body's kernel support (at least its connectivity
-/// radius).
+/// after the first re-sort (and a decomposition's halo, whose particles it mirrors too): reach is
+/// each body's kernel support (at least its connectivity radius).
 template <Scheme S>
 void make_ghosts(State<S>& st, Policies<S>& pol) {
   using Real = typename S::Real;
@@ -100,7 +100,7 @@ void make_ghosts(State<S>& st, Policies<S>& pol) {
       reach.push_back(r);
       rebuilt.push_back(b.rebuilt);
     }
-    st.ghosts = pol.boundaries.make_ghosts(st.particles, std::span<const Real>(reach), rebuilt);
+    st.ghosts += pol.boundaries.make_ghosts(st.particles, std::span<const Real>(reach), rebuilt);
   }
 }
 

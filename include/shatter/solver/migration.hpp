@@ -9,9 +9,10 @@
 // A record holds, in this order: the value of every per-particle array of the registry that has
 // one per particle (in for_each_array order; `particle_arrays` says which), the particle's model
 // state (its body's material group), and with fixed connectivity its row: the entry count, the
-// partners' creation ids, then every per-entry array's values entry by entry (spring factor,
-// rest length, status). Creation ids are the global ids: a spring is found again from either
-// end after its particles have moved to other ranks, with its damage.
+// partners' keys (creation ids; a mirror ghost's adds its planes), then every per-entry array's
+// values entry by entry (spring factor, rest length, status). Creation ids are the global ids: a
+// spring is found again from either end after its particles have moved to other ranks, with its
+// damage.
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -119,11 +120,21 @@ std::size_t model_state_bytes(Groups& groups, std::uint32_t k) {
 }
 }  // namespace detail
 
-/// \brief Appends the record of owned particle i (see the file comment) to `out`. `mask` from
-/// particle_arrays, `group_of_body` from group_of_bodies.
+/// The key of a real particle: its creation id (mirror ghosts add their planes above bit 32,
+/// boundary::SymmetryPlanes::key_of).
 template <Scheme S>
+struct CreationIdKey {
+  const State<S>& st;
+  std::uint64_t operator()(std::size_t j) const { return st.particles.id[j]; }
+};
+
+/// \brief Appends the record of owned particle i (see the file comment) to `out`. `mask` from
+/// particle_arrays, `group_of_body` from group_of_bodies; `key(j)` the key of partner j (its
+/// creation id, or a mirror ghost's key).
+template <Scheme S, class Key>
 void pack_record(State<S>& st, std::size_t i, std::uint64_t mask,
-                 std::span<const std::uint32_t> group_of_body, std::vector<unsigned char>& out) {
+                 std::span<const std::uint32_t> group_of_body, std::vector<unsigned char>& out,
+                 const Key& key) {
   int kp = 0, ke = 0;
   for_each_array(st, [&](auto tag, auto& a) {
     if constexpr (decltype(tag)::extent == field::Extent::particle)
@@ -140,7 +151,7 @@ void pack_record(State<S>& st, std::size_t i, std::uint64_t mask,
   }
   const std::uint32_t b = st.pairs.begin(i), e = st.pairs.end(i);
   detail::put(out, std::uint32_t(e - b));
-  for (std::uint32_t k = b; k < e; ++k) detail::put(out, st.particles.id[st.pairs.index[k]]);
+  for (std::uint32_t k = b; k < e; ++k) detail::put(out, std::uint64_t(key(st.pairs.index[k])));
   for (std::uint32_t k = b; k < e; ++k) {
     ke = 0;
     for_each_array(st, [&](auto tag, auto& a) {
@@ -154,7 +165,7 @@ void pack_record(State<S>& st, std::size_t i, std::uint64_t mask,
 /// (restore_rows turns them into indices once the ghosts are in place).
 struct KeyedRows {
   std::vector<std::uint32_t> offset{0};  ///< row k: entries [offset[k], offset[k + 1])
-  std::vector<std::uint32_t> partner;    ///< creation id of each entry's partner
+  std::vector<std::uint64_t> partner;    ///< key of each entry's partner (creation id, planes)
   std::vector<unsigned char> values;     ///< each entry's per-entry values, `entry_bytes` each
   std::size_t entry_bytes = 0;
   std::size_t rows() const { return offset.size() - 1; }
@@ -202,14 +213,14 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
       const unsigned char* pi = p + id_at;
       rec[r].body = detail::take<std::uint16_t>(pb);
       rec[r].id = detail::take<std::uint32_t>(pi);
-      require(rec[r].body < st.bodies.size(), "migration", "body of a record",
-              double(rec[r].body), fmt::format("[0, {})", st.bodies.size()));
+      require(rec[r].body < st.bodies.size(), "migration", "body of a record", double(rec[r].body),
+              fmt::format("[0, {})", st.bodies.size()));
       rec[r].at = at;
       at += per_particle + detail::model_state_bytes(st.groups, group_of_body[rec[r].body]);
       rec[r].rows_at = at;
       const unsigned char* q = in.data() + at;
       const std::uint32_t len = detail::take<std::uint32_t>(q);
-      at += sizeof(std::uint32_t) + std::size_t(len) * (sizeof(std::uint32_t) + entry_bytes);
+      at += sizeof(std::uint32_t) + std::size_t(len) * (sizeof(std::uint64_t) + entry_bytes);
     }
     require(at == in.size(), "migration", "record bytes", double(in.size()),
             fmt::format("the records' own length ({})", at));
@@ -275,7 +286,7 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
     const unsigned char* q = in.data() + rec[order[k]].rows_at;
     const std::uint32_t len = detail::take<std::uint32_t>(q);
     rows.offset[k + 1] = rows.offset[k] + len;
-    for (std::uint32_t e = 0; e < len; ++e) rows.partner.push_back(detail::take<std::uint32_t>(q));
+    for (std::uint32_t e = 0; e < len; ++e) rows.partner.push_back(detail::take<std::uint64_t>(q));
     rows.values.insert(rows.values.end(), q, q + std::size_t(len) * entry_bytes);
   }
   st.ghosts = 0;
@@ -299,23 +310,25 @@ void resize_particle_arrays(State<S>& st, std::size_t n, std::uint64_t mask) {
 }
 
 /// \brief The fixed interaction list from keyed rows (rows.rows() == st.owned()): each partner's
-/// creation id becomes the index of the particle (owned or ghost) that carries it, each row is
+/// key becomes the index of the particle (owned or ghost) whose `key(j)` it is, each row is
 /// sorted by index, and the per-entry arrays are written in that order; ghosts get empty rows.
 /// A partner that is not in the state is refused: the halo must hold every particle a spring
 /// joins.
-template <Scheme S>
-void restore_rows(State<S>& st, const KeyedRows& rows, std::uint64_t mask) {
+template <Scheme S, class Key>
+void restore_rows(State<S>& st, const KeyedRows& rows, std::uint64_t mask, const Key& key) {
   const std::size_t n = st.size();
   require(rows.rows() == st.owned(), "migration", "rows", double(rows.rows()),
           fmt::format("one an owned particle ({})", st.owned()));
   if (!((mask >> fixed_rows_bit) & 1)) return;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_id(n);  // (creation id, index)
-  for (std::uint32_t i = 0; i < n; ++i) by_id[i] = {st.particles.id[i], i};
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_id(n);  // (key, index)
+  for (std::uint32_t i = 0; i < n; ++i) by_id[i] = {std::uint64_t(key(i)), i};
   std::sort(by_id.begin(), by_id.end());
-  const auto index_of = [&](std::uint32_t id) {
+  const auto index_of = [&](std::uint64_t id) {
     const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair{id, std::uint32_t(0)});
-    require(it != by_id.end() && it->first == id, "migration", "a spring's partner (creation id)",
-            double(id), "a particle of this rank or its halo");
+    require(it != by_id.end() && it->first == id, "migration",
+            fmt::format("a spring's partner (creation id {}, mirrored across planes {:#x})",
+                        id & 0xffffffffu, id >> 32),
+            1, "a particle of this rank, its halo or their mirror ghosts");
     return it->second;
   };
   neighbour::PairList& pl = st.pairs;

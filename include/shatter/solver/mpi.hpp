@@ -30,9 +30,12 @@
 // (solver/migration.hpp), and a new halo. The same check re-balances: when the work of the
 // busiest rank passes `rebalance_threshold` times the mean, the domain is cut again too. With
 // `migration` off, a particle past half the margin stops the run with a message naming the
-// margin. Not yet: bodies that rebuild their neighbour list every step (sph::PerBody with
-// ListKind::all, ordinary SPH), bonded interfaces, symmetry planes; each is refused with a
-// message where it would enter.
+// margin. Symmetry planes: each rank mirrors its particles and its halo (the halo holds every
+// particle whose mirror is within reach of its own, since mirroring only moves a particle away
+// from the modelled side); the keys of the t = 0 mirrors of the whole scene are kept, and a
+// migration makes exactly those again (boundary::SymmetryPlanes::remake_ghosts). Not yet: bodies
+// that rebuild their neighbour list every step (sph::PerBody with ListKind::all, ordinary SPH)
+// and bonded interfaces; each is refused with a message where it would enter.
 // Checkpoints: one file a rank (io::write_checkpoint with a path of the rank's own), restarted on
 // as many ranks (serialize_layout); on another rank count they are refused.
 #include <mpi.h>
@@ -91,6 +94,19 @@ class MpiEnvironment {
 
  private:
   bool owner_ = false;
+};
+
+/// \brief What a migration asks of ghosts that are not the halo's (the mirror ghosts of symmetry
+/// planes, solver/step.hpp passes the boundaries'): the key of particle j (creation id; a mirror
+/// adds its planes above bit 32), and to make them again once the new halo is in place. Here:
+/// none.
+struct NoMirrorGhosts {
+  template <class St>
+  std::uint64_t key(const St& st, std::size_t j) const {
+    return st.particles.id[j];
+  }
+  template <class St>
+  void remake(St&) const {}
 };
 
 /// \brief The communication policy of a run over the ranks of an MPI communicator (see the
@@ -168,8 +184,8 @@ class Mpi {
   void decompose(State<S>& st, typename S::Real reach) {
     using Real = typename S::Real;
     const int p = ranks(), r = rank();
-    require(st.ghosts == 0, "Mpi", "symmetry planes (mirror ghosts) under MPI", double(st.ghosts),
-            "none yet (not implemented)");
+    require(st.ghosts == 0, "Mpi", "ghosts before the decomposition", double(st.ghosts),
+            "none (mirror ghosts are made after it)");
     for (const auto& b : st.bodies)
       require(!b.rebuilt, b.name, "a neighbour list rebuilt every step under MPI", 1,
               "fixed connectivity only (migration is not implemented)");
@@ -219,22 +235,21 @@ class Mpi {
   /// particle joins, however far it has gone) and the interaction list in the new indices. The
   /// cut is weighted by each particle's work (1 + its pair-list and contact entries), so it
   /// re-balances too. Collective; called by the travel check, and by tests.
-  template <Scheme S>
-  void migrate(State<S>& st) {
+  template <Scheme S, class Mirrors = NoMirrorGhosts>
+  void migrate(State<S>& st, const Mirrors& mirrors = {}) {
     migrate_to(
-        st, [](const auto& x, const auto& w, int parts) { return bisect_by_weight(x, w, parts); });
+        st, [](const auto& x, const auto& w, int parts) { return bisect_by_weight(x, w, parts); },
+        mirrors);
   }
 
   /// \brief migrate() to the owners `cut(x, w, ranks)` gives: x and w the positions and work of
   /// every particle of the scene (spans, the same order on every rank), the result a rank for
   /// each, the same on every rank (a test scatters the particles over the ranks this way).
-  template <Scheme S, class Cut>
-  void migrate_to(State<S>& st, Cut&& cut) {
+  template <Scheme S, class Cut, class Mirrors = NoMirrorGhosts>
+  void migrate_to(State<S>& st, Cut&& cut, const Mirrors& mirrors = {}) {
     using Real = typename S::Real;
     constexpr int dim = S::dim;
     require(decomposed_, "Mpi::migrate", "decomposed", 0, "a run decomposed first");
-    require(st.ghosts == ghosts(), "Mpi::migrate", "ghosts besides the halo",
-            double(st.ghosts - ghosts()), "none (mirror ghosts are refused under MPI)");
     const double t0 = MPI_Wtime();
     const int p = ranks(), r = rank();
     const std::size_t own = st.owned();
@@ -275,7 +290,8 @@ class Mpi {
     std::uint64_t moved = 0;
     for (std::size_t i = 0; i < own; ++i) {
       const int q = owner[first + i];
-      pack_record(st, i, mask, std::span<const std::uint32_t>(body_group_), out[std::size_t(q)]);
+      pack_record(st, i, mask, std::span<const std::uint32_t>(body_group_), out[std::size_t(q)],
+                  [&](std::size_t j) { return mirrors.key(st, j); });
       ++send_counts[2 * std::size_t(q) + 1];
       moved += q != r;
     }
@@ -312,7 +328,8 @@ class Mpi {
     std::sort(by_id.begin(), by_id.end());
     std::vector<char> in_halo(total, 0);
     for (auto g : halo) in_halo[g] = 1;
-    for (std::uint32_t id : rows.partner) {
+    for (const std::uint64_t key : rows.partner) {  // a mirror's source: the key's low 32 bits
+      const auto id = std::uint32_t(key & 0xffffffffu);
       const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair{id, std::uint32_t(0)});
       require(it != by_id.end() && it->first == id, "Mpi::migrate",
               "a spring's partner (creation id)", double(id), "a particle of some rank");
@@ -336,18 +353,19 @@ class Mpi {
     resize_particle_arrays(st, owned + halo.size(), mask);
     st.ghosts = halo.size();
     exchange(st);
-    restore_rows(st, rows, mask);
+    mirrors.remake(st);
+    restore_rows(st, rows, mask, [&](std::size_t j) { return mirrors.key(st, j); });
     start_travel(st);
     ++migrations_;
     migrated_ += moved;
     migrate_seconds_ += MPI_Wtime() - t0;
   }
 
-  template <Scheme S>
-  void exchange_kinematics(State<S>& st) {
+  template <Scheme S, class Mirrors = NoMirrorGhosts>
+  void exchange_kinematics(State<S>& st, const Mirrors& mirrors = {}) {
     if (!decomposed_) return;
     if (needs_migration(st))
-      migrate(st);  // the new halo comes with it
+      migrate(st, mirrors);  // the new halo comes with it
     else
       exchange(st);
   }

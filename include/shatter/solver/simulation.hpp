@@ -82,11 +82,20 @@ class Simulation : public Policies<S> {
     check_support(st_, this->interaction);
     resort(st_, this->interaction);
     ++clock_.layout_version;
-    make_ghosts(st_, *this);
     // A distributed run: each rank keeps its part of the whole scene and a halo of ghosts
-    // (solver/mpi.hpp), before the pairs are built from them.
+    // (solver/mpi.hpp), before the pairs are built from them; then the mirror ghosts of its
+    // particles and its halo, and the table of every rank's, which a migration makes again.
+    bool decomposed = false;
     if constexpr (requires { this->communication.decompose(st_, Real(0)); })
-      if (this->communication.ranks() > 1) this->communication.decompose(st_, halo_reach());
+      if (this->communication.ranks() > 1) {
+        this->communication.decompose(st_, halo_reach());
+        decomposed = true;
+      }
+    make_ghosts(st_, *this);
+    if constexpr (requires { this->boundaries.set_ghost_table({}); })
+      if (decomposed)
+        this->boundaries.set_ghost_table(
+            this->communication.gather(this->boundaries.ghost_keys(st_.particles)));
     if constexpr (S::Interaction::fixed) build_fixed_connectivity(st_, this->interaction);
     evaluate(st_, clock_, *this, search_);
     set_correction_floors(st_, *this);
@@ -143,6 +152,20 @@ class Simulation : public Policies<S> {
       throw;
     }
     (notify_end(obs), ...);
+  }
+
+  /// \brief A decomposed run (solver::Mpi): cuts the domain again now, to the owners
+  /// `cut(x, w, ranks)` gives (Mpi::migrate_to), with the scheme's mirror ghosts made again, as
+  /// the travel check does by itself. Initialises first; collective.
+  template <class Cut>
+  void migrate_to(Cut&& cut) {
+    static_assert(
+        requires { this->communication.migrations(); },
+        "migrate_to needs a scheme with a distributed communication policy (solver::Mpi)");
+    initialise();
+    this->communication.migrate_to(st_, cut, detail::BoundaryMirrors<S>{*this});
+    ++clock_.layout_version;
+    boundary_refresh(st_, *this);
   }
 
   /// \brief Breaks every spring (i, j) with pred(x_i, x_j) true (a pre-crack or notch, or a cut

@@ -525,7 +525,9 @@ void dissipation_spectrum(State<S>& st, Clock<typename S::Real>& clock, Policies
     constexpr bool halo = requires {
       pol.communication.exchange_array(u);
     };
-    if ((st.ghosts > 0 && !halo) || !pol.viscosity.spectral_step) return none();
+    std::size_t mirrors = 0;
+    if constexpr (requires { pol.boundaries.ghosts(); }) mirrors = pol.boundaries.ghosts();
+    if (mirrors > 0 || (st.ghosts > 0 && !halo) || !pol.viscosity.spectral_step) return none();
     // Every rank decides alike (no reduction): particle counts are fixed once decomposed, and
     // none() follows global values only.
     const bool fresh = u.size() != n || y.size() != n;
@@ -668,6 +670,53 @@ void set_correction_floors(State<S>& st, const Policies<S>& pol) {
   }
 }
 
+namespace detail {
+/// The boundaries' mirror ghosts as a migration sees them (solver/mpi.hpp; NoMirrorGhosts there
+/// is the case without): a particle's key, and the ghosts made again for the particles and halo
+/// a migration brought, with room for them in every per-particle array.
+template <Scheme S>
+struct BoundaryMirrors {
+  Policies<S>& pol;
+  std::uint64_t key(const State<S>& st, std::size_t j) const {
+    if constexpr (requires { pol.boundaries.key_of(st.particles, j); })
+      return pol.boundaries.key_of(st.particles, j);
+    else
+      return st.particles.id[j];
+  }
+  void remake(State<S>& st) const {
+    if constexpr (requires { pol.boundaries.remake_ghosts(st.particles); }) {
+      st.ghosts += pol.boundaries.remake_ghosts(st.particles);
+      const std::size_t n = st.size();
+      for_each_array(st, [&](auto tag, auto& a) {
+        if constexpr (decltype(tag)::extent == field::Extent::particle)
+          if (!a.empty() && a.size() != n) a.resize(n);
+      });
+    }
+  }
+};
+}  // namespace detail
+
+/// \brief Phase "exchange kinematics", after the first half kick: the communication policy's
+/// halo exchange (or migration). A decomposed run with mirror ghosts then mirrors their
+/// kinematics again: the mirrors of halo ghosts were kicked with their sources' accelerations
+/// of before the last exchange. After a migration (new indices) observers look their particles
+/// up again, and the ghosts made anew get their stress, damage and corrections.
+template <Scheme S>
+void exchange_kinematics(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol) {
+  if constexpr (requires { pol.communication.migrations(); }) {
+    const auto migrations = pol.communication.migrations();
+    pol.communication.exchange_kinematics(st, detail::BoundaryMirrors<S>{pol});
+    if (pol.communication.migrations() != migrations) {
+      ++clock.layout_version;
+      boundary_refresh(st, pol);
+    } else if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); }) {
+      if (pol.communication.ranks() > 1) pol.boundaries.mirror_kinematics(st.particles);
+    }
+  } else {
+    pol.communication.exchange_kinematics(st);
+  }
+}
+
 /// \brief One step of at most max_dt [s]: the whole sequence of phases.
 template <Scheme S>
 void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
@@ -677,14 +726,7 @@ void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
   pol.integrator.kick(st.particles, Real(0.5) * dt);
   // Before the stress power, which reads the neighbours' velocities after the kick; ghosts then
   // drift with their owners' velocities, which gives their owners' positions bit for bit.
-  if constexpr (requires { pol.communication.migrations(); }) {
-    // A migration (solver/mpi.hpp) changes the indices: observers look their particles up again.
-    const auto migrations = pol.communication.migrations();
-    pol.communication.exchange_kinematics(st);
-    if (pol.communication.migrations() != migrations) ++clock.layout_version;
-  } else {
-    pol.communication.exchange_kinematics(st);
-  }
+  exchange_kinematics(st, clock, pol);
   old_stress_power(st, dt);
   pol.integrator.drift(st.particles, dt);
   boundary_exchange_kinematics(st, pol);
