@@ -444,6 +444,12 @@ template <class Comm>
 struct HalfImpact2 : Impact2<Comm> {
   using Boundaries = boundary::SymmetryPlanes<2>;
 };
+// The deep-target case's lists: the rod's rebuilt every step (a metal that flows past 2h), its
+// mirror ghosts made again after every drift; the target's fixed, with springs.
+template <class Comm>
+struct HalfFlowing2 : HalfImpact2<Comm> {
+  using Interaction = sph::PerBody;
+};
 
 // An observer that scatters the particles over the ranks every `every` steps (rank 5 g + k
 // mod P, g the particle's place in the gathered scene, k the migration), between two steps.
@@ -472,8 +478,9 @@ ImpactRecord run_half_impact(double margin, int scatter_every) {
   Simulation<S> sim;
   sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(8e-3, 8e-3), s),
                material::presets::sic_jh1());
-  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0)),
-               material::presets::steel4340_jc());
+  auto rod = scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0));
+  if constexpr (S::Interaction::per_body) rod.interaction = sph::ListKind::all;
+  sim.add_body(rod, material::presets::steel4340_jc());
   sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
   if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
   observe::EnergyTally<2> energies(5);
@@ -501,12 +508,13 @@ ImpactRecord run_half_impact(double margin, int scatter_every) {
 }
 }  // namespace
 
-TEST_CASE(
-    "MPI: a half model with a symmetry plane migrates its mirror ghosts and equals one process",
-    "[mpi]") {
-  const auto one = run_half_impact<HalfImpact2<solver::Serial>>(0, 0);
+// The half model on one process against decomposed: a static halo, migrating by travel, and
+// scattered over the ranks every 30 steps.
+template <template <class> class Scheme>
+void check_half_model(const char* what) {
+  const auto one = run_half_impact<Scheme<solver::Serial>>(0, 0);
   for (auto [margin, every] : {std::pair{2.2, 0}, {0.05, 0}, {2.2, 30}}) {
-    const auto many = run_half_impact<HalfImpact2<solver::Mpi>>(margin, every);
+    const auto many = run_half_impact<Scheme<solver::Mpi>>(margin, every);
     CHECK(many.steps == one.steps);
     REQUIRE(many.energies.size() == one.energies.size());
     double scale = 0, de = 0, dp = 0;
@@ -522,11 +530,12 @@ TEST_CASE(
     }
     if (rank() == 0)
       std::printf(
-          "mpi half model (margin %.2f v t, scattered every %d steps), %d ranks: %zu steps (%zu), "
+          "mpi half model, %s (margin %.2f v t, scattered every %d steps), %d ranks: %zu steps "
+          "(%zu), "
           "max |dE|/E %.3e, |dp|/p %.3e, failed %zu (%zu), rod tip %.9e m (%.9e m), %llu "
           "migrations, %llu particles moved\n",
-          margin, every, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.tip,
-          one.tip, many.migrations, many.migrated);
+          what, margin, every, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed,
+          many.tip, one.tip, many.migrations, many.migrated);
     CHECK(de < 1e-9);
     CHECK(dp < 1e-9);
     CHECK(one.failed > 0);
@@ -536,6 +545,16 @@ TEST_CASE(
     if (ranks() > 1 && (margin < 0.5 || every > 0)) CHECK(many.migrations >= 5);
     if (ranks() > 1 && every > 0) CHECK(many.migrated > 1000);
   }
+}
+
+TEST_CASE(
+    "MPI: a half model with a symmetry plane migrates its mirror ghosts and equals one process",
+    "[mpi]") {
+  check_half_model<HalfImpact2>("fixed lists");
+}
+
+TEST_CASE("MPI: a half model whose rod rebuilds its list every step equals one process", "[mpi]") {
+  check_half_model<HalfFlowing2>("the rod's list rebuilt");
 }
 
 TEST_CASE("MPI: a checkpoint of every rank restarts on as many ranks bit for bit", "[mpi]") {

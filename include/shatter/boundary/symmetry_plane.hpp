@@ -137,12 +137,9 @@ class SymmetryPlanes {
   /// new indices, no ghosts of their own yet): of every particle whose image across a plane is
   /// in the table set_ghost_table gave, plane by plane as make_ghosts orders them, the images of
   /// images for the corners included. So the ghosts of t = 0 stay the run's ghosts, wherever
-  /// their sources have gone since. Bodies that rebuild their list are refused. Returns the
-  /// ghosts made.
+  /// their sources have gone since; then those of bodies that rebuild their list, from where the
+  /// particles are (as every drift makes them). Returns the ghosts made.
   std::size_t remake_ghosts(Particles<Dim, Real>& ps) {
-    require(std::none_of(rebuilt_.begin(), rebuilt_.end(), [](char r) { return r != 0; }),
-            "SymmetryPlanes::remake_ghosts", "bodies that rebuild their list", 1,
-            "none (their ghosts are made again every step)");
     owned_ = ps.size();
     source_.clear();
     plane_.clear();
@@ -158,6 +155,7 @@ class SymmetryPlanes {
       place(ps, q, first, before);
     }
     fixed_ = source_.size();
+    append(ps, true);
     mirror_kinematics(ps);
     mirror_stress(ps);
     changed_ = true;

@@ -33,9 +33,10 @@
 // margin. Symmetry planes: each rank mirrors its particles and its halo (the halo holds every
 // particle whose mirror is within reach of its own, since mirroring only moves a particle away
 // from the modelled side); the keys of the t = 0 mirrors of the whole scene are kept, and a
-// migration makes exactly those again (boundary::SymmetryPlanes::remake_ghosts). Not yet: bodies
-// that rebuild their neighbour list every step (sph::PerBody with ListKind::all, ordinary SPH)
-// and bonded interfaces; each is refused with a message where it would enter.
+// migration makes exactly those again (boundary::SymmetryPlanes::remake_ghosts). Bodies that
+// rebuild their neighbour list every step (sph::PerBody with ListKind::all, ordinary SPH) find
+// their pairs in the halo like contact does, so the same travel check keeps it complete. Not
+// yet: bonded interfaces, refused with a message.
 // Checkpoints: one file a rank (io::write_checkpoint with a path of the rank's own), restarted on
 // as many ranks (serialize_layout); on another rank count they are refused.
 #include <mpi.h>
@@ -186,9 +187,6 @@ class Mpi {
     const int p = ranks(), r = rank();
     require(st.ghosts == 0, "Mpi", "ghosts before the decomposition", double(st.ghosts),
             "none (mirror ghosts are made after it)");
-    for (const auto& b : st.bodies)
-      require(!b.rebuilt, b.name, "a neighbour list rebuilt every step under MPI", 1,
-              "fixed connectivity only (migration is not implemented)");
     require(st.interfaces.empty(), "Mpi", "bonded interfaces under MPI",
             double(st.interfaces.size()), "none yet (not implemented)");
     require(halo_margin >= 0 && std::isfinite(halo_margin), "Mpi", "halo margin", halo_margin,

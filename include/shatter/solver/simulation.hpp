@@ -164,8 +164,7 @@ class Simulation : public Policies<S> {
         "migrate_to needs a scheme with a distributed communication policy (solver::Mpi)");
     initialise();
     this->communication.migrate_to(st_, cut, detail::BoundaryMirrors<S>{*this});
-    ++clock_.layout_version;
-    boundary_refresh(st_, *this);
+    after_migration(st_, clock_, *this);
   }
 
   /// \brief Breaks every spring (i, j) with pred(x_i, x_j) true (a pre-crack or notch, or a cut

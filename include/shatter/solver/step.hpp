@@ -696,6 +696,19 @@ struct BoundaryMirrors {
 };
 }  // namespace detail
 
+/// \brief What a migration (solver/mpi.hpp: new particles and indices) leaves to the step: the
+/// observers look their particles up again (layout version), the ghosts made anew get their
+/// stress, damage and corrections, and the lists rebuilt every step are found again where the
+/// particles are (the old stress power reads them before the next search), with the contact
+/// candidates.
+template <Scheme S>
+void after_migration(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol) {
+  ++clock.layout_version;
+  boundary_refresh(st, pol);
+  typename S::NeighbourSearch search;
+  update_neighbours(st, pol.interaction, pol.contact, search, typename S::Real(0));
+}
+
 /// \brief Phase "exchange kinematics", after the first half kick: the communication policy's
 /// halo exchange (or migration). A decomposed run with mirror ghosts then mirrors their
 /// kinematics again: the mirrors of halo ghosts were kicked with their sources' accelerations
@@ -706,11 +719,10 @@ void exchange_kinematics(State<S>& st, Clock<typename S::Real>& clock, Policies<
   if constexpr (requires { pol.communication.migrations(); }) {
     const auto migrations = pol.communication.migrations();
     pol.communication.exchange_kinematics(st, detail::BoundaryMirrors<S>{pol});
-    if (pol.communication.migrations() != migrations) {
-      ++clock.layout_version;
-      boundary_refresh(st, pol);
-    } else if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); }) {
-      if (pol.communication.ranks() > 1) pol.boundaries.mirror_kinematics(st.particles);
+    if (pol.communication.migrations() != migrations)
+      after_migration(st, clock, pol);
+    else if (pol.communication.ranks() > 1) {
+      boundary_exchange_kinematics(st, pol);
     }
   } else {
     pol.communication.exchange_kinematics(st);
