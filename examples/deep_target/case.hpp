@@ -32,6 +32,7 @@
 #include <shatter/material/set.hpp>
 #include <shatter/material/wave_speed.hpp>
 #include <shatter/observe/energies.hpp>
+#include <shatter/observe/global.hpp>
 #include <shatter/observe/particle_ids.hpp>
 #include <shatter/scene/body.hpp>
 #include <shatter/solver/simulation.hpp>
@@ -49,10 +50,11 @@ using namespace shatter;
 /// friction, hourglass control of the fixed stencil, a symmetry plane on the axis; every
 /// material type a preset can have. F = formulation::Axisymmetric makes it r-z: a round
 /// projectile (its width the diameter) on a cylindrical target, the axis x = 0.
-template <class K = kernel::WendlandC2, class F = formulation::Cartesian>
+template <class K = kernel::WendlandC2, class F = formulation::Cartesian, class C = solver::Serial>
 struct DeepTargetScheme : SchemeDefaults<2> {
   using Kernel = K;
   using Formulation = F;
+  using Communication = C;  ///< solver::Mpi: the same case over the ranks of mpirun
   using Interaction = sph::PerBody;
   using Bonds = bond::PseudoSpring<bond::MeanDamage>;
   using Boundaries = boundary::SymmetryPlanes<2, double, F>;
@@ -125,6 +127,9 @@ struct DeepTargetConfig {
   std::string projectile_material = "steel4340-jc";
   std::string target_material = "sic-jh1";
   std::vector<double> snapshots{5e-6, 8e-6, 10e-6, 20e-6};  ///< [s]
+  /// A distributed run's halo margin beyond the step's reach [m] (solver::Mpi: the domain is cut
+  /// again whenever a particle has travelled half of it); 0: four spacings.
+  double halo_margin = 0;
 
   void validate() const {
     const char* w = "deep target";
@@ -140,6 +145,7 @@ struct DeepTargetConfig {
     validate_impact_numerics(w, *this);
     require(half || !axisymmetric, w, "--half", 0.0,
             "on with --formulation axisymmetric (the axis)");
+    require(halo_margin >= 0, w, "--halo-margin", halo_margin, "[0, inf)", "m");
   }
   /// What the model's energies are multiplied by to give the whole strip's (two halves) or the
   /// whole rod's and cylinder's (2 pi radians) [-].
@@ -203,6 +209,9 @@ struct DeepTargetResult {
   std::vector<VelocityStep> projectile_steps;
   std::vector<DeepSnapshot> snapshots;
   std::size_t broken_springs = 0, failed_springs = 0, correction_fallbacks = 0;
+  /// A distributed run: its ranks and the times its domain was cut again (migrations).
+  int mpi_ranks = 1;
+  std::size_t migrations = 0;
   double min_dt_s = 0, first_dt_s = 0;
   /// Smallest distance between particles that meet only through contact over the run, in
   /// spacings (no pass-through: well above 0).
@@ -215,14 +224,19 @@ struct DeepTargetResult {
 
 namespace detail {
 
-/// Positions at t = 0 of the owned particles, by creation id [m].
+/// Positions at t = 0 of the particles, by creation id [m] (every rank's, in a distributed run).
 template <class Sim>
 std::vector<Vec<2, double>> initial_positions(const Sim& sim) {
   const auto& ps = sim.particles();
-  std::uint32_t idmax = 0;
-  for (std::size_t i = 0; i < sim.owned(); ++i) idmax = std::max(idmax, ps.id[i]);
-  std::vector<Vec<2, double>> x0(idmax + 1, Vec<2, double>::Zero());
-  for (std::size_t i = 0; i < sim.owned(); ++i) x0[ps.id[i]] = ps.x[i].template cast<double>();
+  std::vector<double> mine;  // id, x, y of each owned particle
+  for (std::size_t i = 0; i < sim.owned(); ++i)
+    mine.insert(mine.end(), {double(ps.id[i]), double(ps.x[i][0]), double(ps.x[i][1])});
+  const std::vector<double> all = observe::global_gather(sim, mine);
+  double idmax = 0;
+  for (std::size_t k = 0; k < all.size(); k += 3) idmax = std::max(idmax, all[k]);
+  std::vector<Vec<2, double>> x0(std::size_t(idmax) + 1, Vec<2, double>::Zero());
+  for (std::size_t k = 0; k < all.size(); k += 3)
+    x0[std::size_t(all[k])] = {all[k + 1], all[k + 2]};
   return x0;
 }
 
@@ -236,15 +250,15 @@ double closest_contact(const Sim& sim, double spacing) {
   for (std::size_t i = 0; i < sim.owned() && i < cp.particles(); ++i)
     for (std::uint32_t k = cp.begin(i); k < cp.end(i); ++k)
       gap = std::min(gap, double((ps.x[i] - ps.x[cp.index[k]]).norm()) / spacing);
-  return gap;
+  return observe::global_min(sim, gap);
 }
 
-/// Mean of f(index) over a gauge's particles.
+/// Mean of f(index) over a gauge's particles (every rank's).
 template <class Sim, class F>
 double gauge_mean(const Sim& sim, observe::ParticleIds& gauge, F&& f) {
   double v = 0;
-  for (auto i : gauge.indices(sim, "gauge")) v += f(i);
-  return v / double(gauge.ids.size());
+  for (auto i : gauge.owned_indices(sim)) v += f(i);
+  return observe::global_sum(sim, v) / double(gauge.ids.size());
 }
 
 /// \brief Runs `sim` to t_end [s] with the observers and returns the wall time [s]; a stop by
@@ -294,6 +308,10 @@ class DeepTargetWatch {
       if (ps.body[i] == tb_ && x[1] < -cfg_.target_depth + s) rear_.ids.push_back(ps.id[i]);
       if (ps.body[i] == pb_ && x[1] > cfg_.projectile_length - s) proj_.ids.push_back(ps.id[i]);
     }
+    for (auto* g : {&rear_, &proj_}) {  // every rank's, in rank order
+      g->ids = observe::global_gather(sim, g->ids);
+      std::sort(g->ids.begin(), g->ids.end());
+    }
     require(!rear_.ids.empty() && !proj_.ids.empty(), "deep target", "gauge particles on the axis",
             0, "[1, inf)");
     first_dt_ = min_dt_ = double(sim.dt());
@@ -307,6 +325,28 @@ class DeepTargetWatch {
   template <class Sim>
   void on_end(const Sim& sim) {
     if (time_.empty() || time_.back() != double(sim.time())) record(sim);
+  }
+
+  /// \brief A distributed run: each rank's damage clock holds its own particles; every rank
+  /// gets every rank's (the earliest time of each id) and the first events of all of them.
+  template <class Sim>
+  void combine(const Sim& sim) {
+    if (observe::ranks_of(sim) == 1) return;
+    const std::vector<double> all = observe::global_gather(sim, damaged_at_);
+    const std::size_t n = damaged_at_.size();
+    for (std::size_t q = 0; q < all.size(); q += n)
+      for (std::size_t id = 0; id < n; ++id)
+        damaged_at_[id] = std::min(damaged_at_[id], all[q + id]);
+    const auto earliest = [&](double t) {
+      const double g =
+          observe::global_min(sim, std::isnan(t) ? std::numeric_limits<double>::infinity() : t);
+      return std::isfinite(g) ? g : std::numeric_limits<double>::quiet_NaN();
+    };
+    first_damage_ = earliest(first_damage_);
+    const double spall = earliest(spall_ ? *spall_ : std::numeric_limits<double>::quiet_NaN());
+    spall_.reset();
+    if (!std::isnan(spall)) spall_ = spall;
+    rear_half_early_ = observe::global_sum(sim, rear_half_early_ ? 1.0 : 0.0) > 0;
   }
 
   void finish(DeepTargetResult& r) const {
@@ -402,20 +442,27 @@ class DeepTargetWatch {
     s.time_s = double(sim.time());
     double nose = std::numeric_limits<double>::infinity();
     const double hw = 0.5 * cfg_.projectile_width;
+    std::vector<double> mine;  // x, y, damage, body of each owned particle
     for (std::size_t i = 0; i < sim.owned(); ++i) {
-      s.x.push_back(double(ps.x[i][0]));
-      s.y.push_back(double(ps.x[i][1]));
-      s.damage.push_back(double(d[i]));
-      s.body.push_back(int(ps.body[i]));
+      mine.insert(mine.end(),
+                  {double(ps.x[i][0]), double(ps.x[i][1]), double(d[i]), double(ps.body[i])});
       if (ps.body[i] == pb_ && std::abs(x0_[ps.id[i]][0]) < 0.5 * hw)
         nose = std::min(nose, double(ps.x[i][1]));
+    }
+    nose = observe::global_min(sim, nose);
+    const std::vector<double> all = observe::global_gather(sim, mine);
+    for (std::size_t k = 0; k < all.size(); k += 4) {
+      s.x.push_back(all[k]);
+      s.y.push_back(all[k + 1]);
+      s.damage.push_back(all[k + 2]);
+      s.body.push_back(int(all[k + 3]));
     }
     s.penetration_m = 0.5 * cfg_.spacing - nose;
     double face = 0;
     for (std::size_t i = 0; i < sim.owned(); ++i)
       if (ps.body[i] == pb_ && double(ps.x[i][1]) < nose + 2e-3)
         face = std::max(face, std::abs(double(ps.x[i][0])) + 0.5 * cfg_.spacing);
-    s.face_growth_m = face - hw;
+    s.face_growth_m = observe::global_max(sim, face) - hw;
     return s;
   }
 
@@ -545,6 +592,8 @@ DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
   sim.bonds.failed_pairs = cfg.failed_pairs;
   sim.correction.max_gain_growth = cfg.max_gain_growth;
   if constexpr (S::Hourglass::enabled) sim.hourglass.alpha = cfg.hourglass;
+  if constexpr (requires { sim.communication.halo_margin; })
+    sim.communication.halo_margin = cfg.halo_margin > 0 ? cfg.halo_margin : 4 * cfg.spacing;
   // The health check's runaway speed is relative to the impact velocity (HealthLimits).
 
   const double s = cfg.spacing;
@@ -574,13 +623,19 @@ DeepTargetResult run_deep_target(const DeepTargetConfig& cfg, Obs&... extra) {
   r.cl_target = cl;
   r.wall_time_s =
       detail::timed_run(sim, cfg.end_time, r.health_failure, r.status, watch, energies, extra...);
+  watch.combine(sim);
   watch.finish(r);
-  r.particles = sim.owned();
-  r.ghosts = sim.particles().size() - sim.owned();
+  r.particles = observe::global_sum(sim, sim.owned());
+  r.ghosts = observe::global_sum(sim, sim.particles().size() - sim.owned());
   r.steps = sim.step_count();
   r.broken_springs = sim.broken_springs();
-  r.failed_springs = sim.springs().failed();
-  r.correction_fallbacks = sim.correction_fallbacks();
+  std::size_t failed_entries = 0;  // a spring between two ranks has an entry on each
+  for (auto v : sim.springs().status) failed_entries += v != bond::SpringStatus::intact;
+  r.failed_springs = observe::global_sum(sim, failed_entries) / 2;
+  r.correction_fallbacks = observe::global_sum(sim, sim.correction_fallbacks());
+  r.mpi_ranks = observe::ranks_of(sim);
+  if constexpr (requires { sim.communication.migrations(); })
+    r.migrations = sim.communication.migrations();
   const double f = cfg.symmetry_factor();
   for (const auto& e : energies.rows()) r.energies.push_back(observe::scaled(e, f));
   r.energy_closure = energies.closure_error();

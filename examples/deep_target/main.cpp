@@ -13,6 +13,9 @@
 #include <shatter/io/json.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
+#ifdef SHATTER_WITH_MPI
+#include <shatter/solver/mpi.hpp>
+#endif
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
@@ -25,6 +28,18 @@ namespace ob = shatter::observe;
 namespace io = shatter::io;
 
 namespace {
+
+// -DSHATTER_MPI=ON: the same program over the ranks of mpirun (solver/mpi.hpp); rank 0 writes
+// the outputs, every rank its VTK pieces.
+#ifdef SHATTER_WITH_MPI
+using Comm = shatter::solver::Mpi;
+#else
+using Comm = shatter::solver::Serial;
+#endif
+using PlaneScheme =
+    sc::DeepTargetScheme<shatter::kernel::WendlandC2, shatter::formulation::Cartesian, Comm>;
+using AxiScheme =
+    sc::DeepTargetScheme<shatter::kernel::WendlandC2, shatter::formulation::Axisymmetric, Comm>;
 
 void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& r,
                    const std::string& out, int threads, const io::JsonObject& recovery) {
@@ -110,10 +125,7 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
   }
   const double H = cfg.target_depth;
   io::JsonObject s = sc::run_summary(
-      cfg.axisymmetric ? sc::scheme_json<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
-                                                              shatter::formulation::Axisymmetric>>()
-                       : sc::scheme_json<sc::DeepTargetScheme<>>(),
-      r);
+      cfg.axisymmetric ? sc::scheme_json<AxiScheme>() : sc::scheme_json<PlaneScheme>(), r);
   s.set("target_longitudinal_speed_m_per_s", r.cl_target)
       .set("kinetic_energy_0_" + u, r.kinetic_energy_0)
       .set("rear_arrival_s", r.rear_arrival_s)
@@ -145,6 +157,8 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
       .set("correction_fallbacks", r.correction_fallbacks)
       .set("first_dt_s", r.first_dt_s)
       .set("min_dt_s", r.min_dt_s)
+      .set("mpi_ranks", r.mpi_ranks)
+      .set("migrations", r.migrations)
       .set("energy_units", cfg.axisymmetric ? "J, whole rod and target (per radian x 2 pi)"
                                             : "J/m, whole strip (half model x 2)")
       .set("recovery", recovery)
@@ -155,6 +169,12 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef SHATTER_WITH_MPI
+  shatter::solver::MpiEnvironment mpi(argc, argv);
+  const int rank = shatter::solver::Mpi{}.rank(), ranks = shatter::solver::Mpi{}.ranks();
+#else
+  const int rank = 0, ranks = 1;
+#endif
   sc::DeepTargetConfig cfg;
   std::string out = "out/deep_target", damage = "on", half = "on", failed_pairs = "on",
               formulation = "plane-strain", snapshots = "5e-6,8e-6,10e-6,20e-6",
@@ -209,6 +229,13 @@ int main(int argc, char** argv) {
   sc::option(app, "--threads", threads, "OpenMP threads (0: all)")->check(cases::threads_option());
   sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "deep_target");
+#ifdef SHATTER_WITH_MPI
+  app.add_option("--halo-margin", cfg.halo_margin,
+                 "MPI: the halo's reach beyond the step's pairs [m]; when a particle has "
+                 "travelled half of it the domain is cut again and particles migrate [default: 4 "
+                 "spacings]")
+      ->check(sc::non_negative("m"));
+#endif
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
   cases::warn_threads("deep_target", threads);
@@ -225,19 +252,23 @@ int main(int argc, char** argv) {
             (cfg.spacing * cfg.spacing) * (cfg.half ? 0.5 : 1.0),
         1.5e3, "coarsen --spacing or shrink the bodies");
     cfg.validate();
+    shatter::require(ranks == 1 || (checkpoint.every == 0 && checkpoint.restart.empty()),
+                     "deep_target", "--checkpoint-every / --restart under MPI", ranks,
+                     "one rank (the example names its checkpoints by step alone; the library "
+                     "writes one file a rank with io::write_checkpoint)");
     ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "deep_target"));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
-    sc::write_run_json(out, app, argc, argv, io::JsonObject().set("snapshots_s", cfg.snapshots));
+    if (rank == 0)
+      sc::write_run_json(
+          out, app, argc, argv,
+          io::JsonObject().set("snapshots_s", cfg.snapshots).set("mpi_ranks", ranks));
     ob::Progress progress(cfg.end_time, 5.0);
     std::vector<double> vtk_times = cfg.snapshots;
     ob::VtkSnapshots vtk(out, "deep_target", vtk_times, sc::vtk_format(vtk_format));
-    const auto r =
-        cfg.axisymmetric
-            ? sc::run_deep_target<sc::DeepTargetScheme<shatter::kernel::WendlandC2,
-                                                       shatter::formulation::Axisymmetric>>(
-                  cfg, progress, vtk, ck)
-            : sc::run_deep_target(cfg, progress, vtk, ck);
+    const auto r = cfg.axisymmetric ? sc::run_deep_target<AxiScheme>(cfg, progress, vtk, ck)
+                                    : sc::run_deep_target<PlaneScheme>(cfg, progress, vtk, ck);
+    if (rank != 0) return sc::exit_status(r.status);  // rank 0 writes
     write_outputs(cfg, r, out, shatter::thread_count(), sc::recovery_json(ck, vtk));
     fmt::print(
         "particles {} (+{} ghosts)  steps {}  wall {:.1f} s  rear arrival {:.3f} us (H/C_l "

@@ -488,9 +488,9 @@ int main(int argc, char** argv) {
   sc::add_scene_options(app, "flyer_plate");
 #ifdef SHATTER_WITH_MPI
   app.add_option("--halo-margin", o.halo_margin,
-                 "MPI: the halo's reach beyond the step's pairs [m]; twice the farthest a "
-                 "particle travels (a run stops with a message past half of it) [default: 2.2 "
-                 "velocity x end time]")
+                 "MPI: the halo's reach beyond the step's pairs [m]; when a particle has "
+                 "travelled half of it the domain is cut again and particles migrate [default: "
+                 "2.2 velocity x end time, no migration]")
       ->check(sc::non_negative("m"));
   o.rank = shatter::solver::Mpi{}.rank();
   o.ranks = shatter::solver::Mpi{}.ranks();

@@ -4,6 +4,7 @@
 // simulation's communication policy (solver/communication.hpp): on one process each is the
 // value itself. Every rank calls them at the same point, in the same order.
 #include <cstddef>
+#include <vector>
 
 #include "shatter/core/types.hpp"
 
@@ -35,6 +36,16 @@ T global_min(const Sim& sim, T x) {
 template <class Sim>
 double global_max(const Sim& sim, double x) {
   return -global_min(sim, -x);
+}
+
+/// Every rank's values of `local`, concatenated in rank order (on every rank; `local` itself on
+/// one process).
+template <class Sim, class T>
+std::vector<T> global_gather(const Sim& sim, const std::vector<T>& local) {
+  if constexpr (requires { sim.communication.gather(local); })
+    return sim.communication.gather(local);
+  else
+    return local;
 }
 
 /// This process's rank in a distributed run (0 on one process).

@@ -399,9 +399,10 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
 template <Scheme S>
 void boundary_exchange_kinematics(State<S>& st, Policies<S>& pol) {
   if constexpr (requires { pol.boundaries.mirror_kinematics(st.particles); }) {
+    const std::size_t halo = st.ghosts - pol.boundaries.ghosts();  // a decomposition's, before
     pol.boundaries.mirror_kinematics(st.particles);
     if (!pol.boundaries.ghosts_changed()) return;
-    st.ghosts = pol.boundaries.ghosts();
+    st.ghosts = halo + pol.boundaries.ghosts();
     const std::size_t n = st.size();
     for_each_array(st, [&](auto tag, auto& a) {
       if constexpr (decltype(tag)::extent == field::Extent::particle)
