@@ -164,7 +164,12 @@ assert two['halo_bytes_per_step'] > 0 and one['halo_bytes_per_step'] == 0
 fs = list(csv.reader(open('${out}/mpi_np2/final_state.csv')))
 assert len(fs) - 1 == one['particles'], ('final state rows', len(fs) - 1)
 pvd = open('${out}/mpi_np2/flyer_plate.pvd').read()
-assert 'part=\"1\" file=\"flyer_plate_0001_r1.vtp\"' in pvd, pvd[:400]
+assert 'file=\"flyer_plate_0001.pvtp\"' in pvd, pvd[:400]
+pvtp = open('${out}/mpi_np2/flyer_plate_0001.pvtp').read()
+assert '<Piece Source=\"flyer_plate_0001_r1.vtp\"/>' in pvtp and 'Name=\"velocity\"' in pvtp, pvtp
+piece = open('${out}/mpi_np2/flyer_plate_0001_r1.vtp', 'rb').read().split(b'<AppendedData')[0].decode()
+point_data = piece.split('<PointData>')[1].split('</PointData>')[0]
+assert pvtp.count('<PDataArray') - 1 == point_data.count('<DataArray') > 10, 'the .pvtp lists every array'
 print('mpi run equals the one-process run')")
   set_tests_properties(example_flyer_plate_mpi_equal PROPERTIES LABELS mpi
                        FIXTURES_REQUIRED "flyer_mpi_np1;flyer_mpi_np2")

@@ -23,6 +23,7 @@
 #include <shatter/material/presets.hpp>
 #include <shatter/material/wave_speed.hpp>
 #include <shatter/observe/energies.hpp>
+#include <shatter/observe/global.hpp>
 #include <shatter/scene/body.hpp>
 #include <shatter/scene/shape.hpp>
 #include <shatter/solver/health.hpp>
@@ -39,20 +40,27 @@ using TaylorMaterials = material::Set<material::JohnsonCook<material::Linear<dou
                                       material::JohnsonCook<material::MieGruneisen<double>>>;
 
 /// r-z: the axis r = 0 a symmetry plane, the wall z = 0 rigid (its stiffness per radian).
-struct TaylorAxiScheme : SchemeDefaults<2> {
+/// C = solver::Mpi: the same case over the ranks of mpirun.
+template <class C = solver::Serial>
+struct BasicTaylorAxiScheme : SchemeDefaults<2> {
   using Formulation = formulation::Axisymmetric;
   using Interaction = sph::AllNeighbours;
   using Contact = contact::NoContact;
   using Boundaries = boundary::SymmetryAndWalls<2, double, formulation::Axisymmetric>;
   using Materials = TaylorMaterials;
+  using Communication = C;
 };
 /// 3D: a quarter cylinder on the planes x = 0 and y = 0, the wall z = 0.
-struct Taylor3DScheme : SchemeDefaults<3> {
+template <class C = solver::Serial>
+struct BasicTaylor3DScheme : SchemeDefaults<3> {
   using Interaction = sph::AllNeighbours;
   using Contact = contact::NoContact;
   using Boundaries = boundary::SymmetryAndWalls<3>;
   using Materials = TaylorMaterials;
+  using Communication = C;
 };
+using TaylorAxiScheme = BasicTaylorAxiScheme<>;
+using Taylor3DScheme = BasicTaylor3DScheme<>;
 
 struct TaylorConfig {
   std::string material = "42crmo4-jc";       ///< a Johnson-Cook preset
@@ -74,6 +82,9 @@ struct TaylorConfig {
   /// 22% (13%) small.
   double alpha = 0.1, beta = 1.0;
   double wall_kappa = 1.0;  ///< wall penalty stiffness factor
+  /// A distributed run's halo margin beyond the step's reach [m] (solver::Mpi: the domain is cut
+  /// again whenever a particle has travelled half of it); 0: four spacings.
+  double halo_margin = 0;
 
   bool axisymmetric() const { return formulation == "axisymmetric"; }
 
@@ -127,7 +138,10 @@ struct TaylorResult {
   double max_plastic_strain_off_wall = 0;
   double max_temperature_off_wall_k = 0;
   double rebound_velocity = 0;  ///< mass-weighted mean axial velocity at the end [m/s]
-  double energy_closure = 0;    ///< (E - E0 - wall work) / E0, worst over the run
+  /// A distributed run: its ranks and the times its domain was cut again (migrations).
+  int mpi_ranks = 1;
+  std::size_t migrations = 0;
+  double energy_closure = 0;  ///< (E - E0 - wall work) / E0, worst over the run
   std::size_t particles = 0, ghosts = 0, steps = 0, correction_fallbacks = 0;
   double wall_time_s = 0;
   std::string health_failure;
@@ -170,7 +184,7 @@ double bar_length(const Sim& sim, int axis, double s) {
     lo = std::min(lo, double(ps.x[i][axis]));
     hi = std::max(hi, double(ps.x[i][axis]));
   }
-  return hi - lo + s;
+  return observe::global_max(sim, hi) - observe::global_min(sim, lo) + s;
 }
 
 /// Records L(t) every `every` steps.
@@ -216,6 +230,8 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
   sim.integrator = time::Leapfrog(cfg.cfl);
   sim.boundaries.walls.kappa = cfg.wall_kappa;
   const double s = cfg.spacing;
+  if constexpr (requires { sim.communication.halo_margin; })
+    sim.communication.halo_margin = cfg.halo_margin > 0 ? cfg.halo_margin : 4 * s;
   // Whole rows and rings: the lattice fills [0, R] x [0, L] (r-z) or the quarter cylinder.
   const double R = 0.5 * cfg.diameter, L = cfg.length;
   V up = V::Zero(), o = V::Zero();
@@ -257,32 +273,41 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
     r.status = "interrupted";
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.particles = sim.owned();
-  r.ghosts = sim.particles().size() - sim.owned();
+  r.particles = observe::global_sum(sim, sim.owned());
+  r.ghosts = observe::global_sum(sim, sim.particles().size() - sim.owned());
   r.steps = sim.step_count();
-  r.correction_fallbacks = sim.correction_fallbacks();
+  r.correction_fallbacks = observe::global_sum(sim, sim.correction_fallbacks());
+  r.mpi_ranks = observe::ranks_of(sim);
+  if constexpr (requires { sim.communication.migrations(); })
+    r.migrations = sim.communication.migrations();
   for (const auto& e : tally.rows()) r.energies.push_back(observe::scaled(e, scale));
   r.energy_closure = tally.closure_error();
   r.length_time = lw.t;
   r.length_history = lw.L;
   r.final_length_m = bar_length(sim, dim - 1, s);
-  detail::material_fields(sim, r.final_eps_p, r.final_temperature);
+  // Every particle of the bar (every rank's, in a distributed run): r, z, plastic strain, T.
+  std::vector<double> eps_p, temperature, mine;
+  detail::material_fields(sim, eps_p, temperature);
   const auto& ps = sim.particles();
   double zmin = std::numeric_limits<double>::infinity(), mv = 0, m = 0;
   for (std::size_t i = 0; i < sim.owned(); ++i) {
     zmin = std::min(zmin, double(ps.x[i][dim - 1]));
     mv += double(ps.m[i]) * double(ps.v[i][dim - 1]);
     m += double(ps.m[i]);
+    double rad = 0;
+    for (int d = 0; d < dim - 1; ++d) rad += double(ps.x[i][d]) * double(ps.x[i][d]);
+    mine.insert(mine.end(), {std::sqrt(rad), double(ps.x[i][dim - 1]), eps_p[i], temperature[i]});
   }
-  r.rebound_velocity = mv / m;
+  zmin = observe::global_min(sim, zmin);
+  r.rebound_velocity = observe::global_sum(sim, mv) / observe::global_sum(sim, m);
+  const std::vector<double> all = observe::global_gather(sim, mine);
   const std::size_t rows = std::size_t(std::ceil(r.final_length_m / s)) + 1;
   r.profile.assign(rows, {});
   for (std::size_t k = 0; k < rows; ++k) r.profile[k].z = zmin + double(k) * s;
-  for (std::size_t i = 0; i < sim.owned(); ++i) {
-    const double z = double(ps.x[i][dim - 1]);
-    double rad = 0;
-    for (int d = 0; d < dim - 1; ++d) rad += double(ps.x[i][d]) * double(ps.x[i][d]);
-    rad = std::sqrt(rad);
+  for (std::size_t i = 0; 4 * i < all.size(); ++i) {
+    const double rad = all[4 * i], z = all[4 * i + 1];
+    r.final_eps_p.push_back(all[4 * i + 2]);
+    r.final_temperature.push_back(all[4 * i + 3]);
     r.final_r.push_back(rad);
     r.final_z.push_back(z);
     if (z - zmin < 0.5 * s) r.face_diameter_m = std::max(r.face_diameter_m, 2 * (rad + 0.5 * s));
@@ -304,15 +329,16 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
 /// \brief Runs the Taylor impact in the configured formulation. Extra observers (progress,
 /// snapshots) run beside the case's own; a run stopped by the health check returns what it
 /// recorded, with health_failure set.
-template <class... Obs>
+/// C: the communication policy (solver::Mpi for a run under mpirun).
+template <class C = solver::Serial, class... Obs>
 TaylorResult run_taylor_axisymmetric(const TaylorConfig& cfg, Obs&... extra) {
   cfg.validate();
-  return detail::run<TaylorAxiScheme>(cfg, extra...);
+  return detail::run<BasicTaylorAxiScheme<C>>(cfg, extra...);
 }
-template <class... Obs>
+template <class C = solver::Serial, class... Obs>
 TaylorResult run_taylor_3d(const TaylorConfig& cfg, Obs&... extra) {
   cfg.validate();
-  return detail::run<Taylor3DScheme>(cfg, extra...);
+  return detail::run<BasicTaylor3DScheme<C>>(cfg, extra...);
 }
 
 }  // namespace cases

@@ -14,6 +14,9 @@
 #include <shatter/io/json.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
+#ifdef SHATTER_WITH_MPI
+#include <shatter/solver/mpi.hpp>
+#endif
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
@@ -26,6 +29,14 @@ namespace ob = shatter::observe;
 namespace io = shatter::io;
 
 namespace {
+
+// -DSHATTER_MPI=ON: the same program over the ranks of mpirun (solver/mpi.hpp); rank 0 writes
+// the outputs, every rank its VTK pieces.
+#ifdef SHATTER_WITH_MPI
+using Comm = shatter::solver::Mpi;
+#else
+using Comm = shatter::solver::Serial;
+#endif
 
 // impact-cases.md §4 T1 (DynELA / Abaqus, frictionless): the references of the default case.
 constexpr double ref_length_axi = 26.54e-3, ref_diameter_axi = 11.155e-3;  // means of the two
@@ -84,8 +95,9 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
       .set("cfl", cfg.cfl)
       .set("wall_kappa", cfg.wall_kappa)
       .set("threads", threads);
-  io::JsonObject s = sc::run_summary(
-      axi ? sc::scheme_json<sc::TaylorAxiScheme>() : sc::scheme_json<sc::Taylor3DScheme>(), r);
+  io::JsonObject s = sc::run_summary(axi ? sc::scheme_json<sc::BasicTaylorAxiScheme<Comm>>()
+                                         : sc::scheme_json<sc::BasicTaylor3DScheme<Comm>>(),
+                                     r);
   s.set("final_length_m", r.final_length_m)
       .set("face_diameter_m", r.face_diameter_m)
       .set("max_diameter_m", 2 * r.max_radius_m)
@@ -95,7 +107,9 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
       .set("max_temperature_off_wall_k", r.max_temperature_off_wall_k)
       .set("final_mean_axial_velocity_m_per_s", r.rebound_velocity)
       .set("energy_closure", r.energy_closure)
-      .set("correction_fallbacks", r.correction_fallbacks);
+      .set("correction_fallbacks", r.correction_fallbacks)
+      .set("mpi_ranks", r.mpi_ranks)
+      .set("migrations", r.migrations);
   if (reference_case) {
     const double Lref = axi ? ref_length_axi : ref_length_3d;
     const double Dref = axi ? ref_diameter_axi : ref_diameter_3d;
@@ -124,6 +138,12 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef SHATTER_WITH_MPI
+  shatter::solver::MpiEnvironment mpi(argc, argv);
+  const int rank = shatter::solver::Mpi{}.rank(), ranks = shatter::solver::Mpi{}.ranks();
+#else
+  const int rank = 0, ranks = 1;
+#endif
   sc::TaylorConfig cfg;
   std::string out = "out/taylor_bar", vtk_format = "binary";
   int threads = 0;
@@ -163,6 +183,13 @@ int main(int argc, char** argv) {
   sc::CheckpointOptions checkpoint;
   sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "taylor_bar");
+#ifdef SHATTER_WITH_MPI
+  app.add_option("--halo-margin", cfg.halo_margin,
+                 "MPI: the halo's reach beyond the step's pairs [m]; when a particle has "
+                 "travelled half of it the domain is cut again and particles migrate [default: 4 "
+                 "spacings]")
+      ->check(sc::non_negative("m"));
+#endif
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
   return sc::guarded("taylor_bar", [&] {
@@ -175,14 +202,19 @@ int main(int argc, char** argv) {
                            rz ? 1.5e3 : 5e3, "coarsen --spacing");
     }
     cfg.validate();
+    shatter::require(ranks == 1 || (checkpoint.every == 0 && checkpoint.restart.empty()),
+                     "taylor_bar", "--checkpoint-every / --restart under MPI", ranks,
+                     "one rank (the example names its checkpoints by step alone; the library "
+                     "writes one file a rank with io::write_checkpoint)");
     ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "taylor_bar"));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
-    sc::write_run_json(out, app, argc, argv);
+    if (rank == 0) sc::write_run_json(out, app, argc, argv);
     ob::Progress progress(cfg.end_time, 5.0);
     ob::VtkSnapshots vtk(out, "taylor_bar", snapshot_interval, sc::vtk_format(vtk_format));
-    const auto r = cfg.axisymmetric() ? sc::run_taylor_axisymmetric(cfg, progress, vtk, ck)
-                                      : sc::run_taylor_3d(cfg, progress, vtk, ck);
+    const auto r = cfg.axisymmetric() ? sc::run_taylor_axisymmetric<Comm>(cfg, progress, vtk, ck)
+                                      : sc::run_taylor_3d<Comm>(cfg, progress, vtk, ck);
+    if (rank != 0) return sc::exit_status(r.status);  // rank 0 writes
     write_outputs(cfg, r, out, shatter::thread_count(), sc::recovery_json(ck, vtk));
     fmt::print(
         "{}: particles {} (+{} ghosts)  steps {}  wall {:.1f} s  final length {:.3f} mm  face "

@@ -171,33 +171,46 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
 }
 
 /// \brief A .pvd collection: (time, file) pairs, written (atomically) once at the end.
+/// \brief The parallel file of one frame written in pieces (a run over MPI ranks, each writing
+/// its own particles with write_vtp): the arrays every piece holds (`fields` as write_vtp took
+/// them; only names, components and types are read) and the pieces' file names, relative to
+/// the .pvtp. ParaView opens it as one dataset.
+inline void write_pvtp(const std::string& path, const std::vector<PointField>& fields,
+                       const std::vector<std::string>& pieces) {
+  AtomicFile file(path);
+  std::FILE* out = file.get();
+  fmt::print(out,
+             "<?xml version=\"1.0\"?>\n<VTKFile type=\"PPolyData\" version=\"1.0\" "
+             "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PPolyData "
+             "GhostLevel=\"0\">\n<PPointData>\n");
+  for (const auto& f : fields) {
+    std::string names;
+    for (std::size_t c = 0; c < f.component_names.size(); ++c)
+      names += fmt::format(" ComponentName{}=\"{}\"", c, f.component_names[c]);
+    fmt::print(out, "<PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"{}/>\n",
+               f.integer ? "Int64" : "Float64", f.name, f.components, names);
+  }
+  fmt::print(out,
+             "</PPointData>\n<PPoints>\n<PDataArray type=\"Float64\" Name=\"Points\" "
+             "NumberOfComponents=\"3\"/>\n</PPoints>\n");
+  for (const auto& p : pieces) fmt::print(out, "<Piece Source=\"{}\"/>\n", p);
+  fmt::print(out, "</PPolyData>\n</VTKFile>\n");
+  file.commit();
+}
+
 class PvdSeries {
  public:
   void add(double time, std::string file) { items_.emplace_back(time, std::move(file)); }
-  /// \brief Writes the collection. With `parts` > 1 (a run over MPI ranks, each writing its own
-  /// piece of every frame) each frame lists one dataset per part: the items are rank 0's files,
-  /// named ..._r0.vtp, and part q's file is the same name with _r<q>; ParaView shows the parts of
-  /// a time step together.
-  void write(const std::string& path, int parts = 1) const {
+  /// \brief Writes the collection: one dataset a frame (a .vtp, or the .pvtp of a run over MPI
+  /// ranks, write_pvtp).
+  void write(const std::string& path) const {
     AtomicFile file(path);
     std::FILE* out = file.get();
     fmt::print(out,
                "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
                "<Collection>\n");
-    for (const auto& [t, f] : items_) {
-      if (parts <= 1) {
-        fmt::print(out, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
-        continue;
-      }
-      constexpr std::string_view piece0 = "_r0.vtp";
-      require(f.size() > piece0.size() && f.ends_with(piece0), "PvdSeries", "a frame of rank 0",
-              0.0, "a file named <stem>_r0.vtp (observe::VtkSnapshots under MPI)");
-      const std::string stem = f.substr(0, f.size() - piece0.size());
-      for (int q = 0; q < parts; ++q)
-        fmt::print(out,
-                   "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"{}\" file=\"{}_r{}.vtp\"/>\n", t,
-                   q, stem, q);
-    }
+    for (const auto& [t, f] : items_)
+      fmt::print(out, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
     fmt::print(out, "</Collection>\n</VTKFile>\n");
     file.commit();
   }

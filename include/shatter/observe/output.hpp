@@ -69,9 +69,9 @@ class VtkSnapshots {
   template <class Sim>
   void on_end(const Sim& sim) {
     if (last_ != double(sim.time())) write(sim);
-    // One collection of every rank's pieces, from rank 0 (every rank writes the same frames:
-    // the schedule follows the simulated time, which all share).
-    if (rank_of(sim) == 0) series_.write(dir_ + "/" + prefix_ + ".pvd", ranks_of(sim));
+    // One collection, from rank 0 (under MPI of every frame's .pvtp: every rank writes the same
+    // frames, the schedule following the simulated time, which all share).
+    if (rank_of(sim) == 0) series_.write(dir_ + "/" + prefix_ + ".pvd");
   }
   std::size_t written() const { return series_.size(); }
   /// The last frame written between steps (on the schedule or at the start), as its file name:
@@ -141,11 +141,20 @@ class VtkSnapshots {
           eps.values[i] = double(g.model.plastic_strain(g.state[i - g.begin]));
     });
     for (auto* extra : {&sigma, &vm, &eps, &dmg, &springs}) fields.push_back(std::move(*extra));
-    // Under MPI each rank writes its own particles as one piece of the frame.
-    const std::string name =
-        ranks_of(sim) > 1 ? fmt::format("{}_{:04d}_r{}.vtp", prefix_, series_.size(), rank_of(sim))
-                          : fmt::format("{}_{:04d}.vtp", prefix_, series_.size());
-    io::write_vtp(dir_ + "/" + name, xyz, fields, format_);
+    // Under MPI each rank writes its own particles as one piece of the frame, and rank 0 the
+    // frame's .pvtp, which lists them.
+    const std::string frame = fmt::format("{}_{:04d}", prefix_, series_.size());
+    std::string name = frame + ".vtp";
+    if (const int ranks = ranks_of(sim); ranks > 1) {
+      io::write_vtp(dir_ + "/" + fmt::format("{}_r{}.vtp", frame, rank_of(sim)), xyz, fields,
+                    format_);
+      std::vector<std::string> pieces;
+      for (int q = 0; q < ranks; ++q) pieces.push_back(fmt::format("{}_r{}.vtp", frame, q));
+      name = frame + ".pvtp";
+      if (rank_of(sim) == 0) io::write_pvtp(dir_ + "/" + name, fields, pieces);
+    } else {
+      io::write_vtp(dir_ + "/" + name, xyz, fields, format_);
+    }
     series_.add(double(sim.time()), name);
     last_ = double(sim.time());
     if (times_.empty()) {
