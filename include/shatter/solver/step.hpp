@@ -85,6 +85,17 @@ struct Clock {
 };
 
 namespace detail {
+/// Every per-particle array that holds values to the particle set's size (the ghosts of a
+/// boundary were made again); empty arrays stay empty.
+template <Scheme S>
+void fit_particle_arrays(State<S>& st) {
+  const std::size_t n = st.size();
+  for_each_array(st, [&](auto tag, auto& a) {
+    if constexpr (decltype(tag)::extent == field::Extent::particle)
+      if (!a.empty() && a.size() != n) a.resize(n);
+  });
+}
+
 /// Pair weights: the spring factors with bonds, 1 for every pair without.
 template <Scheme S>
 auto weights(const State<S>& st) {
@@ -403,11 +414,8 @@ void boundary_exchange_kinematics(State<S>& st, Policies<S>& pol) {
     pol.boundaries.mirror_kinematics(st.particles);
     if (!pol.boundaries.ghosts_changed()) return;
     st.ghosts = halo + pol.boundaries.ghosts();
+    detail::fit_particle_arrays(st);
     const std::size_t n = st.size();
-    for_each_array(st, [&](auto tag, auto& a) {
-      if constexpr (decltype(tag)::extent == field::Extent::particle)
-        if (!a.empty() && a.size() != n) a.resize(n);
-    });
     if (st.pairs.particles() < n)
       st.pairs.offset.resize(n + 1, st.pairs.offset.back());
     else if (st.pairs.particles() > n)
@@ -687,11 +695,7 @@ struct BoundaryMirrors {
   void remake(State<S>& st) const {
     if constexpr (requires { pol.boundaries.remake_ghosts(st.particles); }) {
       st.ghosts += pol.boundaries.remake_ghosts(st.particles);
-      const std::size_t n = st.size();
-      for_each_array(st, [&](auto tag, auto& a) {
-        if constexpr (decltype(tag)::extent == field::Extent::particle)
-          if (!a.empty() && a.size() != n) a.resize(n);
-      });
+      fit_particle_arrays(st);
     }
   }
 };
