@@ -178,6 +178,18 @@ inline CLI::Option* add_vtk_format_option(CLI::App& app, std::string& format) {
                 "VTK snapshots: binary (raw appended, compact and exact) or ascii (readable)")
       ->check(CLI::IsMember({"binary", "ascii"}));
 }
+/// --halo-margin of a run under mpirun (solver::Mpi::halo_margin) [m]; `fallback` says what 0,
+/// the default, means for the case.
+inline CLI::Option* add_halo_margin_option(CLI::App& app, double& margin,
+                                           const std::string& fallback) {
+  return app
+      .add_option("--halo-margin", margin,
+                  "MPI: the halo's reach beyond the step's pairs [m]; when a particle has "
+                  "travelled half of it the domain is cut again and particles migrate [default: " +
+                      fallback + "]")
+      ->check(non_negative("m"));
+}
+
 /// \brief The VTK format that --vtk-format names.
 inline shatter::io::VtkFormat vtk_format(const std::string& format) {
   return format == "ascii" ? shatter::io::VtkFormat::ascii : shatter::io::VtkFormat::binary;

@@ -230,11 +230,7 @@ int main(int argc, char** argv) {
   sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "deep_target");
 #ifdef SHATTER_WITH_MPI
-  app.add_option("--halo-margin", cfg.halo_margin,
-                 "MPI: the halo's reach beyond the step's pairs [m]; when a particle has "
-                 "travelled half of it the domain is cut again and particles migrate [default: 4 "
-                 "spacings]")
-      ->check(sc::non_negative("m"));
+  sc::add_halo_margin_option(app, cfg.halo_margin, "4 spacings");
 #endif
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();

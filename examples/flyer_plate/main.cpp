@@ -487,11 +487,7 @@ int main(int argc, char** argv) {
   sc::add_checkpoint_options(app, o.checkpoint);
   sc::add_scene_options(app, "flyer_plate");
 #ifdef SHATTER_WITH_MPI
-  app.add_option("--halo-margin", o.halo_margin,
-                 "MPI: the halo's reach beyond the step's pairs [m]; when a particle has "
-                 "travelled half of it the domain is cut again and particles migrate [default: "
-                 "2.2 velocity x end time, no migration]")
-      ->check(sc::non_negative("m"));
+  sc::add_halo_margin_option(app, o.halo_margin, "2.2 velocity x end time, no migration");
   o.rank = shatter::solver::Mpi{}.rank();
   o.ranks = shatter::solver::Mpi{}.ranks();
 #endif

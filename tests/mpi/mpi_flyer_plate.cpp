@@ -105,18 +105,9 @@ struct ImpactRecord {
   double imbalance = 1;
 };
 
+// What a rod-impact run gives: energies, momentum, damage, the rod's tip, migrations.
 template <class S>
-ImpactRecord run_impact(double margin) {
-  const double s = 0.4e-3, t_end = 2.0e-6, v = 700.0;
-  Simulation<S> sim;
-  sim.add_body(scene::box_body<2>("target", Vec<2>(0, -10e-3), Vec<2>(8e-3, 10e-3), s),
-               material::presets::sic_jh1());
-  sim.add_body(
-      scene::box_body<2>("rod", Vec<2>(-8e-3, -1.2e-3), Vec<2>(0, 2.8e-3), s, Vec<2>(v, 0)),
-      material::presets::steel4340_jc());
-  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
-  observe::EnergyTally<2> energies(5);
-  sim.run(t_end, energies);
+ImpactRecord record_impact(const Simulation<S>& sim, const observe::EnergyTally<2>& energies) {
   ImpactRecord r;
   r.energies = energies.rows();
   r.momentum = energies.momentum();
@@ -137,6 +128,21 @@ ImpactRecord run_impact(double margin) {
     r.imbalance = sim.communication.imbalance();
   }
   return r;
+}
+
+template <class S>
+ImpactRecord run_impact(double margin) {
+  const double s = 0.4e-3, t_end = 2.0e-6, v = 700.0;
+  Simulation<S> sim;
+  sim.add_body(scene::box_body<2>("target", Vec<2>(0, -10e-3), Vec<2>(8e-3, 10e-3), s),
+               material::presets::sic_jh1());
+  sim.add_body(
+      scene::box_body<2>("rod", Vec<2>(-8e-3, -1.2e-3), Vec<2>(0, 2.8e-3), s, Vec<2>(v, 0)),
+      material::presets::steel4340_jc());
+  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
+  observe::EnergyTally<2> energies(5);
+  sim.run(t_end, energies);
+  return record_impact(sim, energies);
 }
 
 // Both runs completed, in the same steps (the time step is a global minimum), with their
@@ -388,10 +394,9 @@ TEST_CASE("MPI: the Riemann dissipation's spectral step bound is the one process
   CHECK(sim.clock().dissipation_ratio < 1);
 }
 
-// The rod impact decomposed with halo margin `margin` (times v t_end) against one process.
-void check_impact(double margin, const char* what) {
-  const auto one = run_impact<Impact2<solver::Serial>>(0);
-  const auto many = run_impact<Impact2<solver::Mpi>>(margin);
+// One process against decomposed: the energies and momentum to round-off, the same damage and
+// rod tip; prints `label` with the figures.
+void compare_impacts(const ImpactRecord& one, const ImpactRecord& many, const std::string& label) {
   CHECK(many.steps == one.steps);
   REQUIRE(many.energies.size() == one.energies.size());
   double scale = 0, de = 0, dp = 0;
@@ -407,18 +412,25 @@ void check_impact(double margin, const char* what) {
   }
   if (rank() == 0)
     std::printf(
-        "mpi impact (%s), %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, "
-        "failed "
+        "%s, %d ranks: %zu steps (one process %zu), max |dE|/E %.3e, |dp|/p %.3e, failed "
         "particles %zu (%zu), max damage %.6f (%.6f), rod tip %.9e m (%.9e m); %llu migrations, "
         "%llu particles moved, work imbalance %.3f\n",
-        what, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed, many.max_damage,
-        one.max_damage, many.tip, one.tip, many.migrations, many.migrated, many.imbalance);
+        label.c_str(), ranks(), many.steps, one.steps, de, dp, many.failed, one.failed,
+        many.max_damage, one.max_damage, many.tip, one.tip, many.migrations, many.migrated,
+        many.imbalance);
   CHECK(de < 1e-9);
   CHECK(dp < 1e-9);
   CHECK(one.failed > 0);  // the ceramic fails under the rod
   CHECK(many.failed == one.failed);
   CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
   CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
+}
+
+// The rod impact decomposed with halo margin `margin` (times v t_end) against one process.
+void check_impact(double margin, const char* what) {
+  const auto one = run_impact<Impact2<solver::Serial>>(0);
+  const auto many = run_impact<Impact2<solver::Mpi>>(margin);
+  compare_impacts(one, many, fmt::format("mpi impact ({})", what));
   if (margin < 0.5 && ranks() > 1) {
     CHECK(many.migrations >= 5);
     CHECK(many.migrated > 0);
@@ -486,25 +498,7 @@ ImpactRecord run_half_impact(double margin, int scatter_every) {
   observe::EnergyTally<2> energies(5);
   Scatter<S> scatter{scatter_every};
   sim.run(t_end, energies, scatter);
-  ImpactRecord r;
-  r.energies = energies.rows();
-  r.momentum = energies.momentum();
-  r.steps = sim.step_count();
-  const auto d = sim.damage_field();
-  double tip = -1e300, dmax = 0;
-  for (std::size_t i = 0; i < sim.owned(); ++i) {
-    r.failed += d[i] >= 1;
-    dmax = std::max(dmax, double(d[i]));
-    if (sim.particles().body[i] == 1) tip = std::max(tip, double(sim.particles().x[i][0]));
-  }
-  r.failed = sim.communication.sum(r.failed);
-  r.max_damage = -sim.communication.min(-dmax);
-  r.tip = -sim.communication.min(-tip);
-  if constexpr (S::Communication::enabled) {
-    r.migrations = sim.communication.migrations();
-    r.migrated = sim.communication.sum(sim.communication.migrated());
-  }
-  return r;
+  return record_impact(sim, energies);
 }
 }  // namespace
 
@@ -515,33 +509,9 @@ void check_half_model(const char* what) {
   const auto one = run_half_impact<Scheme<solver::Serial>>(0, 0);
   for (auto [margin, every] : {std::pair{2.2, 0}, {0.05, 0}, {2.2, 30}}) {
     const auto many = run_half_impact<Scheme<solver::Mpi>>(margin, every);
-    CHECK(many.steps == one.steps);
-    REQUIRE(many.energies.size() == one.energies.size());
-    double scale = 0, de = 0, dp = 0;
-    for (const auto& e : one.energies) scale = std::max(scale, e.total());
-    for (std::size_t k = 0; k < one.energies.size(); ++k) {
-      const auto &a = one.energies[k], &b = many.energies[k];
-      for (auto [x, y] : {std::pair{a.kinetic, b.kinetic},
-                          {a.internal, b.internal},
-                          {a.contact, b.contact},
-                          {a.plastic_work, b.plastic_work}})
-        de = std::max(de, std::abs(x - y) / scale);
-      dp = std::max(dp, (one.momentum[k] - many.momentum[k]).norm() / one.momentum[0].norm());
-    }
-    if (rank() == 0)
-      std::printf(
-          "mpi half model, %s (margin %.2f v t, scattered every %d steps), %d ranks: %zu steps "
-          "(%zu), "
-          "max |dE|/E %.3e, |dp|/p %.3e, failed %zu (%zu), rod tip %.9e m (%.9e m), %llu "
-          "migrations, %llu particles moved\n",
-          what, margin, every, ranks(), many.steps, one.steps, de, dp, many.failed, one.failed,
-          many.tip, one.tip, many.migrations, many.migrated);
-    CHECK(de < 1e-9);
-    CHECK(dp < 1e-9);
-    CHECK(one.failed > 0);
-    CHECK(many.failed == one.failed);
-    CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
-    CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
+    compare_impacts(one, many,
+                    fmt::format("mpi half model, {} (margin {:.2f} v t, scattered every {} steps)",
+                                what, margin, every));
     if (ranks() > 1 && (margin < 0.5 || every > 0)) CHECK(many.migrations >= 5);
     if (ranks() > 1 && every > 0) CHECK(many.migrated > 1000);
   }

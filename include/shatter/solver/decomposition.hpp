@@ -25,13 +25,13 @@
 
 namespace shatter::solver {
 
-/// \brief The rank of every point: recursive coordinate bisection of `x` into `parts` sets
-/// whose sizes differ by at most one point per level of the recursion (a part of p ranks gets
-/// round(n q / p) points for its first q = p / 2 ranks). Ties along the cut axis are broken by
-/// the point's index, so the result is the same on every rank and every run.
-template <int Dim, class Real>
-std::vector<int> bisect_by_count(std::span<const Vec<Dim, Real>> x, int parts) {
-  require(parts >= 1, "bisect_by_count", "parts", double(parts), "[1, inf)");
+namespace detail {
+/// Recursive coordinate bisection of x into `parts`: each box is cut across its longest extent
+/// where `split(points, n, axis, left, ranks)` says (it may reorder the n point indices and
+/// returns how many go to the first `left` of the box's `ranks`, those first in its order).
+/// Ties along the axis are broken by index, so every rank and run gets the same result.
+template <int Dim, class Real, class Split>
+std::vector<int> bisect(std::span<const Vec<Dim, Real>> x, int parts, Split&& split) {
   std::vector<int> owner(x.size(), 0);
   std::vector<std::uint32_t> idx(x.size());
   std::iota(idx.begin(), idx.end(), 0u);
@@ -56,16 +56,29 @@ std::vector<int> bisect_by_count(std::span<const Vec<Dim, Real>> x, int parts) {
     int axis = 0;
     (hi - lo).maxCoeff(&axis);
     const int left = p.ranks / 2;
-    const std::size_t n = p.last - p.first;
-    const std::size_t k = (n * std::size_t(left) + std::size_t(p.ranks) / 2) / std::size_t(p.ranks);
-    auto* b = idx.data() + p.first;
-    std::nth_element(b, b + k, b + n, [&](std::uint32_t i, std::uint32_t j) {
-      return x[i][axis] < x[j][axis] || (x[i][axis] == x[j][axis] && i < j);
-    });
+    const std::size_t k = split(idx.data() + p.first, p.last - p.first, axis, left, p.ranks);
     todo.push_back({p.first, p.first + k, p.rank, left});
     todo.push_back({p.first + k, p.last, p.rank + left, p.ranks - left});
   }
   return owner;
+}
+}  // namespace detail
+
+/// \brief The rank of every point: recursive coordinate bisection of `x` into `parts` sets
+/// whose sizes differ by at most one point per level of the recursion (a part of p ranks gets
+/// round(n q / p) points for its first q = p / 2 ranks). Ties along the cut axis are broken by
+/// the point's index, so the result is the same on every rank and every run.
+template <int Dim, class Real>
+std::vector<int> bisect_by_count(std::span<const Vec<Dim, Real>> x, int parts) {
+  require(parts >= 1, "bisect_by_count", "parts", double(parts), "[1, inf)");
+  return detail::bisect(
+      x, parts, [&](std::uint32_t* b, std::size_t n, int axis, int left, int ranks) {
+        const std::size_t k = (n * std::size_t(left) + std::size_t(ranks) / 2) / std::size_t(ranks);
+        std::nth_element(b, b + k, b + n, [&](std::uint32_t i, std::uint32_t j) {
+          return x[i][axis] < x[j][axis] || (x[i][axis] == x[j][axis] && i < j);
+        });
+        return k;
+      });
 }
 
 /// \brief Recursive coordinate bisection of `x` into `parts` sets of nearly equal total weight
@@ -82,47 +95,21 @@ std::vector<int> bisect_by_weight(std::span<const Vec<Dim, Real>> x, std::span<c
           fmt::format("one a point ({})", x.size()));
   for (double v : w)
     require(v > 0 && std::isfinite(v), "bisect_by_weight", "weight", v, "(0, inf)");
-  std::vector<int> owner(x.size(), 0);
-  std::vector<std::uint32_t> idx(x.size());
-  std::iota(idx.begin(), idx.end(), 0u);
-  struct Part {
-    std::size_t first, last;
-    int rank, ranks;
-  };
-  std::vector<Part> todo{{0, idx.size(), 0, parts}};
-  while (!todo.empty()) {
-    const Part p = todo.back();
-    todo.pop_back();
-    if (p.ranks == 1 || p.last == p.first) {
-      for (std::size_t k = p.first; k < p.last; ++k) owner[idx[k]] = p.rank;
-      continue;
-    }
-    Vec<Dim, Real> lo = x[idx[p.first]], hi = lo;
-    for (std::size_t k = p.first; k < p.last; ++k) {
-      lo = lo.cwiseMin(x[idx[k]]);
-      hi = hi.cwiseMax(x[idx[k]]);
-    }
-    int axis = 0;
-    (hi - lo).maxCoeff(&axis);
-    const int left = p.ranks / 2;
-    auto* b = idx.data() + p.first;
-    const std::size_t n = p.last - p.first;
-    std::sort(b, b + n, [&](std::uint32_t i, std::uint32_t j) {
-      return x[i][axis] < x[j][axis] || (x[i][axis] == x[j][axis] && i < j);
-    });
-    double total = 0;
-    for (std::size_t k = 0; k < n; ++k) total += w[b[k]];
-    const double share = total * double(left) / double(p.ranks);
-    std::size_t k = 0;
-    for (double run = 0; k < n && run + 0.5 * w[b[k]] < share; ++k) run += w[b[k]];
-    // Enough points on each side for its ranks, while there are enough at all.
-    const std::size_t at_least = std::min<std::size_t>(std::size_t(left), n),
-                      at_most = n - std::min<std::size_t>(std::size_t(p.ranks - left), n);
-    k = at_least <= at_most ? std::clamp(k, at_least, at_most) : at_least;
-    todo.push_back({p.first, p.first + k, p.rank, left});
-    todo.push_back({p.first + k, p.last, p.rank + left, p.ranks - left});
-  }
-  return owner;
+  return detail::bisect(
+      x, parts, [&](std::uint32_t* b, std::size_t n, int axis, int left, int ranks) {
+        std::sort(b, b + n, [&](std::uint32_t i, std::uint32_t j) {
+          return x[i][axis] < x[j][axis] || (x[i][axis] == x[j][axis] && i < j);
+        });
+        double total = 0;
+        for (std::size_t k = 0; k < n; ++k) total += w[b[k]];
+        const double share = total * double(left) / double(ranks);
+        std::size_t k = 0;
+        for (double run = 0; k < n && run + 0.5 * w[b[k]] < share; ++k) run += w[b[k]];
+        // Enough points on each side for its ranks, while there are enough at all.
+        const std::size_t at_least = std::min<std::size_t>(std::size_t(left), n),
+                          at_most = n - std::min<std::size_t>(std::size_t(ranks - left), n);
+        return at_least <= at_most ? std::clamp(k, at_least, at_most) : at_least;
+      });
 }
 
 /// \brief The halo of `rank`: every point owned by another rank within distance `reach` (< reach)

@@ -463,11 +463,13 @@ class Mpi {
     return gather(std::vector<T>{local});
   }
 
-  // One pass's work at particle i: the particle and its pair-list and contact entries.
+  // One pass's work at particle i: the particle and its entries in the pair lists (fixed and
+  // rebuilt) and the contact candidates.
   template <Scheme S>
   static double work_of(const State<S>& st, std::size_t i) {
     double w = 1;
     if (i < st.pairs.particles()) w += st.pairs.end(i) - st.pairs.begin(i);
+    if (i < st.rebuilt_pairs.particles()) w += st.rebuilt_pairs.end(i) - st.rebuilt_pairs.begin(i);
     if (i < st.contact.pairs.particles()) w += st.contact.pairs.end(i) - st.contact.pairs.begin(i);
     return w;
   }
