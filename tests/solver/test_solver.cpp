@@ -879,6 +879,10 @@ TEST_CASE("Migration records rebuild a state that runs on as the original did",
   const auto springs = springs_of(st);
   const auto groups = solver::group_of_bodies(st);
   const std::uint64_t mask = solver::particle_arrays(st);
+  // A distributed run packs the arrays any rank holds: a state fits its own mask, not one that
+  // leaves out an array it holds (the positions, bit 0).
+  CHECK(solver::fits_arrays(st, mask));
+  CHECK_FALSE(solver::fits_arrays(st, mask & ~std::uint64_t(1)));
   // Every particle packed, last first, and rebuilt: the records' order is not the state's.
   std::vector<unsigned char> bytes;
   for (std::size_t i = n; i-- > 0;)

@@ -88,6 +88,24 @@ std::uint64_t particle_arrays(State<S>& st) {
   return mask;
 }
 
+/// \brief Whether the state's arrays fit `mask` (particle_arrays of several states OR-ed: a
+/// distributed run's ranks): each named array holds a value per particle (per entry), each other
+/// one is empty. A rank without particles (without entries) fits whatever the others hold.
+template <Scheme S>
+bool fits_arrays(State<S>& st, std::uint64_t mask) {
+  bool fits = true;
+  int kp = 0, ke = 0;
+  const std::size_t n = st.size(), m = st.pairs.entries();
+  for_each_array(st, [&](auto tag, auto& a) {
+    using Tag = decltype(tag);
+    if constexpr (Tag::extent == field::Extent::particle)
+      fits = fits && (((mask >> kp++) & 1) ? a.size() == n : a.empty());
+    else if constexpr (Tag::extent == field::Extent::entry)
+      fits = fits && (((mask >> (32 + ke++)) & 1) ? a.size() == m : a.empty());
+  });
+  return fits;
+}
+
 namespace detail {
 template <class T>
 void put(std::vector<unsigned char>& out, const T& v) {

@@ -277,11 +277,13 @@ class Mpi {
     for (int q : owner) require(q >= 0 && q < p, "Mpi::migrate", "owner", q, "a rank");
     std::size_t first = 0;  // this rank's first particle in the gathered order
     for (int q = 0; q < r; ++q) first += std::size_t(counts[std::size_t(q)]);
-    // Every rank sends records of the same arrays.
-    const std::uint64_t mask = particle_arrays(st);
-    for (std::uint64_t m : gather(std::vector<std::uint64_t>{mask}))
-      require(m == mask, "Mpi::migrate", "arrays of the ranks' states", double(m),
-              fmt::format("the same on every rank ({:#x})", mask));
+    // Every rank sends records of the same arrays: those any rank holds (a rank without entries,
+    // only particles of bodies that rebuild their lists, has empty spring arrays).
+    std::uint64_t mask = 0;
+    for (std::uint64_t m : gather(std::vector<std::uint64_t>{particle_arrays(st)})) mask |= m;
+    require(fits_arrays(st, mask), "Mpi::migrate",
+            fmt::format("arrays of rank {}'s state ({:#x})", r, particle_arrays(st)), 1,
+            fmt::format("those of every rank ({:#x})", mask));
     // Records to the new owners.
     std::vector<std::vector<unsigned char>> out(static_cast<std::size_t>(p));
     std::vector<int> send_counts(2 * std::size_t(p), 0), recv_counts(2 * std::size_t(p), 0);
