@@ -12,6 +12,7 @@
 #include <string_view>
 #include <utility>
 
+#include <shatter/core/error.hpp>
 #include <shatter/io/json.hpp>
 #include <shatter/observe/checkpoints.hpp>
 #include <shatter/observe/output.hpp>
@@ -81,6 +82,16 @@ inline nlohmann::json scene_options(const std::string& text, const std::string& 
 /// an end time at or before the checkpoint's time, before any work is done. Options named in
 /// `may_differ` are not compared (the conoid's --backing: "both" wrote the checkpoint, one
 /// backing continues it; the scene description in the checkpoint still has to match).
+/// \brief Refuses --checkpoint-every and --restart in a run over more than one MPI rank, by
+/// name: the examples name their checkpoints by step alone (the library writes one file a rank
+/// with io::write_checkpoint, which these options do not yet).
+inline void refuse_checkpoints_under_mpi(const CheckpointOptions& c, int ranks, const char* who) {
+  shatter::require(ranks == 1 || (c.every == 0 && c.restart.empty()), who,
+                   "--checkpoint-every / --restart under MPI", ranks,
+                   "one rank (the example names its checkpoints by step alone; the library "
+                   "writes one file a rank with io::write_checkpoint)");
+}
+
 inline shatter::observe::CheckpointPlan checkpoint_plan(
     const CheckpointOptions& c, const std::string& dir, CLI::App& app, double end_time,
     const char* who, std::initializer_list<std::string_view> may_differ = {}) {

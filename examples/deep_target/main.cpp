@@ -248,10 +248,7 @@ int main(int argc, char** argv) {
             (cfg.spacing * cfg.spacing) * (cfg.half ? 0.5 : 1.0),
         1.5e3, "coarsen --spacing or shrink the bodies");
     cfg.validate();
-    shatter::require(ranks == 1 || (checkpoint.every == 0 && checkpoint.restart.empty()),
-                     "deep_target", "--checkpoint-every / --restart under MPI", ranks,
-                     "one rank (the example names its checkpoints by step alone; the library "
-                     "writes one file a rank with io::write_checkpoint)");
+    sc::refuse_checkpoints_under_mpi(checkpoint, ranks, "deep_target");
     ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "deep_target"));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);

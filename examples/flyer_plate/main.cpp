@@ -527,10 +527,7 @@ int main(int argc, char** argv) {
       shatter::require(o.gauge_depths.empty(), "flyer_plate", "--gauge-depth under MPI",
                        double(o.gauge_depths.size()),
                        "none yet (gauges read one rank's particles)");
-      shatter::require(o.checkpoint.every == 0 && o.checkpoint.restart.empty(), "flyer_plate",
-                       "--checkpoint-every / --restart under MPI", o.checkpoint.every,
-                       "none yet (the example names its checkpoints by step alone; the library "
-                       "writes one file a rank with io::write_checkpoint)");
+      sc::refuse_checkpoints_under_mpi(o.checkpoint, o.ranks, "flyer_plate");
       shatter::require(o.dim != "axisymmetric", "flyer_plate", "--dim axisymmetric under MPI",
                        o.ranks,
                        "one rank (its axis is a symmetry plane, whose mirror ghosts the "

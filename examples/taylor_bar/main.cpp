@@ -198,10 +198,7 @@ int main(int argc, char** argv) {
                            rz ? 1.5e3 : 5e3, "coarsen --spacing");
     }
     cfg.validate();
-    shatter::require(ranks == 1 || (checkpoint.every == 0 && checkpoint.restart.empty()),
-                     "taylor_bar", "--checkpoint-every / --restart under MPI", ranks,
-                     "one rank (the example names its checkpoints by step alone; the library "
-                     "writes one file a rank with io::write_checkpoint)");
+    sc::refuse_checkpoints_under_mpi(checkpoint, ranks, "taylor_bar");
     ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "taylor_bar"));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);

@@ -99,12 +99,7 @@ class SymmetryPlanes {
                 double(d), "(0, inf) m");
       }
     append(ps, false);
-    fixed_ = source_.size();
-    append(ps, true);
-    mirror_kinematics(ps);
-    mirror_stress(ps);
-    changed_ = true;
-    return source_.size();
+    return finish_ghosts(ps);
   }
 
   /// \brief The key of particle j, a real one or a ghost: the creation id of the real particle
@@ -154,12 +149,7 @@ class SymmetryPlanes {
       }
       place(ps, q, first, before);
     }
-    fixed_ = source_.size();
-    append(ps, true);
-    mirror_kinematics(ps);
-    mirror_stress(ps);
-    changed_ = true;
-    return source_.size();
+    return finish_ghosts(ps);
   }
 
   /// \brief After the drift: ghost x, v, m, h, rho from their sources. The ghosts of bodies that
@@ -270,6 +260,17 @@ class SymmetryPlanes {
       }
       place(ps, q, first, before);
     }
+  }
+
+  /// After the ghosts kept for the run: those of bodies that rebuild their list, then every
+  /// ghost's kinematics and stress from its source. Returns the ghosts.
+  std::size_t finish_ghosts(Particles<Dim, Real>& ps) {
+    fixed_ = source_.size();
+    append(ps, true);
+    mirror_kinematics(ps);
+    mirror_stress(ps);
+    changed_ = true;
+    return source_.size();
   }
 
   /// The ghosts [before, source_.size()) of plane q, at the end of the first `first` particles.
