@@ -78,10 +78,11 @@ std::map<SpringKey, std::uint16_t> springs_by_id(const solver::State<Springs2>& 
 }
 // Per interface spring: rest length, strength, status, and whether its mate is the same pair
 // from the other end and its row's first spring is in the same row (both kept by q, which a
-// re-sort does not change).
-std::map<SpringKey, std::tuple<float, float, std::uint8_t, bool>> interfaces_by_id(
-    const solver::State<Springs2>& st) {
-  std::map<SpringKey, std::tuple<float, float, std::uint8_t, bool>> out;
+// re-sort does not change), its opening and its onset vector.
+using InterfaceSpring = std::tuple<float, float, std::uint8_t, bool, float, double, double>;
+template <class St>
+std::map<SpringKey, InterfaceSpring> interfaces_by_id(const St& st) {
+  std::map<SpringKey, InterfaceSpring> out;
   const auto& sp = st.springs;
   for (std::size_t q = 0; q < sp.iface_entry.size(); ++q) {
     const auto k = sp.iface_entry[q];
@@ -89,8 +90,13 @@ std::map<SpringKey, std::tuple<float, float, std::uint8_t, bool>> interfaces_by_
     const auto km = sp.iface_entry[sp.iface_mate[q]];
     const bool links = st.entry_row[km] == j && st.pairs.index[km] == i &&
                        st.entry_row[sp.iface_entry[sp.iface_first[q]]] == i;
-    out[{st.particles.id[i], st.particles.id[j]}] = {sp.iface_r0[q], sp.iface_strength[q],
-                                                     sp.iface_status[q], links};
+    out[{st.particles.id[i], st.particles.id[j]}] = {sp.iface_r0[q],
+                                                     sp.iface_strength[q],
+                                                     sp.iface_status[q],
+                                                     links,
+                                                     sp.iface_gap[q],
+                                                     double(sp.iface_onset[2 * q]),
+                                                     double(sp.iface_onset[2 * q + 1])};
   }
   return out;
 }
@@ -850,12 +856,20 @@ struct Jh2 : SchemeDefaults<2> {
   using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
   using Bonds = bond::PseudoSpring<bond::MeanDamage>;
 };
-Simulation<Jh2> jh_impact() {
+// A flyer at 900 m/s on a SiC target; `bonded`: the target is two layers bonded by a weak
+// cohesive interface across the shot (tile and backing), which softens and breaks in the impact.
+Simulation<Jh2> jh_impact(bool bonded = false) {
   Simulation<Jh2> sim;
   const auto jh1 = material::presets::sic_jh1();
-  sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(3e-3, 3e-3), 1e-4), jh1);
+  if (bonded) {
+    sim.add_body(scene::box_body<2>("tile", Vec<2>(0, 0), Vec<2>(1.5e-3, 3e-3), 1e-4), jh1);
+    sim.add_body(scene::box_body<2>("backing", Vec<2>(1.5e-3, 0), Vec<2>(3e-3, 3e-3), 1e-4), jh1);
+  } else {
+    sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(3e-3, 3e-3), 1e-4), jh1);
+  }
   sim.add_body(
       scene::box_body<2>("flyer", Vec<2>(-1e-3, 1e-3), Vec<2>(0, 2e-3), 1e-4, Vec<2>(900, 0)), jh1);
+  if (bonded) sim.bond_bodies(0, 1, bond::CohesiveLaw{100e6, 60e6, 2.0, 0.4});
   sim.initialise();
   for (int k = 0; k < 60; ++k) sim.step();  // into the impact: damage and failed springs
   return sim;
@@ -871,12 +885,18 @@ std::map<SpringKey, Spring> springs_of(const solver::State<Jh2>& st) {
 }
 }  // namespace
 
-TEST_CASE("Migration records rebuild a state that runs on as the original did",
-          "[solver][decomposition]") {
-  auto a = jh_impact(), b = jh_impact();
+namespace {
+void check_migration_round_trip(bool bonded) {
+  auto a = jh_impact(bonded), b = jh_impact(bonded);
   auto& st = b.state();
   const std::size_t n = st.owned();
   const auto springs = springs_of(st);
+  const auto faces = interfaces_by_id(st);
+  if (bonded) {  // the interface has springs in every state: bonded, softening, broken
+    std::set<std::uint8_t> seen;
+    for (const auto& [key, f] : faces) seen.insert(std::get<2>(f));
+    CHECK(seen.size() == 3);
+  }
   const auto groups = solver::group_of_bodies(st);
   const std::uint64_t mask = solver::particle_arrays(st);
   // A distributed run packs the arrays any rank holds: a state fits its own mask, not one that
@@ -890,7 +910,7 @@ TEST_CASE("Migration records rebuild a state that runs on as the original did",
                         solver::CreationIdKey<Jh2>{st});
   // A cut record is refused by name.
   {
-    auto c = jh_impact();
+    auto c = jh_impact(bonded);
     const std::vector<unsigned char> cut(bytes.begin(), bytes.end() - 3);
     CHECK_THROWS_AS(solver::unpack_records(c.state(), std::span<const unsigned char>(cut), n, mask,
                                            std::span<const std::uint32_t>(groups)),
@@ -917,6 +937,9 @@ TEST_CASE("Migration records rebuild a state that runs on as the original did",
   }
   CHECK(same == n);
   CHECK(springs_of(st) == springs);
+  // Interface springs by id pair: their state, and their links (mate, row's first) made again.
+  CHECK(interfaces_by_id(st) == faces);
+  CHECK(st.springs.iface_entry.size() == a.state().springs.iface_entry.size());
   double dmax = 0;
   for (float d : db) dmax = std::max(dmax, double(d));
   CHECK(dmax > 0.5);  // the state that moved was damaged
@@ -944,4 +967,18 @@ TEST_CASE("Migration records rebuild a state that runs on as the original did",
   CHECK(dv < 1e-10);
   CHECK(b.broken_springs() == a.broken_springs());
   CHECK(b.step_count() == a.step_count());
+  std::size_t broken_a = 0, broken_b = 0;
+  for (auto v : a.state().springs.iface_status) broken_a += v == bond::InterfaceStatus::broken;
+  for (auto v : st.springs.iface_status) broken_b += v == bond::InterfaceStatus::broken;
+  CHECK(broken_b == broken_a);
+}
+}  // namespace
+
+TEST_CASE("Migration records rebuild a state that runs on as the original did",
+          "[solver][decomposition]") {
+  check_migration_round_trip(false);
+}
+
+TEST_CASE("Migration records carry the springs of a bonded interface", "[solver][decomposition]") {
+  check_migration_round_trip(true);
 }

@@ -20,6 +20,36 @@ inline const Interface* find_interface(const std::vector<Interface>& faces, std:
   return nullptr;
 }
 
+/// \brief The index arrays of the interface springs from their entries (s.iface_entry, in
+/// increasing entry order, and `entry_row`): the first spring of each spring's row (the springs
+/// of a row are consecutive) and its mate, the spring (j, i) of the same pair; none (-1) when j
+/// has no row (a ghost: a symmetry ghost, whose forces are its source's mirrored, or a halo
+/// ghost of a distributed run, whose row is on its owner's rank).
+template <class Real>
+void link_interface_springs(const neighbour::PairList& pairs,
+                            const std::vector<std::uint32_t>& entry_row, SpringState<Real>& s) {
+  const std::size_t n = s.iface_entry.size();
+  s.iface_first.resize(n);
+  s.iface_mate.resize(n);
+  std::vector<std::uint32_t> q_of_entry(n == 0 ? 0 : pairs.entries(), std::uint32_t(-1));
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t k = s.iface_entry[q];
+    q_of_entry[k] = std::uint32_t(q);
+    s.iface_first[q] = q > 0 && entry_row[s.iface_entry[q - 1]] == entry_row[k]
+                           ? s.iface_first[q - 1]
+                           : std::uint32_t(q);
+  }
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t k = s.iface_entry[q], i = entry_row[k], j = pairs.index[k];
+    s.iface_mate[q] = std::uint32_t(-1);
+    if (j >= pairs.particles()) continue;
+    const auto* b = pairs.index.data() + pairs.begin(j);
+    const auto* e = pairs.index.data() + pairs.end(j);
+    const auto* it = std::lower_bound(b, e, i);
+    if (it != e && *it == i) s.iface_mate[q] = q_of_entry[std::size_t(it - pairs.index.data())];
+  }
+}
+
 /// \brief Springs for every entry of the fixed list `pairs` at full interaction, the count of
 /// springs per particle at t = 0, and the interface springs (entries joining two bodies bonded
 /// by `faces`) with their rest lengths and strengths. `entry_row` gets the row of every entry
@@ -46,9 +76,6 @@ void init_springs(const Particles<Dim, Real>& ps, const neighbour::PairList& pai
       if (ps.body[i] == ps.body[j]) continue;
       const Interface* f = find_interface(faces, ps.body[i], ps.body[j]);
       const CohesiveLaw law = f ? f->law : CohesiveLaw{};
-      const std::uint32_t q = std::uint32_t(s.iface_entry.size());
-      s.iface_first.push_back(q > 0 && entry_row[s.iface_entry[q - 1]] == i ? s.iface_first[q - 1]
-                                                                            : q);
       s.iface_entry.push_back(k);
       s.iface_r0.push_back(float((ps.x[i] - ps.x[j]).norm()));
       s.iface_strength.push_back(float(law.strength));
@@ -60,20 +87,7 @@ void init_springs(const Particles<Dim, Real>& ps, const neighbour::PairList& pai
     }
   }
   s.iface_onset.assign(s.iface_entry.size() * Dim, Real(0));
-  // The mate of each interface spring: the entry (j, i) of the same pair; none (-1) when j
-  // has no row (a symmetry ghost, whose forces are its source's mirrored).
-  s.iface_mate.resize(s.iface_entry.size());
-  std::vector<std::uint32_t> q_of_entry(faces.empty() ? 0 : pairs.entries(), std::uint32_t(-1));
-  for (std::size_t q = 0; q < s.iface_entry.size(); ++q) q_of_entry[s.iface_entry[q]] = q;
-  for (std::size_t q = 0; q < s.iface_entry.size(); ++q) {
-    const std::uint32_t k = s.iface_entry[q], i = entry_row[k], j = pairs.index[k];
-    s.iface_mate[q] = std::uint32_t(-1);
-    if (j >= pairs.particles()) continue;
-    const auto* b = pairs.index.data() + pairs.begin(j);
-    const auto* e = pairs.index.data() + pairs.end(j);
-    const auto* it = std::lower_bound(b, e, i);
-    if (it != e && *it == i) s.iface_mate[q] = q_of_entry[std::size_t(it - pairs.index.data())];
-  }
+  link_interface_springs(pairs, entry_row, s);
 }
 
 }  // namespace shatter::bond

@@ -231,27 +231,41 @@ std::size_t update_springs(const PseudoSpring<Rule>& bonds, const Particles<Dim,
   });
 }
 
-/// \brief Interface springs: the cohesive law of each (see CohesiveLaw). Both ends of a pair
-/// compute the same factor from the same numbers (the normal and the opening change sign with
-/// the end, the traction and the effective opening do not). Returns the springs broken in
-/// this call (each counted from both ends), which make new contact pairs.
+/// \brief The interface normal at each particle (ps.size() values): the sum of the unit vectors
+/// to its unbroken partners across the interface (normal to a flat interface, whatever mix of
+/// direct and diagonal pairs it has), in the order of its row; zero at a particle without
+/// interface springs, and at ghosts, which have no rows (a distributed run fills its halo
+/// ghosts' from their owners before update_interfaces reads them).
+template <int Dim, class Real>
+std::vector<Vec<Dim, Real>> interface_normals(const Particles<Dim, Real>& ps,
+                                              const neighbour::PairList& pairs,
+                                              const std::vector<std::uint32_t>& row_of_entry,
+                                              const SpringState<Real>& s) {
+  using V = Vec<Dim, Real>;
+  std::vector<V> normal(ps.size(), V::Zero());
+  for (std::size_t q = 0; q < s.iface_entry.size(); ++q) {
+    if (s.iface_status[q] == InterfaceStatus::broken) continue;
+    const std::uint32_t k = s.iface_entry[q];
+    const std::uint32_t i = row_of_entry[k];
+    const V d = ps.x[pairs.index[k]] - ps.x[i];
+    normal[i] += d / d.norm();
+  }
+  return normal;
+}
+
+/// \brief Interface springs: the cohesive law of each (see CohesiveLaw), with the particles'
+/// interface normals `normal` (interface_normals). Both ends of a pair compute the same factor
+/// from the same numbers (the normal and the opening change sign with the end, the traction and
+/// the effective opening do not). Returns the springs broken in this call (each counted from
+/// both ends), which make new contact pairs.
 template <int Dim, class Real>
 std::size_t update_interfaces(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                               const std::vector<std::uint32_t>& row_of_entry,
-                              const std::vector<float>& damage, SpringState<Real>& s) {
+                              const std::vector<float>& damage, SpringState<Real>& s,
+                              const std::vector<Vec<Dim, Real>>& normal) {
   using V = Vec<Dim, Real>;
   using F = sph::PairFactor;
   const std::size_t n = s.iface_entry.size();
-  // The interface normal at each interface particle: the sum of the unit vectors to its
-  // unbroken partners across the interface (normal to a flat interface, whatever mix of direct
-  // and diagonal pairs it has), accumulated at the row's first spring.
-  std::vector<V> normal(n, V::Zero());
-  for (std::size_t q = 0; q < n; ++q) {
-    if (s.iface_status[q] == InterfaceStatus::broken) continue;
-    const std::uint32_t k = s.iface_entry[q];
-    const V d = ps.x[pairs.index[k]] - ps.x[row_of_entry[k]];
-    normal[s.iface_first[q]] += d / d.norm();
-  }
   return parallel_count<std::size_t>(0, n, [&](std::size_t q) -> std::size_t {
     const std::uint32_t k = s.iface_entry[q];
     auto brk = [&] {
@@ -267,11 +281,10 @@ std::size_t update_interfaces(const Particles<Dim, Real>& ps, const neighbour::P
     if (damage[i] >= 1.0f || damage[j] >= 1.0f) return brk();
     const V d = ps.x[i] - ps.x[j];
     // N from i's side into j's: the difference of the two ends' normals (exactly -N at the
-    // other end); i's own normal when j has no row (a symmetry ghost: the mirrored pair is
-    // computed from the mirrored normal); the pair's own direction if they cancel.
-    const std::uint32_t mate = s.iface_mate[q];
-    V N = normal[s.iface_first[q]];
-    if (mate != std::uint32_t(-1)) N -= normal[s.iface_first[mate]];
+    // other end, on this rank or j's); i's own normal when j's is zero (a symmetry ghost: the
+    // mirrored pair is computed from the mirrored normal); the pair's own direction if they
+    // cancel.
+    V N = normal[i] - normal[j];
     const Real nn = N.norm();
     N = nn > 0 ? V(N / nn) : V(-d / d.norm());
     const Real sigma_c = Real(s.iface_strength[q]);
@@ -301,6 +314,15 @@ std::size_t update_interfaces(const Particles<Dim, Real>& ps, const neighbour::P
     s.f[k] = std::max<F::Stored>(1, F::pack(Real(1) - gap / delta_c));
     return 0;
   });
+}
+
+/// \brief update_interfaces on one process: the normals from the particles' own rows.
+template <int Dim, class Real>
+std::size_t update_interfaces(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
+                              const std::vector<std::uint32_t>& row_of_entry,
+                              const std::vector<float>& damage, SpringState<Real>& s) {
+  return update_interfaces(ps, pairs, row_of_entry, damage, s,
+                           interface_normals(ps, pairs, row_of_entry, s));
 }
 
 }  // namespace shatter::bond

@@ -10,9 +10,12 @@
 // one per particle (in for_each_array order; `particle_arrays` says which), the particle's model
 // state (its body's material group), and with fixed connectivity its row: the entry count, the
 // partners' keys (creation ids; a mirror ghost's adds its planes), then every per-entry array's
-// values entry by entry (spring factor, rest length, status). Creation ids are the global ids: a
-// spring is found again from either end after its particles have moved to other ranks, with its
-// damage.
+// values entry by entry (spring factor, rest length, status), and with bonded interfaces the
+// state of each interface spring of the row (its place in the row, then its rest length, law,
+// status, opening and onset vector). Creation ids are the global ids: a spring is found again
+// from either end after its particles have moved to other ranks, with its damage; the index
+// arrays of the interface springs (entry, row's first, mate) and the rows of the entries are
+// made again on arrival (bond::link_interface_springs).
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -25,6 +28,7 @@
 
 #include <fmt/format.h>
 
+#include "shatter/bond/connectivity.hpp"
 #include "shatter/core/error.hpp"
 #include "shatter/solver/state.hpp"
 
@@ -56,10 +60,13 @@ std::vector<std::uint32_t> group_of_bodies(State<S>& st) {
 
 /// Bit of particle_arrays' mask that says the state has rows of a fixed interaction list.
 inline constexpr int fixed_rows_bit = 63;
+/// Bit that says the rows carry interface springs (a scene with bonded interfaces).
+inline constexpr int interface_springs_bit = 62;
 
 /// \brief Which arrays of the registry hold one value per particle (bit k: the k-th array of
 /// particle extent in for_each_array order), which one value per pair-list entry (bit 32 + k:
-/// the k-th of entry extent), and whether there is a fixed interaction list (fixed_rows_bit). An
+/// the k-th of entry extent), whether there is a fixed interaction list (fixed_rows_bit) and
+/// whether its rows carry interface springs (interface_springs_bit). An
 /// array of either extent must be full or empty: one of another length is refused by name, so
 /// no record silently leaves it behind.
 template <Scheme S>
@@ -76,15 +83,18 @@ std::uint64_t particle_arrays(State<S>& st) {
       if (!a.empty()) mask |= std::uint64_t(1) << kp;
       ++kp;
     } else if constexpr (Tag::extent == field::Extent::entry) {
-      require(ke < 31, "migration", "per-entry arrays", double(ke + 1), "[0, 31]");
+      require(ke < 30, "migration", "per-entry arrays", double(ke + 1), "[0, 30]");
       require(a.empty() || a.size() == m, "migration", std::string(Tag::label) + " values",
               double(a.size()), fmt::format("0 or one a pair-list entry ({})", m));
       if (!a.empty() && m > 0) mask |= std::uint64_t(1) << (32 + ke);
       ++ke;
     }
   });
-  if (S::Interaction::fixed && st.pairs.offset.size() == n + 1)
+  if (S::Interaction::fixed && st.pairs.offset.size() == n + 1) {
     mask |= std::uint64_t(1) << fixed_rows_bit;
+    if (S::Bonds::enabled && !st.interfaces.empty())
+      mask |= std::uint64_t(1) << interface_springs_bit;
+  }
   return mask;
 }
 
@@ -125,6 +135,27 @@ template <class Groups, class F>
 void for_each_group_indexed(Groups& groups, F&& f) {
   std::uint32_t k = 0;
   for_each_group(groups, [&](auto& g) { f(g, k++); });
+}
+
+// The state arrays of the interface springs: every array of interface extent but the index
+// arrays made again on arrival. The onset vector has Dim values a spring.
+template <class Tag>
+inline constexpr bool interface_state =
+    Tag::extent == field::Extent::interface && !std::is_same_v<Tag, field::InterfaceEntry> &&
+    !std::is_same_v<Tag, field::InterfaceFirst> && !std::is_same_v<Tag, field::InterfaceMate>;
+template <class Tag, int Dim>
+inline constexpr std::size_t interface_width = std::is_same_v<Tag, field::InterfaceOnset> ? Dim : 1;
+
+// Bytes of one interface spring's state.
+template <Scheme S>
+std::size_t interface_bytes(State<S>& st) {
+  std::size_t bytes = 0;
+  for_each_array(st, [&](auto tag, auto& a) {
+    using Tag = decltype(tag);
+    using T = typename std::remove_reference_t<decltype(a)>::value_type;
+    if constexpr (interface_state<Tag>) bytes += interface_width<Tag, S::dim> * sizeof(T);
+  });
+  return bytes;
 }
 
 // Bytes of a model state of the group with flat index k (0 for models with an empty state).
@@ -177,6 +208,23 @@ void pack_record(State<S>& st, std::size_t i, std::uint64_t mask,
         if ((mask >> (32 + ke++)) & 1) detail::put(out, a[k]);
     });
   }
+  if (!((mask >> interface_springs_bit) & 1)) return;
+  // The row's interface springs: consecutive, in increasing entry order.
+  if constexpr (S::Bonds::enabled) {
+    const auto& entry = st.springs.iface_entry;
+    const auto q0 = std::size_t(std::lower_bound(entry.begin(), entry.end(), b) - entry.begin());
+    const auto q1 = std::size_t(std::lower_bound(entry.begin(), entry.end(), e) - entry.begin());
+    detail::put(out, std::uint32_t(q1 - q0));
+    for (std::size_t q = q0; q < q1; ++q) {
+      detail::put(out, std::uint32_t(entry[q] - b));
+      for_each_array(st, [&](auto tag, auto& a) {
+        using Tag = decltype(tag);
+        if constexpr (detail::interface_state<Tag>)
+          for (std::size_t c = 0; c < detail::interface_width<Tag, S::dim>; ++c)
+            detail::put(out, a[q * detail::interface_width<Tag, S::dim> + c]);
+      });
+    }
+  }
 }
 
 /// \brief The rows of particles rebuilt from records, their partners still as creation ids
@@ -186,6 +234,10 @@ struct KeyedRows {
   std::vector<std::uint64_t> partner;    ///< key of each entry's partner (creation id, planes)
   std::vector<unsigned char> values;     ///< each entry's per-entry values, `entry_bytes` each
   std::size_t entry_bytes = 0;
+  /// The interface springs: the (keyed) entry of each, and its state, `interface_bytes` each.
+  std::vector<std::uint32_t> interface_entry;
+  std::vector<unsigned char> interface_values;
+  std::size_t interface_bytes = 0;
   std::size_t rows() const { return offset.size() - 1; }
 };
 
@@ -199,6 +251,8 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
                          std::uint64_t mask, std::span<const std::uint32_t> group_of_body) {
   // Where each record starts, and its body and id (to sort them).
   std::size_t per_particle = 0, entry_bytes = 0, body_at = 0, id_at = 0;
+  const bool faces = (mask >> interface_springs_bit) & 1;
+  const std::size_t face_bytes = faces ? detail::interface_bytes(st) : 0;
   {
     int kp = 0, ke = 0;
     for_each_array(st, [&](auto tag, auto& a) {
@@ -239,6 +293,13 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
       const unsigned char* q = in.data() + at;
       const std::uint32_t len = detail::take<std::uint32_t>(q);
       at += sizeof(std::uint32_t) + std::size_t(len) * (sizeof(std::uint64_t) + entry_bytes);
+      if (faces) {
+        require(at + sizeof(std::uint32_t) <= in.size(), "migration", "record bytes",
+                double(in.size()), "a whole record for every particle sent");
+        const unsigned char* c = in.data() + at;
+        const std::uint32_t springs = detail::take<std::uint32_t>(c);
+        at += sizeof(std::uint32_t) + std::size_t(springs) * (sizeof(std::uint32_t) + face_bytes);
+      }
     }
     require(at == in.size(), "migration", "record bytes", double(in.size()),
             fmt::format("the records' own length ({})", at));
@@ -299,6 +360,7 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
   // Rows, still keyed.
   KeyedRows rows;
   rows.entry_bytes = entry_bytes;
+  rows.interface_bytes = face_bytes;
   rows.offset.resize(count + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
     const unsigned char* q = in.data() + rec[order[k]].rows_at;
@@ -306,6 +368,17 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
     rows.offset[k + 1] = rows.offset[k] + len;
     for (std::uint32_t e = 0; e < len; ++e) rows.partner.push_back(detail::take<std::uint64_t>(q));
     rows.values.insert(rows.values.end(), q, q + std::size_t(len) * entry_bytes);
+    if (!faces) continue;
+    q += std::size_t(len) * entry_bytes;
+    const std::uint32_t springs = detail::take<std::uint32_t>(q);
+    for (std::uint32_t t = 0; t < springs; ++t) {
+      const std::uint32_t at = detail::take<std::uint32_t>(q);
+      require(at < len, "migration", "place of an interface spring in its row", double(at),
+              fmt::format("[0, {})", len));
+      rows.interface_entry.push_back(rows.offset[k] + at);
+      rows.interface_values.insert(rows.interface_values.end(), q, q + face_bytes);
+      q += face_bytes;
+    }
   }
   st.ghosts = 0;
   st.pairs = {};
@@ -326,6 +399,45 @@ void resize_particle_arrays(State<S>& st, std::size_t n, std::uint64_t mask) {
       if ((mask >> kp++) & 1) a.resize(n);
   });
 }
+
+namespace detail {
+// The interface springs of restored rows, `from` the keyed entry of each entry: their state in
+// increasing entry order, each entry's row, and the index arrays (bond::link_interface_springs).
+template <Scheme S>
+void restore_interfaces(State<S>& st, const KeyedRows& rows, std::uint64_t mask,
+                        const std::vector<std::uint32_t>& from) {
+  if (!((mask >> interface_springs_bit) & 1)) return;
+  auto& sp = st.springs;
+  std::vector<std::uint32_t> to(from.size());  // keyed entry -> entry
+  for (std::uint32_t k = 0; k < from.size(); ++k) to[from[k]] = k;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> springs;  // (entry, keyed spring)
+  for (std::uint32_t t = 0; t < rows.interface_entry.size(); ++t)
+    springs.emplace_back(to[rows.interface_entry[t]], t);
+  std::sort(springs.begin(), springs.end());
+  const std::size_t n = springs.size();
+  sp.iface_entry.resize(n);
+  for (std::size_t q = 0; q < n; ++q) sp.iface_entry[q] = springs[q].first;
+  std::size_t off = 0;
+  for_each_array(st, [&](auto tag, auto& a) {
+    using Tag = decltype(tag);
+    using T = typename std::remove_reference_t<decltype(a)>::value_type;
+    if constexpr (interface_state<Tag>) {
+      constexpr std::size_t w = interface_width<Tag, S::dim>;
+      a.resize(n * w);
+      for (std::size_t q = 0; q < n; ++q)
+        std::memcpy(static_cast<void*>(&a[q * w]),
+                    rows.interface_values.data() +
+                        std::size_t(springs[q].second) * rows.interface_bytes + off,
+                    w * sizeof(T));
+      off += w * sizeof(T);
+    }
+  });
+  st.entry_row.assign(st.pairs.entries(), 0);
+  for (std::uint32_t i = 0; i < rows.rows(); ++i)
+    for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k) st.entry_row[k] = i;
+  bond::link_interface_springs(st.pairs, st.entry_row, sp);
+}
+}  // namespace detail
 
 /// \brief The fixed interaction list from keyed rows (rows.rows() == st.owned()): each partner's
 /// key becomes the index of the particle (owned or ghost) whose `key(j)` it is, each row is
@@ -383,6 +495,7 @@ void restore_rows(State<S>& st, const KeyedRows& rows, std::uint64_t mask, const
       ++ke;
     }
   });
+  if constexpr (S::Bonds::enabled) detail::restore_interfaces(st, rows, mask, from);
 }
 
 }  // namespace shatter::solver

@@ -35,8 +35,9 @@
 // from the modelled side); the keys of the t = 0 mirrors of the whole scene are kept, and a
 // migration makes exactly those again (boundary::SymmetryPlanes::remake_ghosts). Bodies that
 // rebuild their neighbour list every step (sph::PerBody with ListKind::all, ordinary SPH) find
-// their pairs in the halo like contact does, so the same travel check keeps it complete. Not
-// yet: bonded interfaces, refused with a message.
+// their pairs in the halo like contact does, so the same travel check keeps it complete. Bonded
+// interfaces: each end of an interface spring reads the other's interface normal, which the step
+// exchanges for the halo ghosts (solver::update_bonds); their springs migrate with their rows.
 // Checkpoints: one file a rank (io::write_checkpoint with a path of the rank's own), restarted on
 // as many ranks (serialize_layout); on another rank count they are refused.
 #include <mpi.h>
@@ -187,8 +188,6 @@ class Mpi {
     const int p = ranks(), r = rank();
     require(st.ghosts == 0, "Mpi", "ghosts before the decomposition", double(st.ghosts),
             "none (mirror ghosts are made after it)");
-    require(st.interfaces.empty(), "Mpi", "bonded interfaces under MPI",
-            double(st.interfaces.size()), "none yet (not implemented)");
     require(halo_margin >= 0 && std::isfinite(halo_margin), "Mpi", "halo margin", halo_margin,
             "[0, inf)", "m");
     const auto& x = st.particles.x;

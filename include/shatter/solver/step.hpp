@@ -285,13 +285,19 @@ void old_stress_power(State<S>& st, typename S::Real dt) {
 /// springs. Broken springs make new fragment pairs, so the contact candidates are searched
 /// again.
 template <Scheme S>
-void update_bonds(State<S>& st, const Policies<S>& pol) {
+void update_bonds(State<S>& st, Policies<S>& pol) {
   if constexpr (S::Bonds::enabled) {
     const auto& damage = st.template get<field::Damage>();
     if (bond::update_springs(pol.bonds, st.particles, st.pairs, damage, st.springs) > 0)
       st.contact.invalidate();
-    if (!st.springs.iface_entry.empty() &&
-        bond::update_interfaces(st.particles, st.pairs, st.entry_row, damage, st.springs) > 0)
+    if (st.interfaces.empty()) return;
+    // Each end of a pair needs the other's interface normal: a halo ghost's comes from its
+    // owner (one exchange a step, only in scenes with bonded interfaces).
+    auto normal = bond::interface_normals(st.particles, st.pairs, st.entry_row, st.springs);
+    if constexpr (requires { pol.communication.exchange_array(normal); })
+      pol.communication.exchange_array(normal);
+    if (bond::update_interfaces(st.particles, st.pairs, st.entry_row, damage, st.springs, normal) >
+        0)
       st.contact.invalidate();
   }
 }
