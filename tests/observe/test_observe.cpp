@@ -667,6 +667,45 @@ TEST_CASE("A lattice with two crossing cuts gives four fragments", "[observe]") 
   CHECK(mixed == 0);  // same fragment exactly when same quadrant
 }
 
+TEST_CASE("Fragments of equal mass are ordered by creation id whatever the storage order",
+          "[observe]") {
+  // 16 x 16 particles cut at x = y = 8 s: four 8 x 8 quarters of exactly equal (dyadic) mass.
+  // Their order is by smallest creation id: the quarter of id 0, then of ids 8, 128 and 136.
+  // Stored in reverse, the first particle is the last quarter's; the order and the labels by
+  // creation id must not change.
+  Lattice lat(16, 16);
+  auto quarter = [](const Vec<2>& x) { return int(x[0] >= 8 * s_dy) + 2 * int(x[1] >= 8 * s_dy); };
+  auto label = [&](const Particles<2>& ps, const neighbour::PairList& pl) {
+    return observe::label_fragments(ps, ps.size(), pl,
+                                    [&](std::size_t i, std::uint32_t j, std::uint32_t) {
+                                      return quarter(ps.x[i]) == quarter(ps.x[j]);
+                                    });
+  };
+  const auto a = label(lat.ps, lat.pairs);
+  Particles<2> rev = lat.ps;
+  std::vector<std::uint32_t> order(rev.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = std::uint32_t(order.size() - 1 - k);
+  rev.permute(order);
+  neighbour::PairList rev_pairs;
+  neighbour::BruteForce<2>{}.find(std::span<const Vec<2>>(rev.x), 1.5 * s_dy, rev_pairs,
+                                  neighbour::detail::AcceptAll{});
+  const auto b = label(rev, rev_pairs);
+  REQUIRE(a.fragments.size() == 4);
+  REQUIRE(b.fragments.size() == 4);
+  for (int q = 0; q < 4; ++q) {
+    CHECK(a.fragments[q].mass == b.fragments[q].mass);  // dyadic: exact in any order
+    CHECK(quarter(a.fragments[q].centroid) == q);
+    CHECK(quarter(b.fragments[q].centroid) == q);
+  }
+  std::size_t differ = 0, misplaced = 0;
+  for (std::size_t k = 0; k < rev.size(); ++k) {
+    differ += b.label[k] != a.label[rev.id[k]];  // lat.ps stores id k at k
+    misplaced += int(b.label[k]) != quarter(rev.x[k]);
+  }
+  CHECK(differ == 0);
+  CHECK(misplaced == 0);
+}
+
 TEST_CASE("Isolated particles are single fragments and ghosts never join", "[observe]") {
   Lattice lat(8, 8);
   auto& ps = lat.ps;

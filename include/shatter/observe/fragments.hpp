@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Fragments of a broken body (connected components of the pairs that still join), their size
-// distribution, and the conoid of a struck ceramic tile with the half-angle of its cone crack.
+// Fragments of a broken body (connected components of the pairs that still join; across MPI
+// ranks too), their size distribution, and the conoid of a struck ceramic tile with the half-angle
+// of its cone crack.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -12,6 +13,8 @@
 #include <span>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/core/error.hpp"
@@ -37,7 +40,8 @@ struct Fragment {
 };
 
 /// \brief Every fragment of a particle set: `label[i]` is the fragment of owned particle i, an
-/// index into `fragments`, which are sorted by mass, heaviest first.
+/// index into `fragments`, which are sorted by mass, heaviest first (equal masses by their
+/// smallest creation id).
 template <int Dim>
 struct FragmentSet {
   std::vector<std::uint32_t> label;
@@ -53,6 +57,7 @@ class DisjointSets {
   explicit DisjointSets(std::size_t n) : parent_(n), size_(n, 1) {
     std::iota(parent_.begin(), parent_.end(), std::uint32_t(0));
   }
+  std::size_t size() const { return parent_.size(); }
   std::uint32_t find(std::uint32_t i) {
     std::uint32_t root = i;
     while (parent_[root] != root) root = parent_[root];
@@ -80,66 +85,204 @@ class DisjointSets {
 template <class Joined>
 concept JoinPredicate = std::predicate<Joined&, std::size_t, std::uint32_t, std::uint32_t>;
 
-/// Joins i and j for every entry k of row i with joined(i, j, k), both owned and of one body.
-/// Rows past the list's end have no entries (a list that holds only some bodies' rows).
-template <int Dim, class Real, JoinPredicate Joined>
+/// Joins i and j for every entry k of row i with joined(i, j, k), i owned, j below `reach` and
+/// of i's body. Particles [owned, reach) are other ranks' particles held here (the halo; none on
+/// one process): they join like owned ones, and each owned row with an entry of its body among
+/// them is handed to on_halo(i), once. Rows past the list's end have no entries (a list that
+/// holds only some bodies' rows).
+template <int Dim, class Real, JoinPredicate Joined, class OnHalo>
 void join_rows(DisjointSets& sets, const Particles<Dim, Real>& ps, std::size_t owned,
-               const neighbour::PairList& pairs, Joined& joined) {
+               std::size_t reach, const neighbour::PairList& pairs, Joined& joined,
+               OnHalo&& on_halo) {
   const std::size_t rows = std::min(owned, pairs.particles());
-  for (std::size_t i = 0; i < rows; ++i)
+  for (std::size_t i = 0; i < rows; ++i) {
+    bool halo = false;
     for (std::uint32_t k = pairs.begin(i); k < pairs.end(i); ++k) {
       const std::uint32_t j = pairs.index[k];
-      // Ghosts are images of owned particles, and fragments are per body.
-      if (j >= owned || ps.body[i] != ps.body[j]) continue;
+      // Ghosts past the halo are images of owned particles, and fragments are per body.
+      if (j >= reach || ps.body[i] != ps.body[j]) continue;
+      halo |= j >= owned;
       if (joined(i, j, k)) sets.unite(std::uint32_t(i), j);
     }
+    if (halo) on_halo(i);
+  }
 }
 
-/// The fragments of the sets, heaviest first; equal masses keep the order of their first
-/// particle, so the labels do not depend on the sort's implementation.
+/// A fragment's particles on one rank: the sums its Fragment is made of, and its key, the
+/// smallest creation id among them (the same on any rank count and in any storage order).
+template <int Dim>
+struct Piece {
+  std::uint32_t key = 0;
+  std::uint16_t body = 0;
+  std::size_t particles = 0;
+  double mass = 0;                                 ///< [kg] (2D: kg/m)
+  Vec<Dim, double> mx = Vec<Dim, double>::Zero();  ///< sum of m x [kg m]
+  Vec<Dim, double> mv = Vec<Dim, double>::Zero();  ///< momentum [kg m/s]
+  void add(const Piece& o) {
+    key = std::min(key, o.key);
+    particles += o.particles;
+    mass += o.mass;
+    mx += o.mx;
+    mv += o.mv;
+  }
+};
+
+/// The owned particles' pieces, one a set that holds an owned particle, in the order of their
+/// first particle; piece[i] is owned particle i's.
 template <int Dim, class Real>
-FragmentSet<Dim> collect(DisjointSets& sets, const Particles<Dim, Real>& ps, std::size_t owned) {
-  using V = Vec<Dim, double>;
+std::vector<Piece<Dim>> pieces_of(DisjointSets& sets, const Particles<Dim, Real>& ps,
+                                  std::size_t owned, std::vector<std::uint32_t>& piece) {
   constexpr std::uint32_t none = ~std::uint32_t(0);
-  std::vector<std::uint32_t> of_root(owned, none), first(owned);
-  std::vector<Fragment<Dim>> found;
-  std::vector<V> sum_x;
+  std::vector<std::uint32_t> of_root(sets.size(), none);
+  std::vector<Piece<Dim>> out;
+  piece.resize(owned);
   for (std::size_t i = 0; i < owned; ++i) {
     const std::uint32_t r = sets.find(std::uint32_t(i));
     if (of_root[r] == none) {
-      of_root[r] = std::uint32_t(found.size());
-      found.push_back({ps.body[i], 0, 0.0, V::Zero(), V::Zero()});
-      sum_x.push_back(V::Zero());
+      of_root[r] = std::uint32_t(out.size());
+      out.push_back({ps.id[i], ps.body[i]});
     }
-    first[i] = of_root[r];
-    Fragment<Dim>& f = found[first[i]];
+    piece[i] = of_root[r];
+    Piece<Dim>& f = out[piece[i]];
     const double m = double(ps.m[i]);
+    f.key = std::min(f.key, ps.id[i]);
     ++f.particles;
     f.mass += m;
-    sum_x[first[i]] += m * ps.x[i].template cast<double>();
-    f.velocity += m * ps.v[i].template cast<double>();  // momentum until divided below
+    f.mx += m * ps.x[i].template cast<double>();
+    f.mv += m * ps.v[i].template cast<double>();
   }
-  for (std::size_t q = 0; q < found.size(); ++q) {
-    // Massless particles (none in a scene) would leave 0/0: their fragment is put at the origin.
-    if (found[q].mass > 0) {
-      found[q].centroid = sum_x[q] / found[q].mass;
-      found[q].velocity /= found[q].mass;
-    }
-  }
-  std::vector<std::uint32_t> order(found.size());
+  return out;
+}
+
+/// The fragments of whole pieces, heaviest first; equal masses by their key (smallest creation
+/// id), then by their place in `pieces`, so the order depends neither on the sort's
+/// implementation nor on where the particles are stored. `label` holds piece indices and is
+/// rewritten with fragment indices.
+template <int Dim>
+FragmentSet<Dim> finish(const std::vector<Piece<Dim>>& pieces, std::vector<std::uint32_t> label) {
+  std::vector<std::uint32_t> order(pieces.size());
   std::iota(order.begin(), order.end(), std::uint32_t(0));
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return found[a].mass > found[b].mass; });
-  std::vector<std::uint32_t> rank(found.size());
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const Piece<Dim>&pa = pieces[a], &pb = pieces[b];
+    return pa.mass != pb.mass ? pa.mass > pb.mass : pa.key < pb.key;
+  });
+  std::vector<std::uint32_t> rank(pieces.size());
   FragmentSet<Dim> out;
-  out.fragments.reserve(found.size());
+  out.fragments.reserve(pieces.size());
   for (std::size_t q = 0; q < order.size(); ++q) {
     rank[order[q]] = std::uint32_t(q);
-    out.fragments.push_back(found[order[q]]);
+    const Piece<Dim>& p = pieces[order[q]];
+    Fragment<Dim> f{p.body, p.particles, p.mass};
+    // Massless particles (none in a scene) would leave 0/0: their fragment is put at the origin.
+    if (p.mass > 0) {
+      f.centroid = p.mx / p.mass;
+      f.velocity = p.mv / p.mass;
+    }
+    out.fragments.push_back(f);
   }
-  out.label.resize(owned);
-  for (std::size_t i = 0; i < owned; ++i) out.label[i] = rank[first[i]];
+  for (auto& l : label) l = rank[l];
+  out.label = std::move(label);
   return out;
+}
+
+/// Whole fragments from every rank's pieces (solver::Mpi; collective: every rank calls it).
+/// `sets` holds this rank's joins over its owned particles and halo ghosts [owned, reach);
+/// `border` its owned particles with a pair-list entry to a halo ghost of their body.
+///
+/// A fragment that crosses a cut has a piece on each rank it touches, and the ranks see each
+/// other's pieces only through the particles they share. So each rank lists the links (key of
+/// its piece, creation id) of the halo ghosts its pieces joined and of its border particles.
+/// Take a join i - j across a cut, i owned by rank A, j by rank B. Each pair is stored from
+/// both sides and a halo holds every pair of its rank's particles, so row i on A holds j and
+/// row j on B holds i. If A joined them (row i), A links j to i's piece and B, where j is a
+/// border particle, links j to j's piece; if B joined them (row j), i is linked likewise. Either
+/// way the two pieces share a linked id, whichever side's springs still join (the one process
+/// joins i and j when either row does). One union-find over every rank's links, the same on
+/// every rank, then gives each piece its fragment's key: the smallest key linked to it, the
+/// smallest creation id of the fragment. Every rank's pieces are then gathered and added by key,
+/// in rank order. Cost: three gathers (the links, the pieces' counts and their sums), all of
+/// them of the order of the particles along the cuts or of the fragments.
+template <int Dim, class Real, class Comm>
+FragmentSet<Dim> join_ranks(DisjointSets& sets, const Particles<Dim, Real>& ps, std::size_t owned,
+                            std::size_t reach, const std::vector<std::uint32_t>& border,
+                            const Comm& comm) {
+  std::vector<std::uint32_t> label;
+  std::vector<Piece<Dim>> local = pieces_of(sets, ps, owned, label);
+  constexpr std::uint32_t none = ~std::uint32_t(0);
+  std::vector<std::uint32_t> of_root(sets.size(), none);
+  for (std::size_t i = 0; i < owned; ++i) of_root[sets.find(std::uint32_t(i))] = label[i];
+  std::vector<std::uint64_t> links;  // (key << 32 | id) of each shared particle
+  links.reserve(border.size() + (reach - owned));
+  for (std::size_t g = owned; g < reach; ++g) {
+    const std::uint32_t q = of_root[sets.find(std::uint32_t(g))];
+    if (q != none) links.push_back(std::uint64_t(local[q].key) << 32 | ps.id[g]);
+  }
+  for (std::uint32_t i : border)
+    links.push_back(std::uint64_t(local[label[i]].key) << 32 | ps.id[i]);
+  std::sort(links.begin(), links.end());
+  links.erase(std::unique(links.begin(), links.end()), links.end());
+  const std::vector<std::uint64_t> all = comm.gather(links);
+  std::vector<std::uint32_t> ids;
+  ids.reserve(2 * all.size());
+  for (std::uint64_t l : all) ids.insert(ids.end(), {std::uint32_t(l >> 32), std::uint32_t(l)});
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  auto at = [&](std::uint32_t id) {
+    return std::uint32_t(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
+  };
+  DisjointSets linked(ids.size());
+  for (std::uint64_t l : all) linked.unite(at(std::uint32_t(l >> 32)), at(std::uint32_t(l)));
+  std::vector<std::uint32_t> lowest(ids.size(), none);
+  for (std::uint32_t v = 0; v < ids.size(); ++v) {
+    std::uint32_t& low = lowest[linked.find(v)];
+    low = std::min(low, ids[v]);
+  }
+  for (auto& p : local) {
+    const std::uint32_t v = at(p.key);
+    if (v < ids.size() && ids[v] == p.key) p.key = lowest[linked.find(v)];
+  }
+  // Every rank's pieces, flat: (key, body, particles) and (mass, m x, m v).
+  constexpr std::size_t nd = 1 + 2 * Dim;
+  std::vector<std::uint64_t> counts;
+  std::vector<double> sums;
+  counts.reserve(3 * local.size());
+  sums.reserve(nd * local.size());
+  for (const auto& p : local) {
+    counts.insert(counts.end(), {p.key, p.body, p.particles});
+    sums.push_back(p.mass);
+    for (int d = 0; d < Dim; ++d) sums.push_back(p.mx[d]);
+    for (int d = 0; d < Dim; ++d) sums.push_back(p.mv[d]);
+  }
+  const std::vector<std::uint64_t> all_counts = comm.gather(counts);
+  const std::vector<double> all_sums = comm.gather(sums);
+  const std::size_t n = all_counts.size() / 3;
+  std::vector<Piece<Dim>> every(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    Piece<Dim>& p = every[q];
+    p.key = std::uint32_t(all_counts[3 * q]);
+    p.body = std::uint16_t(all_counts[3 * q + 1]);
+    p.particles = std::size_t(all_counts[3 * q + 2]);
+    const double* s = &all_sums[nd * q];
+    p.mass = s[0];
+    for (int d = 0; d < Dim; ++d) p.mx[d] = s[1 + d], p.mv[d] = s[1 + Dim + d];
+  }
+  // By key, each key's pieces in rank order, added in that order.
+  std::stable_sort(every.begin(), every.end(),
+                   [](const Piece<Dim>& a, const Piece<Dim>& b) { return a.key < b.key; });
+  std::vector<Piece<Dim>> whole;
+  for (const auto& p : every)
+    if (!whole.empty() && whole.back().key == p.key)
+      whole.back().add(p);
+    else
+      whole.push_back(p);
+  std::vector<std::uint32_t> slot(local.size());
+  for (std::size_t q = 0; q < local.size(); ++q)
+    slot[q] = std::uint32_t(
+        std::lower_bound(whole.begin(), whole.end(), local[q].key,
+                         [](const Piece<Dim>& p, std::uint32_t k) { return p.key < k; }) -
+        whole.begin());
+  for (auto& l : label) l = slot[l];
+  return finish(whole, std::move(label));
 }
 
 }  // namespace detail
@@ -148,6 +291,8 @@ FragmentSet<Dim> collect(DisjointSets& sets, const Particles<Dim, Real>& ps, std
 /// when a chain of pair-list entries k (row i, neighbour j) with joined(i, j, k) true links them.
 /// Ghosts (index >= owned) are ignored, and entries between different bodies never join, so
 /// every fragment belongs to one body. A particle joined to none is a fragment of its own.
+/// Fragments are sorted by mass, heaviest first; equal masses by their smallest creation id
+/// (ps.id), then by their first particle.
 template <int Dim, class Real, class Joined>
 requires detail::JoinPredicate<Joined> FragmentSet<Dim> label_fragments(
     const Particles<Dim, Real>& ps, std::size_t owned, const neighbour::PairList& pairs,
@@ -155,8 +300,10 @@ requires detail::JoinPredicate<Joined> FragmentSet<Dim> label_fragments(
   require(owned <= ps.size(), "label_fragments", "owned particles", double(owned),
           "[0, particle count]");
   detail::DisjointSets sets(owned);
-  detail::join_rows(sets, ps, owned, pairs, joined);
-  return detail::collect(sets, ps, owned);
+  detail::join_rows(sets, ps, owned, owned, pairs, joined, [](std::size_t) {});
+  std::vector<std::uint32_t> label;
+  const auto pieces = detail::pieces_of(sets, ps, owned, label);
+  return detail::finish(pieces, std::move(label));
 }
 
 /// \brief Fragments of a simulation's owned particles (label_fragments with the scheme's notion
@@ -169,22 +316,47 @@ requires detail::JoinPredicate<Joined> FragmentSet<Dim> label_fragments(
 ///   with sph::PerBody): every neighbour within the kernel support joins (state().rebuilt_pairs;
 ///   with ordinary SPH the interaction list itself);
 /// - schemes without bonds: every entry of the interaction list joins.
+///
+/// Fragments are sorted by mass, heaviest first, equal masses by their smallest creation id.
+/// Decomposed over MPI ranks (solver::Mpi; collective then), the halo ghosts join too and the
+/// ranks' pieces of each fragment are put together (detail::join_ranks): every rank gets the
+/// whole scene's fragments, the same as one process gives (their sums added in another order:
+/// equal to round-off), and `label` of its owned particles indexes them. Mirror ghosts of
+/// symmetry planes never join.
 template <class Sim>
 FragmentSet<Sim::dim> fragments_of(const Sim& sim) {
   using S = typename Sim::StateT::SchemeT;
   const auto& st = sim.state();
   const auto& ps = sim.particles();
   const std::size_t owned = sim.owned();
-  detail::DisjointSets sets(owned);
+  const auto& comm = sim.communication;
+  constexpr bool distributed = requires {
+    comm.ghosts();
+    comm.scene_ranges();
+  };
+  // Before the decomposition every rank holds the whole scene: fragments of its own.
+  bool decomposed = false;
+  std::size_t reach = owned;
+  if constexpr (distributed) {
+    decomposed = !comm.scene_ranges().empty();
+    if (decomposed) reach += comm.ghosts();
+    require(reach <= ps.size(), "fragments_of", "owned and halo particles", double(reach),
+            fmt::format("at most the particle count ({})", ps.size()));
+  }
+  detail::DisjointSets sets(reach);
+  std::vector<std::uint32_t> border;  // owned particles with an entry to a halo ghost
+  auto on_halo = [&](std::size_t i) {
+    if constexpr (distributed) border.push_back(std::uint32_t(i));
+  };
   if constexpr (S::Bonds::enabled) {
     const auto& sp = sim.springs();
     auto intact = [&](std::size_t, std::uint32_t, std::uint32_t k) {
       return sp.status[k] == bond::SpringStatus::intact && sp.f[k] > 0;
     };
-    detail::join_rows(sets, ps, owned, sim.pairs(), intact);
+    detail::join_rows(sets, ps, owned, reach, sim.pairs(), intact, on_halo);
   } else {
     auto every = [](std::size_t, std::uint32_t, std::uint32_t) { return true; };
-    detail::join_rows(sets, ps, owned, sim.pairs(), every);
+    detail::join_rows(sets, ps, owned, reach, sim.pairs(), every, on_halo);
   }
   if constexpr (S::Interaction::per_body) {
     // Only the rebuilt bodies have rows here (the fixed bodies' rows are empty).
@@ -192,9 +364,19 @@ FragmentSet<Sim::dim> fragments_of(const Sim& sim) {
     auto rebuilt = [&](std::size_t i, std::uint32_t, std::uint32_t) {
       return bodies[ps.body[i]].rebuilt;
     };
-    detail::join_rows(sets, ps, owned, st.rebuilt_pairs, rebuilt);
+    detail::join_rows(sets, ps, owned, reach, st.rebuilt_pairs, rebuilt, on_halo);
   }
-  return detail::collect(sets, ps, owned);
+  if constexpr (distributed) {
+    if (decomposed) {
+      // A particle's rows in both lists may touch the halo: list it once.
+      std::sort(border.begin(), border.end());
+      border.erase(std::unique(border.begin(), border.end()), border.end());
+      return detail::join_ranks(sets, ps, owned, reach, border, comm);
+    }
+  }
+  std::vector<std::uint32_t> label;
+  const auto pieces = detail::pieces_of(sets, ps, owned, label);
+  return detail::finish(pieces, std::move(label));
 }
 
 /// \brief Fragment size distribution of one body: out[b] counts its fragments of n particles
