@@ -26,11 +26,11 @@ class SymmetryAndWalls : public SymmetryPlanes<Dim, Real, Formulation> {
   RigidWalls<Dim, Real, Formulation> walls;
 
   Real add_forces(Particles<Dim, Real>& ps, std::span<const Real> body_spacing, Real dt) {
-    const Real t = walls.add_forces(ps, body_spacing, dt, ps.size() - this->ghosts());
+    const Real t = walls.add_forces(ps, body_spacing, dt, this->own());
     return std::min(t, Base::add_forces(ps, body_spacing, dt));
   }
   double energy(const Particles<Dim, Real>& ps, std::span<const Real> body_spacing) const {
-    return walls.energy(ps, body_spacing, ps.size() - this->ghosts());
+    return walls.energy(ps, body_spacing, this->own());
   }
   double work() const { return walls.work(); }
   template <class Ar>

@@ -72,6 +72,15 @@ class SymmetryPlanes {
   const std::vector<Plane<Dim, Real>>& planes() const { return planes_; }
   /// Ghosts now: particle owned + k is the mirror of source(k).
   std::size_t ghosts() const { return source_.size(); }
+  /// The particles this process owns, [0, own()): those the forces of a boundary act on and
+  /// whose energy it counts. All the particles it mirrors on one process; in a distributed run
+  /// the halo comes between them and the mirror ghosts (the solver sets it, set_own).
+  std::size_t own() const { return own_; }
+  void set_own(std::size_t n) {
+    require(n <= owned_, "SymmetryPlanes", "owned particles", double(n),
+            fmt::format("[0, {}] (the particles mirrored)", owned_));
+    own_ = n;
+  }
   std::uint32_t source(std::size_t k) const { return source_[k]; }
   /// Whether the last mirror_kinematics() changed the set of ghosts (their indices).
   bool ghosts_changed() const { return changed_; }
@@ -83,7 +92,7 @@ class SymmetryPlanes {
   template <class Flags>
   std::size_t make_ghosts(Particles<Dim, Real>& ps, std::span<const Real> reach,
                           const Flags& rebuilt) {
-    owned_ = ps.size();
+    owned_ = own_ = ps.size();
     reach_.assign(reach.begin(), reach.end());
     rebuilt_.assign(reach.size(), 0);
     for (std::size_t b = 0; b < reach.size(); ++b) rebuilt_[b] = rebuilt[b] ? 1 : 0;
@@ -135,7 +144,7 @@ class SymmetryPlanes {
   /// their sources have gone since; then those of bodies that rebuild their list, from where the
   /// particles are (as every drift makes them). Returns the ghosts made.
   std::size_t remake_ghosts(Particles<Dim, Real>& ps) {
-    owned_ = ps.size();
+    owned_ = own_ = ps.size();
     source_.clear();
     plane_.clear();
     for (std::size_t q = 0; q < planes_.size(); ++q) {
@@ -238,7 +247,7 @@ class SymmetryPlanes {
   /// The ghosts' bookkeeping (checkpoints; the planes are set up by the scene).
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(source_, plane_, reach_, rebuilt_, owned_, fixed_, next_id_, changed_, table_);
+    ar(source_, plane_, reach_, rebuilt_, owned_, own_, fixed_, next_id_, changed_, table_);
   }
 
  private:
@@ -291,7 +300,7 @@ class SymmetryPlanes {
   std::vector<std::uint64_t> table_;  // keys of the ghosts kept (a decomposed run's, key_of)
   std::vector<Real> reach_;
   std::vector<char> rebuilt_;
-  std::size_t owned_ = 0, fixed_ = 0;
+  std::size_t owned_ = 0, own_ = 0, fixed_ = 0;
   std::uint32_t next_id_ = 0;
   bool changed_ = false;
 };

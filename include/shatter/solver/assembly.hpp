@@ -100,7 +100,9 @@ void make_ghosts(State<S>& st, Policies<S>& pol) {
       reach.push_back(r);
       rebuilt.push_back(b.rebuilt);
     }
+    const std::size_t own = st.owned();  // before the mirrors: a decomposition's halo is not
     st.ghosts += pol.boundaries.make_ghosts(st.particles, std::span<const Real>(reach), rebuilt);
+    if constexpr (requires { pol.boundaries.set_own(own); }) pol.boundaries.set_own(own);
   }
 }
 

@@ -700,7 +700,9 @@ struct BoundaryMirrors {
   }
   void remake(State<S>& st) const {
     if constexpr (requires { pol.boundaries.remake_ghosts(st.particles); }) {
+      const std::size_t own = st.owned();
       st.ghosts += pol.boundaries.remake_ghosts(st.particles);
+      if constexpr (requires { pol.boundaries.set_own(own); }) pol.boundaries.set_own(own);
       fit_particle_arrays(st);
     }
   }
