@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <shatter/bond/rules.hpp>
+#include <shatter/boundary/symmetry_and_walls.hpp>
 #include <shatter/boundary/symmetry_plane.hpp>
 #include <shatter/io/checkpoint.hpp>
 #include <shatter/material/presets.hpp>
@@ -100,6 +101,8 @@ struct ImpactRecord {
   std::vector<observe::EnergyRecord> energies;
   std::vector<Vec<2, double>> momentum;
   std::size_t steps = 0, failed = 0;
+  // Interface springs (bonded bodies) softening and broken, each counted from both ends.
+  std::size_t interface_springs = 0, interface_softening = 0, interface_broken = 0;
   double tip = 0, max_damage = 0;
   unsigned long long migrations = 0, migrated = 0;
   double imbalance = 1;
@@ -120,6 +123,13 @@ ImpactRecord record_impact(const Simulation<S>& sim, const observe::EnergyTally<
     if (sim.particles().body[i] == 1) tip = std::max(tip, double(sim.particles().x[i][0]));
   }
   r.failed = sim.communication.sum(r.failed);
+  for (auto v : sim.springs().iface_status) {
+    r.interface_softening += v == bond::InterfaceStatus::softening;
+    r.interface_broken += v == bond::InterfaceStatus::broken;
+  }
+  r.interface_softening = sim.communication.sum(r.interface_softening);
+  r.interface_broken = sim.communication.sum(r.interface_broken);
+  r.interface_springs = sim.communication.sum(sim.springs().iface_status.size());
   r.max_damage = -sim.communication.min(-dmax);
   r.tip = -sim.communication.min(-tip);
   if constexpr (S::Communication::enabled) {
@@ -406,6 +416,8 @@ void compare_impacts(const ImpactRecord& one, const ImpactRecord& many, const st
     for (auto [x, y] : {std::pair{a.kinetic, b.kinetic},
                         {a.internal, b.internal},
                         {a.contact, b.contact},
+                        {a.boundary, b.boundary},
+                        {a.boundary_work, b.boundary_work},
                         {a.plastic_work, b.plastic_work}})
       de = std::max(de, std::abs(x - y) / scale);
     dp = std::max(dp, (one.momentum[k] - many.momentum[k]).norm() / one.momentum[0].norm());
@@ -424,6 +436,9 @@ void compare_impacts(const ImpactRecord& one, const ImpactRecord& many, const st
   CHECK(many.failed == one.failed);
   CHECK(many.max_damage == Approx(one.max_damage).epsilon(1e-9));
   CHECK(many.tip == Approx(one.tip).epsilon(1e-12));
+  CHECK(many.interface_softening == one.interface_softening);
+  CHECK(many.interface_broken == one.interface_broken);
+  CHECK(many.interface_springs == one.interface_springs);
 }
 
 // The rod impact decomposed with halo margin `margin` (times v t_end) against one process.
@@ -455,6 +470,12 @@ namespace {
 template <class Comm>
 struct HalfImpact2 : Impact2<Comm> {
   using Boundaries = boundary::SymmetryPlanes<2>;
+};
+// The half model with a rigid wall (with friction) at the target's rear face: the wall acts on
+// the owned particles only, not on the halo (the Taylor bar's 3D scheme).
+template <class Comm>
+struct HalfWalled2 : Impact2<Comm> {
+  using Boundaries = boundary::SymmetryAndWalls<2>;
 };
 // The deep-target case's lists: the rod's rebuilt every step (a metal that flows past 2h), its
 // mirror ghosts made again after every drift; the target's fixed, with springs.
@@ -494,11 +515,22 @@ ImpactRecord run_half_impact(double margin, int scatter_every) {
   if constexpr (S::Interaction::per_body) rod.interaction = sph::ListKind::all;
   sim.add_body(rod, material::presets::steel4340_jc());
   sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  if constexpr (requires { sim.boundaries.walls; })
+    sim.boundaries.walls.add({Vec<2>(8e-3, 0), Vec<2>(-1, 0), 0.3});
   if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
   observe::EnergyTally<2> energies(5);
   Scatter<S> scatter{scatter_every};
   sim.run(t_end, energies, scatter);
-  return record_impact(sim, energies);
+  auto r = record_impact(sim, energies);
+  if constexpr (requires { sim.boundaries.walls; }) {
+    // The target's rear face meets the wall once the wave arrives (0.7 us): it stores energy
+    // and friction works against the face's lateral motion.
+    double stored = 0, work = 0;
+    for (const auto& e : r.energies) stored = std::max(stored, e.boundary), work = e.boundary_work;
+    CHECK(stored > 0);
+    CHECK(work < 0);
+  }
+  return r;
 }
 }  // namespace
 
@@ -525,6 +557,55 @@ TEST_CASE(
 
 TEST_CASE("MPI: a half model whose rod rebuilds its list every step equals one process", "[mpi]") {
   check_half_model<HalfFlowing2>("the rod's list rebuilt");
+}
+
+TEST_CASE("MPI: a rigid wall acts on each rank's own particles and equals one process", "[mpi]") {
+  check_half_model<HalfWalled2>("a rigid wall behind the target");
+}
+
+namespace {
+// The conoid case's set-up in small: a SiC tile bonded to an Al 2024-T3 backing by a cohesive
+// interface across the rod's path, a half model on the plane y = 0 (interface springs to mirror
+// ghosts too). The interface has the conoid's strength (483 MPa, friction 0.4) and ten times its
+// fracture energy (300 J/m^2), so that at 0.7 us, as the first wave has crossed it, its springs
+// are in all three states (bonded, softening, broken by the law or by failed ceramic).
+template <class S>
+ImpactRecord run_bilayer(double margin, int scatter_every) {
+  const double s = 0.4e-3, t_end = 0.7e-6, v = 700.0;
+  Simulation<S> sim;
+  sim.add_body(scene::box_body<2>("tile", Vec<2>(0, 0), Vec<2>(4e-3, 8e-3), s),
+               material::presets::sic_jh1());
+  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0)),
+               material::presets::steel4340_jc());
+  sim.add_body(scene::box_body<2>("backing", Vec<2>(4e-3, 0), Vec<2>(8e-3, 8e-3), s),
+               material::presets::al2024t3_jc());
+  sim.bond_bodies(0, 2, bond::CohesiveLaw{483e6, 483e6 / std::sqrt(3.0), 300.0, 0.4});
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
+  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
+  observe::EnergyTally<2> energies(5);
+  Scatter<S> scatter{scatter_every};
+  sim.run(t_end, energies, scatter);
+  return record_impact(sim, energies);
+}
+}  // namespace
+
+TEST_CASE("MPI: a tile bonded to its backing debonds across the ranks as on one process", "[mpi]") {
+  const auto one = run_bilayer<HalfImpact2<solver::Serial>>(0, 0);
+  CHECK(one.interface_softening > 0);
+  CHECK(one.interface_broken > 0);
+  CHECK(one.interface_softening + one.interface_broken < one.interface_springs);
+  for (auto [margin, every] : {std::pair{2.2, 0}, {0.05, 0}, {2.2, 10}}) {
+    const auto many = run_bilayer<HalfImpact2<solver::Mpi>>(margin, every);
+    compare_impacts(one, many,
+                    fmt::format("mpi bonded bilayer (margin {:.2f} v t, scattered every {} steps)",
+                                margin, every));
+    if (rank() == 0)
+      std::printf("  interface springs softening %zu (one process %zu), broken %zu (%zu)\n",
+                  many.interface_softening, one.interface_softening, many.interface_broken,
+                  one.interface_broken);
+    if (ranks() > 1 && (margin < 0.5 || every > 0)) CHECK(many.migrations >= 5);
+    if (ranks() > 1 && every > 0) CHECK(many.migrated > 1000);
+  }
 }
 
 TEST_CASE("MPI: a checkpoint of every rank restarts on as many ranks bit for bit", "[mpi]") {
@@ -593,3 +674,4 @@ int main(int argc, char* argv[]) {
   MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return any;
 }
+#include "fragments_cases.hpp"
