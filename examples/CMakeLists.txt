@@ -169,6 +169,30 @@ if(SHATTER_BUILD_TESTS)
                      --threads 1)
     set_tests_properties(example_restart_${program} PROPERTIES LABELS example TIMEOUT 300)
   endwhile()
+  # Under MPI the same on 2 ranks: one file a rank of every checkpoint, SIGTERM to one rank's
+  # process (every rank stops after the same step and writes its part), the restart on 2 ranks;
+  # the impact cases with small halo margins, so that the domain has been cut again (particles
+  # migrated) before the checkpoint they restart from.
+  if(SHATTER_MPI)
+    set(mpi_restart_runs
+        flyer_plate "--dim 2 --spacing 0.25e-3 --width 20e-3 --end-time 2.5e-6 --checkpoint-every 0.5e-6"
+        deep_target "--spacing 1e-3 --end-time 6e-6 --checkpoint-every 1e-6 --halo-margin 0.5e-3"
+        conoid "--backing thick --spacing 0.7e-3 --end-time 8e-6 --checkpoint-every 1e-6 --halo-margin 0.7e-3"
+        taylor_bar "--spacing 0.3e-3 --end-time 20e-6 --checkpoint-every 2e-6")
+    while(mpi_restart_runs)
+      list(POP_FRONT mpi_restart_runs program args)
+      separate_arguments(args)
+      add_test(NAME example_restart_${program}_mpi
+               COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/observe/restart_run.py
+                       --ranks 2 --out ${restart_out}/${program}_mpi -- ${MPIEXEC_EXECUTABLE}
+                       ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:${program}>
+                       ${args} --threads 1)
+      set_tests_properties(
+        example_restart_${program}_mpi
+        PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
+                   "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    endwhile()
+  endif()
   # The Riemann dissipation's time step reads the power method's mode and ratio, which the
   # checkpoint carries (solver::dissipation_spectrum).
   add_test(NAME example_restart_flyer_plate_riemann

@@ -47,17 +47,19 @@ inline void add_checkpoint_options(CLI::App& app, CheckpointOptions& c) {
 }
 
 namespace detail {
-/// `path` itself, or the checkpoint-<step>.bin of the highest step in the folder `path`.
+/// The checkpoint `path` names (a decomposed run's rank file names its checkpoint,
+/// observe::checkpoint_of_file), or the checkpoint-<step>.bin of the highest step in the folder
+/// `path` (one file, or one file a rank).
 inline std::string newest_checkpoint(const std::string& path) {
-  if (!std::filesystem::is_directory(path)) return path;
+  if (!std::filesystem::is_directory(path)) return shatter::observe::checkpoint_of_file(path);
   std::string best;
   for (const auto& e : std::filesystem::directory_iterator(path)) {
-    const std::string name = e.path().filename().string();
+    const std::string name = shatter::observe::checkpoint_of_file(e.path().filename().string());
     if (name.starts_with("checkpoint-") && name.ends_with(".bin") && e.is_regular_file() &&
         (best.empty() || std::pair(name.size(), name) >
                              std::pair(std::filesystem::path(best).filename().string().size(),
                                        std::filesystem::path(best).filename().string())))
-      best = e.path().string();
+      best = (e.path().parent_path() / name).string();
   }
   if (best.empty())
     throw shatter::ParameterError(
@@ -81,20 +83,13 @@ inline nlohmann::json scene_options(const std::string& text, const std::string& 
 /// compared with the scene it stores: any difference but --end-time is refused by name, as is
 /// an end time at or before the checkpoint's time, before any work is done. Options named in
 /// `may_differ` are not compared (the conoid's --backing: "both" wrote the checkpoint, one
-/// backing continues it; the scene description in the checkpoint still has to match).
-/// \brief Refuses --checkpoint-every and --restart in a run over more than one MPI rank, by
-/// name: the examples name their checkpoints by step alone (the library writes one file a rank
-/// with io::write_checkpoint, which these options do not yet).
-inline void refuse_checkpoints_under_mpi(const CheckpointOptions& c, int ranks, const char* who) {
-  shatter::require(ranks == 1 || (c.every == 0 && c.restart.empty()), who,
-                   "--checkpoint-every / --restart under MPI", ranks,
-                   "one rank (the example names its checkpoints by step alone; the library "
-                   "writes one file a rank with io::write_checkpoint)");
-}
-
+/// backing continues it; the scene description in the checkpoint still has to match). A run over
+/// `ranks` MPI ranks reads rank `rank`'s file of the checkpoint (observe::rank_file), and
+/// restarts on as many ranks as wrote it.
 inline shatter::observe::CheckpointPlan checkpoint_plan(
     const CheckpointOptions& c, const std::string& dir, CLI::App& app, double end_time,
-    const char* who, std::initializer_list<std::string_view> may_differ = {}) {
+    const char* who, std::initializer_list<std::string_view> may_differ = {}, int rank = 0,
+    int ranks = 1) {
   shatter::observe::CheckpointPlan plan;
   plan.dir = dir;
   plan.every = c.every;
@@ -103,7 +98,13 @@ inline shatter::observe::CheckpointPlan checkpoint_plan(
   plan.on_stop = c.every > 0 || !c.restart.empty();
   plan.meta = app.config_to_str(true, true);
   if (c.restart.empty()) return plan;
-  const auto info = shatter::io::read_checkpoint_info(plan.restart);
+  const std::string file = shatter::observe::rank_file(plan.restart, rank, ranks);
+  if (!std::filesystem::is_regular_file(file))
+    throw shatter::ParameterError(fmt::format(
+        "--restart {}: no file '{}' for rank {} of {} (a checkpoint restarts on as many MPI "
+        "ranks as wrote it: one file a rank, checkpoint-<step>.rank<q>-of-<n>.bin)",
+        c.restart, file, rank, ranks));
+  const auto info = shatter::io::read_checkpoint_info(file);
   const auto was = detail::scene_options(info.meta, fmt::format("checkpoint '{}'", plan.restart));
   const auto now = detail::scene_options(plan.meta, "this run");
   std::string diff;
@@ -129,8 +130,10 @@ inline shatter::observe::CheckpointPlan checkpoint_plan(
         "--restart {}: the checkpoint is at t = {:.6e} s (step {}), not before --end-time {:g} s: "
         "nothing to continue",
         plan.restart, info.time, info.step, end_time));
-  fmt::print("{}: continuing from {} (step {}, t = {:.6e} s, written by shatter {})\n", who,
-             plan.restart, info.step, info.time, info.library_version);
+  if (rank == 0)
+    fmt::print("{}: continuing from {} (step {}, t = {:.6e} s, written by shatter {}{})\n", who,
+               plan.restart, info.step, info.time, info.library_version,
+               ranks > 1 ? fmt::format(", one file a rank of {}", ranks) : std::string());
   return plan;
 }
 

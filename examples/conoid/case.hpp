@@ -34,6 +34,9 @@ namespace cases {
 /// stiffness k = kappa M s^(Dim-2) (M = rho c^2 its body's longitudinal modulus), as stiff as a
 /// penalty contact, conservative (its energy is in energy()). With an r-z formulation F the
 /// stiffness is per radian, times the particle's radius, as the wall's (boundary/rigid_wall.hpp).
+/// The anchors are those of the whole scene, by creation id (clamp is called before the run, when
+/// every rank of a distributed run holds the whole scene), so a particle keeps its anchor on
+/// whichever rank it migrates to; forces and energy are those of the owned particles.
 template <int Dim, class F = formulation::Cartesian>
 class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
   using Base = boundary::SymmetryPlanes<Dim, double, F>;
@@ -42,23 +45,24 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
  public:
   static constexpr const char* name = "symmetry-planes+clamped-edge";
 
-  /// Holds the particles of `body` with |x_0| >= x_from [m]; `modulus` M [Pa].
-  void clamp(std::uint16_t body, double x_from, double modulus, double kappa = 1.0) {
+  /// Holds the particles of `body` with |x_0| >= x_from [m] (x_0 their positions in `ps`, the
+  /// scene before the run); `modulus` M [Pa].
+  void clamp(const Particles<Dim, double>& ps, std::uint16_t body, double x_from, double modulus,
+             double kappa = 1.0) {
     body_ = body, x_from_ = x_from, modulus_ = modulus, kappa_ = kappa, on_ = true;
+    std::uint32_t idmax = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) idmax = std::max(idmax, ps.id[i]);
+    anchor_.assign(std::size_t(idmax) + 1,
+                   VecD::Constant(std::numeric_limits<double>::quiet_NaN()));
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.body[i] == body_ && std::abs(ps.x[i][0]) >= x_from_) anchor_[ps.id[i]] = ps.x[i];
   }
 
   double add_forces(Particles<Dim, double>& ps, std::span<const double> spacing, double dt) {
     double scale = std::numeric_limits<double>::infinity();
     if (on_) {
-      // Owned particles only: the ghosts (last) take their sources' accelerations below.
-      const std::size_t owned = ps.size() - this->ghosts();
-      if (anchor_.empty()) {  // the first call: positions at t = 0, by creation id
-        std::uint32_t idmax = 0;
-        for (std::size_t i = 0; i < owned; ++i) idmax = std::max(idmax, ps.id[i]);
-        anchor_.assign(idmax + 1, VecD::Constant(std::numeric_limits<double>::quiet_NaN()));
-        for (std::size_t i = 0; i < owned; ++i)
-          if (held(ps, i)) anchor_[ps.id[i]] = ps.x[i];
-      }
+      // Owned particles only: the mirror ghosts (last) take their sources' accelerations below.
+      const std::size_t owned = this->own();
       const double k = kappa_ * modulus_ * std::pow(spacing[body_], Dim - 2);
       for (std::size_t i = 0; i < owned; ++i) {
         if (ps.body[i] != body_ || ps.id[i] >= anchor_.size() || std::isnan(anchor_[ps.id[i]][0]))
@@ -75,7 +79,7 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
     if (!on_ || anchor_.empty()) return 0.0;
     const double k = kappa_ * modulus_ * std::pow(spacing[body_], Dim - 2);
     double e = 0;
-    for (std::size_t i = 0; i < ps.size() - this->ghosts(); ++i)
+    for (std::size_t i = 0; i < this->own(); ++i)
       if (ps.body[i] == body_ && ps.id[i] < anchor_.size() && !std::isnan(anchor_[ps.id[i]][0]))
         e += 0.5 * k * std::abs(F::weight(ps.x[i])) * (ps.x[i] - anchor_[ps.id[i]]).squaredNorm();
     return e;
@@ -93,9 +97,6 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
   }
 
  private:
-  bool held(const Particles<Dim, double>& ps, std::size_t i) const {
-    return ps.body[i] == body_ && std::abs(ps.x[i][0]) >= x_from_;
-  }
   bool on_ = false;
   std::uint16_t body_ = 0;
   double x_from_ = 0, modulus_ = 0, kappa_ = 1;
@@ -103,9 +104,10 @@ class ClampedSymmetry : public boundary::SymmetryPlanes<Dim, double, F> {
 };
 
 /// \brief The conoid scheme: the deep target's, with a clampable backing edge; F =
-/// formulation::Axisymmetric makes it r-z (a rod on a round tile and backing).
-template <class F = formulation::Cartesian>
-struct BasicConoidScheme : DeepTargetScheme<kernel::WendlandC2, F> {
+/// formulation::Axisymmetric makes it r-z (a rod on a round tile and backing); C = solver::Mpi
+/// runs it over the ranks of mpirun.
+template <class F = formulation::Cartesian, class C = solver::Serial>
+struct BasicConoidScheme : DeepTargetScheme<kernel::WendlandC2, F, C> {
   using Boundaries = ClampedSymmetry<2, F>;
 };
 using ConoidScheme = BasicConoidScheme<>;
@@ -136,6 +138,8 @@ struct ConoidConfig {
   /// the failed slope of SiC, as between fragments. Without it the interface under the nose
   /// debonds in shear at 4 GPa of compression as the first wave arrives (0.5 us).
   double interface_friction = 0.4;
+  /// A distributed run (solver::Mpi): the halo's reach beyond the step's [m]; 0: 4 spacings.
+  double halo_margin = 0;
   bool clamped = false;    ///< hold the backing's outer edge (free edges otherwise)
   double clamp_width = 0;  ///< how much of each edge is held [m]; 0: 3 spacings
   bool half = true, damage = true;
@@ -161,6 +165,7 @@ struct ConoidConfig {
     require(clamp_width >= 0 && clamp_width <= width, w, "clamp width", clamp_width,
             fmt::format("[0, width = {:g}]", width), "m");
     require(interface_friction >= 0, w, "--interface-friction", interface_friction, "[0, inf)");
+    require(halo_margin >= 0, w, "--halo-margin", halo_margin, "[0, inf)", "m");
     require_positive(w, "--interface-strength", interface_strength, "Pa");
     require_positive(w, "--interface-shear-strength", interface_shear_strength, "Pa");
     require(interface_fracture_energy >= 0 && std::isfinite(interface_fracture_energy), w,
@@ -225,6 +230,9 @@ struct ConoidResult {
   std::vector<ConoidSnapshot> snapshots;
   std::size_t fragments_end = 0, broken_springs = 0, failed_springs = 0;
   std::size_t interface_springs = 0, interface_broken = 0;
+  /// A distributed run: its ranks and the times its domain was cut again (migrations).
+  int mpi_ranks = 1;
+  std::size_t migrations = 0;
   double min_contact_distance = std::numeric_limits<double>::infinity();
   std::string health_failure;
   /// How the run ended: "completed" (its end time), "failed" (the health check stopped it) or
@@ -264,6 +272,8 @@ class ConoidWatch {
       if (b == tb_ && std::abs(y - (-hc + tile_d_)) < 0.5 * s) tile_.ids.push_back(ps.id[i]);
       if (b == bb_ && std::abs(y - (-hc - back_d_)) < 0.5 * s) back_.ids.push_back(ps.id[i]);
     }
+    for (auto* g : {&iface_, &rear_, &proj_, &tile_, &back_})  // every rank's, in rank order
+      g->ids = observe::global_gather(sim, g->ids);
     require(!iface_.ids.empty() && !rear_.ids.empty() && !proj_.ids.empty() && !tile_.ids.empty() &&
                 !back_.ids.empty(),
             "conoid", "gauge particles on the axis", 0, "[1, inf)");
@@ -344,47 +354,66 @@ class ConoidWatch {
     proj_v_.push_back(gauge_mean(sim, proj_, down));
     tile_s_.push_back(gauge_mean(sim, tile_, comp));
     back_s_.push_back(gauge_mean(sim, back_, comp));
-    {  // the rear face's displacement (the bulge)
-      double u = 0;
-      const auto& idx = rear_.indices(sim, "gauge");
-      for (std::size_t q = 0; q < idx.size(); ++q)
-        u += x0_[rear_.ids[q]][1] - double(ps.x[idx[q]][1]);
-      rear_disp_.push_back(u / double(idx.size()));
-    }
+    rear_disp_.push_back(  // the rear face's displacement (the bulge)
+        gauge_mean(sim, rear_,
+                   [&](std::size_t i) { return x0_[ps.id[i]][1] - double(ps.x[i][1]); }));
     // The interface springs: one damage field for both their tallies below.
     const auto& st = sim.state();
     const auto& sp = st.springs;
     const auto d = sim.damage_field();
     {  // the interface as a whole; a pair broken by the cohesive law keeps that cause
-      if (cause_.size() != sp.iface_entry.size()) cause_.assign(sp.iface_entry.size(), 0);
+      // The causes are kept by the pair's creation ids, on every rank: the springs newly found
+      // broken on any rank are gathered (a spring's two entries, on one rank or two, agree).
+      auto key = [&](std::size_t q) {
+        const auto k = sp.iface_entry[q];
+        return std::uint64_t(ps.id[st.entry_row[k]]) << 32 | ps.id[st.pairs.index[k]];
+      };
+      auto known = [&](std::uint64_t k) {
+        return std::binary_search(cause_key_.begin(), cause_key_.end(), k);
+      };
+      std::vector<std::uint64_t> fresh;  // key, cause
+      for (std::size_t q = 0; q < sp.iface_entry.size(); ++q) {
+        if (sp.iface_status[q] != bond::InterfaceStatus::broken || known(key(q))) continue;
+        const auto k = sp.iface_entry[q];
+        fresh.insert(fresh.end(),
+                     {key(q), d[st.entry_row[k]] >= 1 || d[st.pairs.index[k]] >= 1 ? 1u : 2u});
+      }
+      fresh = observe::global_gather(sim, fresh);
+      for (std::size_t f = 0; f < fresh.size(); f += 2) {
+        const auto it = std::lower_bound(cause_key_.begin(), cause_key_.end(), fresh[f]);
+        if (it != cause_key_.end() && *it == fresh[f]) continue;
+        cause_.insert(cause_.begin() + (it - cause_key_.begin()), std::uint8_t(fresh[f + 1]));
+        cause_key_.insert(it, fresh[f]);
+      }
       double broken = 0, traction = 0;
       for (std::size_t q = 0; q < sp.iface_entry.size(); ++q) {
         if (sp.iface_status[q] != bond::InterfaceStatus::broken) continue;
-        if (cause_[q] == 0) {
-          const auto k = sp.iface_entry[q];
-          cause_[q] = d[st.entry_row[k]] >= 1 || d[st.pairs.index[k]] >= 1 ? 1 : 2;
-        }
-        broken += 1, traction += cause_[q] == 2;
+        const auto it = std::lower_bound(cause_key_.begin(), cause_key_.end(), key(q));
+        broken += 1, traction += cause_[std::size_t(it - cause_key_.begin())] == 2;
       }
-      const double n = std::max<double>(1.0, double(sp.iface_entry.size()));
-      iface_broken_.push_back(broken / n);
-      iface_traction_.push_back(traction / n);
+      const double n =
+          std::max<double>(1.0, observe::global_sum(sim, double(sp.iface_entry.size())));
+      iface_broken_.push_back(observe::global_sum(sim, broken) / n);
+      iface_traction_.push_back(observe::global_sum(sim, traction) / n);
     }
-    // The interface springs near the axis (within 1 mm, and at least 1.5 spacings).
+    // The interface springs near the axis (within 1 mm, and at least 1.5 spacings): the first
+    // broken one, by traction if any of those first found is, and the first by traction.
     if (!traction_debond_) {
       const double near = std::max(1e-3, 1.5 * cfg_.spacing);
+      double any = 0, by_traction = 0;
       for (std::size_t q = 0; q < sp.iface_entry.size(); ++q) {
         const auto k = sp.iface_entry[q];
         const auto i = st.entry_row[k], j = st.pairs.index[k];
         if (sp.iface_status[q] != bond::InterfaceStatus::broken || std::abs(ps.x[i][0]) >= near)
           continue;
-        const bool failed = d[i] >= 1 || d[j] >= 1;
-        if (!debond_) debond_ = t, debond_cause_ = failed ? "failed particle" : "traction";
-        if (!failed) {
-          traction_debond_ = t;
-          break;
-        }
+        any = 1;
+        by_traction += d[i] < 1 && d[j] < 1;
       }
+      any = observe::global_sum(sim, any);
+      by_traction = observe::global_sum(sim, by_traction);
+      if (any > 0 && !debond_)
+        debond_ = t, debond_cause_ = by_traction > 0 ? "traction" : "failed particle";
+      if (by_traction > 0) traction_debond_ = t;
     }
     if (std::isnan(cone_v22_) && t >= 22e-6 * (1 - 1e-9)) {
       const double a = 0.5 * cfg_.projectile_width + 2 * cfg_.tile_thickness;
@@ -392,7 +421,7 @@ class ConoidWatch {
       for (std::size_t i = 0; i < sim.owned(); ++i)
         if (ps.body[i] == bb_ && std::abs(ps.x[i][0]) <= a)
           p -= double(ps.m[i] * ps.v[i][1]), m += double(ps.m[i]);
-      cone_v22_ = p / m;
+      cone_v22_ = observe::global_sum(sim, p) / observe::global_sum(sim, m);
     }
     while (next_snap_ < snap_times_.size() && t >= snap_times_[next_snap_] * (1 - 1e-9)) {
       snaps_.push_back(snapshot(sim));
@@ -408,13 +437,18 @@ class ConoidWatch {
     const auto d = sim.damage_field();
     ConoidSnapshot s;
     s.time_s = double(sim.time());
+    std::vector<double> mine;  // x, y, damage, body, mass of each owned particle
+    for (std::size_t i = 0; i < sim.owned(); ++i)
+      mine.insert(mine.end(), {double(ps.x[i][0]), double(ps.x[i][1]), double(d[i]),
+                               double(ps.body[i]), double(ps.m[i])});
+    const std::vector<double> all = observe::global_gather(sim, mine);  // every rank's
     std::vector<double> m;
-    for (std::size_t i = 0; i < sim.owned(); ++i) {
-      s.x.push_back(double(ps.x[i][0]));
-      s.y.push_back(double(ps.x[i][1]));
-      s.damage.push_back(double(d[i]));
-      s.body.push_back(int(ps.body[i]));
-      m.push_back(double(ps.m[i]));
+    for (std::size_t k = 0; k < all.size(); k += 5) {
+      s.x.push_back(all[k]);
+      s.y.push_back(all[k + 1]);
+      s.damage.push_back(all[k + 2]);
+      s.body.push_back(int(all[k + 3]));
+      m.push_back(all[k + 4]);
     }
     s.fragments = observe::fragments_of(sim).fragments;
     // The conoid from the current positions: at 2 us the tile has moved a fraction of a
@@ -430,8 +464,9 @@ class ConoidWatch {
   template <class Ar>
   void serialize(Ar& ar) {
     ar(next_snap_, x0_, iface_, rear_, proj_, tile_, back_, tile_d_, back_d_, time_, iface_v_,
-       rear_v_, proj_v_, tile_s_, back_s_, rear_disp_, iface_broken_, iface_traction_, cause_,
-       debond_, traction_debond_, debond_cause_, cone_v22_, snaps_, end_fragments_, min_gap_);
+       rear_v_, proj_v_, tile_s_, back_s_, rear_disp_, iface_broken_, iface_traction_, cause_key_,
+       cause_, debond_, traction_debond_, debond_cause_, cone_v22_, snaps_, end_fragments_,
+       min_gap_);
   }
 
  private:
@@ -444,7 +479,9 @@ class ConoidWatch {
   double tile_d_ = 0, back_d_ = 0;
   std::vector<double> time_, iface_v_, rear_v_, proj_v_, tile_s_, back_s_, rear_disp_;
   std::vector<double> iface_broken_, iface_traction_;
-  std::vector<std::uint8_t> cause_;  // per interface spring: 0 bonded, 1 failed particle, 2 law
+  // Broken interface springs by (creation id, partner's), sorted: 1 failed particle, 2 law.
+  std::vector<std::uint64_t> cause_key_;
+  std::vector<std::uint8_t> cause_;
   std::optional<double> debond_, traction_debond_;
   std::string debond_cause_;
   double cone_v22_ = NAN;
@@ -467,6 +504,8 @@ ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
   sim.integrator = time::Leapfrog(cfg.cfl);
   sim.correction.max_gain_growth = cfg.max_gain_growth;
   sim.hourglass.alpha = cfg.hourglass;
+  if constexpr (requires { sim.communication.halo_margin; })
+    sim.communication.halo_margin = cfg.halo_margin > 0 ? cfg.halo_margin : 4 * cfg.spacing;
 
   const double s = cfg.spacing;
   auto rows = [&](double len) { return double(std::max(1L, std::lround(len / s))) * s; };
@@ -506,8 +545,8 @@ ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
     double rho = 0;
     visit_material(cfg.backing_material, [&](const auto& m) { rho = m.reference_density(); });
     const double held = cfg.clamp_width > 0 ? cfg.clamp_width : 3 * s;
-    sim.boundaries.clamp(std::uint16_t(bb), half_w - held, rho * r.cl_backing * r.cl_backing,
-                         cfg.contact_kappa);
+    sim.boundaries.clamp(sim.particles(), std::uint16_t(bb), half_w - held,
+                         rho * r.cl_backing * r.cl_backing, cfg.contact_kappa);
   }
 
   detail::ConoidWatch watch(cfg, pb, tb, bb);
@@ -515,16 +554,22 @@ ConoidResult run_conoid(const ConoidConfig& cfg, Obs&... extra) {
   r.wall_time_s =
       detail::timed_run(sim, cfg.end_time, r.health_failure, r.status, watch, energies, extra...);
   watch.finish(r);
-  r.particles = sim.owned();
-  r.ghosts = sim.particles().size() - sim.owned();
+  r.particles = observe::global_sum(sim, sim.owned());
+  r.ghosts = observe::global_sum(sim, sim.particles().size() - sim.owned());
   r.steps = sim.step_count();
   r.held = sim.boundaries.held_count();
   r.broken_springs = sim.broken_springs();
-  r.failed_springs = sim.springs().failed();
+  // Every spring and interface spring has two entries, on one rank or two.
   const auto& sp = sim.springs();
-  r.interface_springs = sp.iface_entry.size() / 2;
-  for (auto st : sp.iface_status) r.interface_broken += st == bond::InterfaceStatus::broken;
-  r.interface_broken /= 2;
+  std::size_t failed_entries = 0, broken_entries = 0;
+  for (auto v : sp.status) failed_entries += v != bond::SpringStatus::intact;
+  for (auto v : sp.iface_status) broken_entries += v == bond::InterfaceStatus::broken;
+  r.failed_springs = observe::global_sum(sim, failed_entries) / 2;
+  r.interface_springs = observe::global_sum(sim, sp.iface_entry.size()) / 2;
+  r.interface_broken = observe::global_sum(sim, broken_entries) / 2;
+  r.mpi_ranks = observe::ranks_of(sim);
+  if constexpr (requires { sim.communication.migrations(); })
+    r.migrations = sim.communication.migrations();
   const double f = cfg.symmetry_factor();
   for (const auto& e : energies.rows()) r.energies.push_back(observe::scaled(e, f));
   for (const auto& rows_b : energies.body_rows()) {

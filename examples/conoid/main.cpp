@@ -20,11 +20,24 @@
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
 #include "conoid/case.hpp"
+#ifdef SHATTER_WITH_MPI
+#include <shatter/solver/mpi.hpp>
+#endif
 
 namespace sc = cases;
 namespace io = shatter::io;
 
 namespace {
+
+// -DSHATTER_MPI=ON: the same program over the ranks of mpirun (solver/mpi.hpp); rank 0 writes
+// the outputs, every rank its VTK pieces.
+#ifdef SHATTER_WITH_MPI
+using Comm = shatter::solver::Mpi;
+#else
+using Comm = shatter::solver::Serial;
+#endif
+using PlaneScheme = sc::BasicConoidScheme<shatter::formulation::Cartesian, Comm>;
+using AxiScheme = sc::BasicConoidScheme<shatter::formulation::Axisymmetric, Comm>;
 
 template <class T>
 void set_optional(io::JsonObject& o, const std::string& key, const std::optional<T>& v) {
@@ -109,10 +122,7 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
   wp.set("total", last.plastic_work);
   ke.set("total", last.kinetic);
   io::JsonObject s = sc::run_summary(
-      cfg.axisymmetric
-          ? sc::scheme_json<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>()
-          : sc::scheme_json<sc::ConoidScheme>(),
-      r);
+      cfg.axisymmetric ? sc::scheme_json<AxiScheme>() : sc::scheme_json<PlaneScheme>(), r);
   s.set("backing", label).set("backing_thickness_m", r.backing_thickness);
   const std::string ju = cfg.axisymmetric ? "j" : "j_per_m";
   s.set("kinetic_energy_0_" + u, r.kinetic_energy_0)
@@ -158,6 +168,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       .set("interface_springs", r.interface_springs)
       .set("interface_springs_broken", r.interface_broken)
       .set("clamped_particles", r.held)
+      .set("mpi_ranks", r.mpi_ranks)
+      .set("migrations", r.migrations)
       .set("min_contact_distance_spacings", r.min_contact_distance)
       .set("snapshot_times_s", snap_t)
       .set("energy_units", cfg.axisymmetric ? "J, whole bodies (per radian x 2 pi)"
@@ -197,6 +209,12 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef SHATTER_WITH_MPI
+  shatter::solver::MpiEnvironment mpi(argc, argv);
+  const int rank = shatter::solver::Mpi{}.rank(), ranks = shatter::solver::Mpi{}.ranks();
+#else
+  const int rank = 0, ranks = 1;
+#endif
   sc::ConoidConfig cfg;
   std::string out = "out/conoid", backing = "both", edges = "free", half = "on", damage = "on",
               formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6",
@@ -258,10 +276,13 @@ int main(int argc, char** argv) {
   sc::CheckpointOptions checkpoint;
   sc::add_checkpoint_options(app, checkpoint);
   sc::add_scene_options(app, "conoid");
+#ifdef SHATTER_WITH_MPI
+  sc::add_halo_margin_option(app, cfg.halo_margin, "4 spacings");
+#endif
   CLI11_PARSE(app, argc, argv);
   cases::warn_threads("conoid", threads);
   sc::install_stop_handlers();
-  return sc::guarded("conoid", [&] {
+  const int status = sc::guarded("conoid", [&] {
     cfg.clamped = edges == "clamped";
     cfg.half = half == "on";
     cfg.damage = damage == "on";
@@ -289,29 +310,34 @@ int main(int argc, char** argv) {
           "--restart continues one backing's run: give --backing thick or thin (the backing "
           "whose folder holds the checkpoint)");
     const auto plan =
-        sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "conoid", {"backing"});
+        sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "conoid", {"backing"}, rank, ranks);
     shatter::set_thread_count(threads);
     int rc = 0;
     for (auto& [label, hb] : runs) {
       cfg.backing_thickness = hb;
       const std::string dir = out + "/" + label;
       std::filesystem::create_directories(dir);
-      sc::write_run_json(dir, app, argc, argv,
-                         io::JsonObject()
-                             .set("backing", label)
-                             .set("backing_thickness_m", hb)
-                             .set("snapshots_s", cfg.snapshots));
-      fmt::print("{} backing ({:g} mm):\n", label, hb * 1e3);
+      if (rank == 0) {
+        sc::write_run_json(dir, app, argc, argv,
+                           io::JsonObject()
+                               .set("backing", label)
+                               .set("backing_thickness_m", hb)
+                               .set("snapshots_s", cfg.snapshots)
+                               .set("mpi_ranks", ranks));
+        fmt::print("{} backing ({:g} mm):\n", label, hb * 1e3);
+      }
       shatter::observe::Progress progress(cfg.end_time, 5.0);
       shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots, sc::vtk_format(vtk_format));
       auto in_dir = plan;
       in_dir.dir = dir;
       shatter::observe::Checkpoints ck(in_dir);
-      const auto r =
-          cfg.axisymmetric
-              ? sc::run_conoid<sc::BasicConoidScheme<shatter::formulation::Axisymmetric>>(
-                    cfg, progress, vtk, ck)
-              : sc::run_conoid(cfg, progress, vtk, ck);
+      const auto r = cfg.axisymmetric ? sc::run_conoid<AxiScheme>(cfg, progress, vtk, ck)
+                                      : sc::run_conoid<PlaneScheme>(cfg, progress, vtk, ck);
+      if (rank != 0) {  // rank 0 writes
+        if (r.status == "interrupted") return sc::exit_status(r.status);
+        if (!r.health_failure.empty()) rc = 3;
+        continue;
+      }
       write_outputs(cfg, r, dir, label, sc::recovery_json(ck, vtk));
       fmt::print(
           "  particles {}  steps {}  wall {:.1f} s  interface arrival {:.3f} us  rear arrival "
@@ -334,7 +360,12 @@ int main(int argc, char** argv) {
         rc = 3;
       }
     }
-    fmt::print("wrote {}/\n", out);
+    if (rank == 0) fmt::print("wrote {}/\n", out);
     return rc;
   });
+#ifdef SHATTER_WITH_MPI
+  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
+#else
+  return status;
+#endif
 }

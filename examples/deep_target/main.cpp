@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
   cases::warn_threads("deep_target", threads);
-  return sc::guarded("deep_target", [&] {
+  const int status = sc::guarded("deep_target", [&] {
     cfg.damage = damage == "on";
     cfg.half = half == "on";
     cfg.axisymmetric = formulation == "axisymmetric";
@@ -248,8 +248,8 @@ int main(int argc, char** argv) {
             (cfg.spacing * cfg.spacing) * (cfg.half ? 0.5 : 1.0),
         1.5e3, "coarsen --spacing or shrink the bodies");
     cfg.validate();
-    sc::refuse_checkpoints_under_mpi(checkpoint, ranks, "deep_target");
-    ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "deep_target"));
+    ob::Checkpoints ck(
+        sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "deep_target", {}, rank, ranks));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
     if (rank == 0)
@@ -282,4 +282,9 @@ int main(int argc, char** argv) {
                  r.health_failure);
     return sc::exit_status(r.status);
   });
+#ifdef SHATTER_WITH_MPI
+  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
+#else
+  return status;
+#endif
 }

@@ -521,22 +521,23 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (o.dissipation == "riemann") o.kernel = "wendland-c2";
-  return cases::guarded("flyer_plate", [&] {
+  const int status = cases::guarded("flyer_plate", [&] {
     o.cfg.validate(o.dim == "axisymmetric" ? 2 : std::stoi(o.dim));
     if (o.ranks > 1) {  // what the MPI policy does not do yet (solver/mpi.hpp)
       shatter::require(o.gauge_depths.empty(), "flyer_plate", "--gauge-depth under MPI",
                        double(o.gauge_depths.size()),
                        "none yet (gauges read one rank's particles)");
-      sc::refuse_checkpoints_under_mpi(o.checkpoint, o.ranks, "flyer_plate");
-      shatter::require(o.dim != "axisymmetric", "flyer_plate", "--dim axisymmetric under MPI",
-                       o.ranks,
-                       "one rank (its axis is a symmetry plane, whose mirror ghosts the "
-                       "MPI policy does not make yet)");
     }
-    o.plan = sc::checkpoint_plan(o.checkpoint, o.out, app, o.cfg.end_time, "flyer_plate");
+    o.plan = sc::checkpoint_plan(o.checkpoint, o.out, app, o.cfg.end_time, "flyer_plate", {},
+                                 o.rank, o.ranks);
     std::filesystem::create_directories(o.out);
     shatter::set_thread_count(o.threads);
     if (o.rank == 0) sc::write_run_json(o.out, app, argc, argv);
     return by_dim(o);
   });
+#ifdef SHATTER_WITH_MPI
+  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
+#else
+  return status;
+#endif
 }

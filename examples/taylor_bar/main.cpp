@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
 #endif
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
-  return sc::guarded("taylor_bar", [&] {
+  const int status = sc::guarded("taylor_bar", [&] {
     {  // r-z: the bar's half section; 3D: a quarter of the cylinder
       const double s = cfg.spacing, r = 0.5 * cfg.diameter;
       const bool rz = cfg.formulation == "axisymmetric";
@@ -198,8 +198,8 @@ int main(int argc, char** argv) {
                            rz ? 1.5e3 : 5e3, "coarsen --spacing");
     }
     cfg.validate();
-    sc::refuse_checkpoints_under_mpi(checkpoint, ranks, "taylor_bar");
-    ob::Checkpoints ck(sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "taylor_bar"));
+    ob::Checkpoints ck(
+        sc::checkpoint_plan(checkpoint, out, app, cfg.end_time, "taylor_bar", {}, rank, ranks));
     std::filesystem::create_directories(out);
     shatter::set_thread_count(threads);
     if (rank == 0) sc::write_run_json(out, app, argc, argv);
@@ -222,4 +222,9 @@ int main(int argc, char** argv) {
                  r.health_failure);
     return sc::exit_status(r.status);
   });
+#ifdef SHATTER_WITH_MPI
+  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
+#else
+  return status;
+#endif
 }

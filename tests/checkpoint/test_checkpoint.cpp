@@ -342,3 +342,22 @@ TEST_CASE("A damaged, foreign or mismatched checkpoint is refused with what is w
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("A decomposed run's checkpoint is one file a rank, named from the checkpoint's name",
+          "[checkpoint]") {
+  // One process: the checkpoint's own file.
+  CHECK(observe::rank_file("out/checkpoint-00000120.bin", 0, 1) == "out/checkpoint-00000120.bin");
+  // Ranks: one file each beside it, and any of them names the checkpoint again.
+  CHECK(observe::rank_file("out/checkpoint-00000120.bin", 0, 2) ==
+        "out/checkpoint-00000120.rank0-of-2.bin");
+  CHECK(observe::rank_file("out/checkpoint-00000120.bin", 11, 12) ==
+        "out/checkpoint-00000120.rank11-of-12.bin");
+  for (int q : {0, 3, 11})
+    CHECK(observe::checkpoint_of_file(observe::rank_file("a.b/checkpoint-7.bin", q, 12)) ==
+          "a.b/checkpoint-7.bin");
+  // Names that only look like a rank's file are left as they are.
+  for (const char* name :
+       {"out/checkpoint-7.bin", "out/checkpoint-7.rank.bin", "out/checkpoint-7.rank1-of-.bin",
+        "out/checkpoint-7.rankx-of-2.bin", "out/checkpoint-7.rank1-of-2.txt"})
+    CHECK(observe::checkpoint_of_file(name) == name);
+}

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string>
@@ -17,6 +18,31 @@
 #include "shatter/observe/global.hpp"
 
 namespace shatter::observe {
+
+/// \brief The file rank q of n ranks writes for the checkpoint `path`
+/// (".../checkpoint-<step>.bin"): `path` itself on one process;
+/// ".../checkpoint-<step>.rank<q>-of-<n>.bin" in a decomposed run, one file a rank, each holding
+/// its rank's part and the decomposition (solver::Mpi).
+inline std::string rank_file(const std::string& path, int q, int n) {
+  if (n <= 1) return path;
+  const std::string stem = path.ends_with(".bin") ? path.substr(0, path.size() - 4) : path;
+  return fmt::format("{}.rank{}-of-{}.bin", stem, q, n);
+}
+
+/// \brief The checkpoint a rank's file belongs to: `path` without a ".rank<q>-of-<n>" before its
+/// ".bin" (rank_file's inverse); `path` itself when it has none.
+inline std::string checkpoint_of_file(const std::string& path) {
+  const std::size_t r = path.rfind(".rank");
+  if (r == std::string::npos || !path.ends_with(".bin")) return path;
+  const std::string mid = path.substr(r + 5, path.size() - 4 - (r + 5));  // "<q>-of-<n>"
+  const std::size_t dash = mid.find("-of-");
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (dash == std::string::npos || !digits(mid.substr(0, dash)) || !digits(mid.substr(dash + 4)))
+    return path;
+  return path.substr(0, r) + ".bin";
+}
 
 /// \brief When and where a run writes checkpoints, and the one it continues from.
 struct CheckpointPlan {
@@ -29,8 +55,10 @@ struct CheckpointPlan {
   bool on_stop = true;
   /// The newest checkpoints this run keeps; older ones it wrote are removed (0 keeps all).
   std::size_t keep = 2;
-  std::string restart;  ///< a checkpoint to continue from (empty: start at t = 0)
-  std::string meta;     ///< text stored in every checkpoint (the examples: the run's scene)
+  /// A checkpoint to continue from (empty: start at t = 0): checkpoint-<step>.bin, or in a
+  /// decomposed run the name of its set, each rank reading its own file (rank_file).
+  std::string restart;
+  std::string meta;  ///< text stored in every checkpoint (the examples: the run's scene)
 };
 
 /// \brief Writes checkpoints as `plan` says and, with plan.restart set, restores the run from
@@ -43,7 +71,8 @@ struct CheckpointPlan {
 /// wrote the checkpoint; the run then continues bit for bit as the one that wrote it would have
 /// (tests/observe, and the examples' restart tests). Outputs the observers wrote before the
 /// checkpoint (VTK snapshots) are not rewritten: restart into the same folder for the whole
-/// series.
+/// series. A run decomposed over MPI ranks writes one file a rank (rank_file) and restarts on as
+/// many ranks; every rank writes at the same step, a stop request on any rank included.
 class Checkpoints {
  public:
   explicit Checkpoints(CheckpointPlan plan) : plan_(std::move(plan)) {
@@ -56,16 +85,14 @@ class Checkpoints {
 
   template <class Sim, class... Obs>
   bool resume(Sim& sim, Obs&... obs) {
-    // Its files are named by step alone, so ranks would write over one another (a decomposed
-    // run writes one file a rank with io::write_checkpoint; solver/mpi.hpp).
-    if (ranks_of(sim) > 1)
-      require(plan_.every == 0 && plan_.restart.empty(), "Checkpoints",
-              "a checkpoint schedule or restart under MPI ranks", double(ranks_of(sim)),
-              "none (one file a rank: io::write_checkpoint / read_checkpoint)");
-    multi_ = ranks_of(sim) > 1;
     set_next(double(sim.time()));
     if (plan_.restart.empty()) return false;
-    resumed_ = io::read_checkpoint(plan_.restart, sim, obs...);
+    const std::string file = rank_file(plan_.restart, rank_of(sim), ranks_of(sim));
+    require(std::ifstream(file).good(), "Checkpoints",
+            fmt::format("the checkpoint file of rank {} of {} ('{}')", rank_of(sim), ranks_of(sim),
+                        file),
+            0, "present (a checkpoint restarts on as many ranks as wrote it)");
+    resumed_ = io::read_checkpoint(file, sim, obs...);
     set_next(double(sim.time()));
     return true;
   }
@@ -74,8 +101,15 @@ class Checkpoints {
   void after_step(Sim& sim, Obs&... obs) {
     const double t = double(sim.time());
     const bool due = plan_.every > 0 && t >= next_ * (1 - 1e-12);
-    if (!due && !(plan_.on_stop && !multi_ && stop_requested())) return;
-    const std::string path = fmt::format("{}/checkpoint-{:08d}.bin", plan_.dir, sim.step_count());
+    bool stop = plan_.on_stop && stop_requested();
+    // Every rank writes its part at the same step: a stop request on any rank counts.
+    if (plan_.on_stop && ranks_of(sim) > 1) {
+      if constexpr (requires { sim.communication.any(stop); }) stop = sim.communication.any(stop);
+    }
+    if (!due && !stop) return;
+    const std::string path =
+        rank_file(fmt::format("{}/checkpoint-{:08d}.bin", plan_.dir, sim.step_count()),
+                  rank_of(sim), ranks_of(sim));
     const auto t0 = std::chrono::steady_clock::now();
     bytes_ = io::write_checkpoint(path, sim, plan_.meta, obs...);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -112,7 +146,6 @@ class Checkpoints {
   std::uint64_t bytes_ = 0;
   double seconds_ = 0;
   std::optional<io::CheckpointInfo> resumed_;
-  bool multi_ = false;  // a run over several MPI ranks: no checkpoint on a stop request
 };
 
 }  // namespace shatter::observe

@@ -86,6 +86,18 @@ class MpiEnvironment {
                       "MPI_Init_thread");
     owner_ = true;
   }
+  /// \brief A program's exit status `rc` under mpirun: an error that one rank may have met alone
+  /// (rc 2: bad input, a file only it reads, such as its checkpoint) aborts every rank with that
+  /// status (MPI_Abort), since the others may be waiting for it in a collective and would never
+  /// end; any other status, which every rank reaches together (the health check and stop
+  /// requests are global), is returned.
+  static int end(int rc) {
+    int p = 1, done = 0;
+    MPI_Finalized(&done);
+    if (!done) MPI_Comm_size(MPI_COMM_WORLD, &p);
+    if (rc == 2 && p > 1) MPI_Abort(MPI_COMM_WORLD, rc);
+    return rc;
+  }
   MpiEnvironment(const MpiEnvironment&) = delete;
   MpiEnvironment& operator=(const MpiEnvironment&) = delete;
   ~MpiEnvironment() {
