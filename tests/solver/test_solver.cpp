@@ -77,8 +77,8 @@ std::map<SpringKey, std::uint16_t> springs_by_id(const solver::State<Springs2>& 
   return out;
 }
 // Per interface spring: rest length, strength, status, and whether its mate is the same pair
-// from the other end and its row's first spring is in the same row (both kept by q, which a
-// re-sort does not change), its opening and its onset vector.
+// from the other end and its row's first spring is in the same row (both linked again by a
+// re-sort or a migration), its opening and its onset vector.
 using InterfaceSpring = std::tuple<float, float, std::uint8_t, bool, float, double, double>;
 template <class St>
 std::map<SpringKey, InterfaceSpring> interfaces_by_id(const St& st) {
@@ -889,6 +889,9 @@ namespace {
 void check_migration_round_trip(bool bonded) {
   auto a = jh_impact(bonded), b = jh_impact(bonded);
   auto& st = b.state();
+  // Stored in a random order: the records' rows (in this order) and the rebuilt rows (in
+  // creation-id order) then hold their partners, and the interface springs, in other orders.
+  solver::permute(st, shuffle_within_bodies(st, 5));
   const std::size_t n = st.owned();
   const auto springs = springs_of(st);
   const auto faces = interfaces_by_id(st);

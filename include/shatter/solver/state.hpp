@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "shatter/bond/connectivity.hpp"
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/contact/candidates.hpp"
 #include "shatter/core/fields.hpp"
@@ -251,11 +252,31 @@ void permute(State<S>& st, std::span<const std::uint32_t> order) {
     if constexpr (S::Bonds::enabled) {
       std::vector<std::uint32_t> to(from.size());  // old entry -> new entry
       for (std::size_t e = 0; e < from.size(); ++e) to[from[e]] = std::uint32_t(e);
-      for (auto& e : st.springs.iface_entry) e = to[e];
+      auto& sp = st.springs;
+      for (auto& e : sp.iface_entry) e = to[e];
       if (!st.entry_row.empty())
         for (std::size_t k = 0; k < n; ++k)
           for (std::uint32_t e = st.pairs.begin(k); e < st.pairs.end(k); ++e)
             st.entry_row[e] = std::uint32_t(k);
+      // The interface springs in increasing entry order again (a row's springs consecutive, as
+      // bond::link_interface_springs and a migration's records read them), their links anew.
+      const std::size_t m = sp.iface_entry.size();
+      if (m > 0) {
+        std::vector<std::uint32_t> by_entry(m);
+        std::iota(by_entry.begin(), by_entry.end(), 0u);
+        std::sort(by_entry.begin(), by_entry.end(), [&](std::uint32_t p, std::uint32_t q) {
+          return sp.iface_entry[p] < sp.iface_entry[q];
+        });
+        for_each_array(st, [&](auto tag, auto& a) {
+          if constexpr (decltype(tag)::extent == field::Extent::interface) {
+            const std::size_t w = a.size() / m;  // values a spring (the onset vector: Dim)
+            auto old = a;
+            for (std::size_t q = 0; q < m; ++q)
+              for (std::size_t c = 0; c < w; ++c) a[q * w + c] = old[by_entry[q] * w + c];
+          }
+        });
+        bond::link_interface_springs(st.pairs, st.entry_row, sp);
+      }
     }
   }
 }
