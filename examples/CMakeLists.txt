@@ -85,6 +85,27 @@ function(shatter_output_test example run)
                        PROPERTIES LABELS example TIMEOUT 60)
 endfunction()
 
+# Under MPI (-DSHATTER_MPI=ON): `program` with ARGS on 1 and on 2 ranks, into <OUT>_np1 and
+# <OUT>_np2 (tests example_<name>_np1 and _np2, one OpenMP thread a rank), then CHECK, a
+# /usr/bin/python3 -c script that compares the two folders (example_<name>_equal); label mpi.
+function(shatter_mpi_equal_test name program)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "OUT;CHECK" "ARGS")
+  if(NOT (SHATTER_MPI AND SHATTER_BUILD_TESTS))
+    return()
+  endif()
+  set(env "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  foreach(np 1 2)
+    add_test(NAME example_${name}_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                     $<TARGET_FILE:${program}> ${arg_ARGS} --out ${arg_OUT}_np${np})
+    set_tests_properties(example_${name}_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${env}"
+                                                            FIXTURES_SETUP ${name}_np${np})
+  endforeach()
+  add_test(NAME example_${name}_equal COMMAND /usr/bin/python3 -c "${arg_CHECK}")
+  set_tests_properties(example_${name}_equal PROPERTIES LABELS mpi FIXTURES_REQUIRED
+                                                        "${name}_np1;${name}_np2")
+endfunction()
+
 file(GLOB example_dirs CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(d IN LISTS example_dirs)
   if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)

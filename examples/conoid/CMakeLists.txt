@@ -12,18 +12,10 @@ endif()
 # cone cracks, interface springs debonding) on 2 ranks against one, the domain cut again as the
 # projectile travels (a halo margin of 1 spacing): the gauges and energies to round-off (the CSVs'
 # 8 digits), the same damage, debond and fragment figures.
-if(SHATTER_MPI AND SHATTER_BUILD_TESTS)
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
-  set(mpi_env "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  foreach(np 1 2)
-    add_test(NAME example_conoid_mpi_np${np}
-             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
-                     $<TARGET_FILE:conoid> --backing thick --spacing 0.7e-3 --end-time 4e-6
-                     --snapshots 2e-6,4e-6 --halo-margin 0.7e-3 --out ${out}/mpi_np${np})
-    set_tests_properties(example_conoid_mpi_np${np} PROPERTIES LABELS mpi
-                         ENVIRONMENT "${mpi_env}" FIXTURES_SETUP conoid_mpi_np${np})
-  endforeach()
-  add_test(NAME example_conoid_mpi_equal COMMAND /usr/bin/python3 -c "import csv, json
+set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
+shatter_mpi_equal_test(conoid_mpi conoid OUT ${out}/mpi
+  ARGS --backing thick --spacing 0.7e-3 --end-time 4e-6 --snapshots 2e-6,4e-6 --halo-margin 0.7e-3
+  CHECK "import csv, json
 def rows(d, f): return [list(map(float, r)) for r in list(csv.reader(open('${out}/' + d + '/thick/' + f)))[1:]]
 def diff(f, scale_cols):
     a, b = rows('mpi_np1', f), rows('mpi_np2', f)
@@ -47,6 +39,3 @@ for k in ('first_axis_debond_s', 'interface_arrival_s', 'backing_rear_first_moti
     assert one[k] is not None and abs(one[k] - two[k]) < 1e-12, (k, one[k], two[k])
 assert one['interface_springs_broken'] > 0 and one['fragments'] > 1
 print('mpi conoid equals the one-process run')")
-  set_tests_properties(example_conoid_mpi_equal PROPERTIES LABELS mpi
-                       FIXTURES_REQUIRED "conoid_mpi_np1;conoid_mpi_np2")
-endif()

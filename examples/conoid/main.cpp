@@ -17,12 +17,10 @@
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
+#include "common/processes.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
 #include "conoid/case.hpp"
-#ifdef SHATTER_WITH_MPI
-#include <shatter/solver/mpi.hpp>
-#endif
 
 namespace sc = cases;
 namespace io = shatter::io;
@@ -31,11 +29,7 @@ namespace {
 
 // -DSHATTER_MPI=ON: the same program over the ranks of mpirun (solver/mpi.hpp); rank 0 writes
 // the outputs, every rank its VTK pieces.
-#ifdef SHATTER_WITH_MPI
-using Comm = shatter::solver::Mpi;
-#else
-using Comm = shatter::solver::Serial;
-#endif
+using sc::Comm;
 using PlaneScheme = sc::BasicConoidScheme<shatter::formulation::Cartesian, Comm>;
 using AxiScheme = sc::BasicConoidScheme<shatter::formulation::Axisymmetric, Comm>;
 
@@ -209,12 +203,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef SHATTER_WITH_MPI
-  shatter::solver::MpiEnvironment mpi(argc, argv);
-  const int rank = shatter::solver::Mpi{}.rank(), ranks = shatter::solver::Mpi{}.ranks();
-#else
-  const int rank = 0, ranks = 1;
-#endif
+  const sc::Processes procs(argc, argv);
+  const int rank = procs.rank, ranks = procs.ranks;
   sc::ConoidConfig cfg;
   std::string out = "out/conoid", backing = "both", edges = "free", half = "on", damage = "on",
               formulation = "plane-strain", snapshots = "2e-6,12e-6,22e-6,35e-6",
@@ -363,9 +353,5 @@ int main(int argc, char** argv) {
     if (rank == 0) fmt::print("wrote {}/\n", out);
     return rc;
   });
-#ifdef SHATTER_WITH_MPI
-  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
-#else
-  return status;
-#endif
+  return procs.end(status);  // under mpirun, one rank's error ends every rank
 }

@@ -10,18 +10,10 @@ endif()
 # Under MPI: a coarse run to 5 us (the cone, the rear spall, the projectile mushrooming) on 2
 # ranks against one, the domain cut again as the projectile travels: the gauges and energies to
 # round-off (the CSVs' 8 digits), the same damage figures.
-if(SHATTER_MPI AND SHATTER_BUILD_TESTS)
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
-  set(mpi_env "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  foreach(np 1 2)
-    add_test(NAME example_deep_target_mpi_np${np}
-             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
-                     $<TARGET_FILE:deep_target> --spacing 1e-3 --end-time 5e-6 --snapshots 5e-6
-                     --out ${out}/mpi_np${np})
-    set_tests_properties(example_deep_target_mpi_np${np} PROPERTIES LABELS mpi
-                         ENVIRONMENT "${mpi_env}" FIXTURES_SETUP deep_mpi_np${np})
-  endforeach()
-  add_test(NAME example_deep_target_mpi_equal COMMAND /usr/bin/python3 -c "import csv, json
+set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
+shatter_mpi_equal_test(deep_target_mpi deep_target OUT ${out}/mpi
+  ARGS --spacing 1e-3 --end-time 5e-6 --snapshots 5e-6
+  CHECK "import csv, json
 def rows(d, f): return [list(map(float, r)) for r in list(csv.reader(open('${out}/' + d + '/' + f)))[1:]]
 def diff(f, scale_col):
     a, b = rows('mpi_np1', f), rows('mpi_np2', f)
@@ -40,6 +32,3 @@ for k in ('penetration_m', 'projectile_face_growth_m'):
     assert max(abs(x - y) for x, y in zip(one[k], two[k])) < 1e-12, k
 assert one['cone_half_angle_deg'] is not None and one['rear_spall_onset_s'] is not None
 print('mpi deep target equals the one-process run')")
-  set_tests_properties(example_deep_target_mpi_equal PROPERTIES LABELS mpi
-                       FIXTURES_REQUIRED "deep_mpi_np1;deep_mpi_np2")
-endif()

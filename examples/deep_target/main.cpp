@@ -13,12 +13,10 @@
 #include <shatter/io/json.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
-#ifdef SHATTER_WITH_MPI
-#include <shatter/solver/mpi.hpp>
-#endif
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
+#include "common/processes.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
 #include "deep_target/case.hpp"
@@ -31,11 +29,7 @@ namespace {
 
 // -DSHATTER_MPI=ON: the same program over the ranks of mpirun (solver/mpi.hpp); rank 0 writes
 // the outputs, every rank its VTK pieces.
-#ifdef SHATTER_WITH_MPI
-using Comm = shatter::solver::Mpi;
-#else
-using Comm = shatter::solver::Serial;
-#endif
+using sc::Comm;
 using PlaneScheme =
     sc::DeepTargetScheme<shatter::kernel::WendlandC2, shatter::formulation::Cartesian, Comm>;
 using AxiScheme =
@@ -169,12 +163,8 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef SHATTER_WITH_MPI
-  shatter::solver::MpiEnvironment mpi(argc, argv);
-  const int rank = shatter::solver::Mpi{}.rank(), ranks = shatter::solver::Mpi{}.ranks();
-#else
-  const int rank = 0, ranks = 1;
-#endif
+  const sc::Processes procs(argc, argv);
+  const int rank = procs.rank, ranks = procs.ranks;
   sc::DeepTargetConfig cfg;
   std::string out = "out/deep_target", damage = "on", half = "on", failed_pairs = "on",
               formulation = "plane-strain", snapshots = "5e-6,8e-6,10e-6,20e-6",
@@ -282,9 +272,5 @@ int main(int argc, char** argv) {
                  r.health_failure);
     return sc::exit_status(r.status);
   });
-#ifdef SHATTER_WITH_MPI
-  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
-#else
-  return status;
-#endif
+  return procs.end(status);  // under mpirun, one rank's error ends every rank
 }

@@ -133,17 +133,9 @@ set_tests_properties(${tests} PROPERTIES LABELS example TIMEOUT 60)
 # Under MPI: the 2D spall run on 2 ranks against the same program on one, to round-off in the
 # free-surface history and the energies, the same damage and spall plane; the snapshot
 # collection lists both ranks' pieces.
-if(SHATTER_MPI)
-  set(mpi_env "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  set(mpi_run --dim 2 --spacing 0.25e-3 --width 20e-3 --end-time 2.5e-6 --snapshot-interval 1e-6)
-  foreach(np 1 2)
-    add_test(NAME example_flyer_plate_mpi_np${np}
-             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
-                     $<TARGET_FILE:flyer_plate> ${mpi_run} --out ${out}/mpi_np${np})
-    set_tests_properties(example_flyer_plate_mpi_np${np} PROPERTIES LABELS mpi
-                         ENVIRONMENT "${mpi_env}" FIXTURES_SETUP flyer_mpi_np${np})
-  endforeach()
-  add_test(NAME example_flyer_plate_mpi_equal COMMAND ${py} -c "import csv, json
+shatter_mpi_equal_test(flyer_plate_mpi flyer_plate OUT ${out}/mpi
+  ARGS --dim 2 --spacing 0.25e-3 --width 20e-3 --end-time 2.5e-6 --snapshot-interval 1e-6
+  CHECK "import csv, json
 def rows(d, f): return [list(map(float, r)) for r in list(csv.reader(open('${out}/' + d + '/' + f)))[1:]]
 def diff(f, scale_col):
     a, b = rows('mpi_np1', f), rows('mpi_np2', f)
@@ -171,6 +163,3 @@ piece = open('${out}/mpi_np2/flyer_plate_0001_r1.vtp', 'rb').read().split(b'<App
 point_data = piece.split('<PointData>')[1].split('</PointData>')[0]
 assert pvtp.count('<PDataArray') - 1 == point_data.count('<DataArray') > 10, 'the .pvtp lists every array'
 print('mpi run equals the one-process run')")
-  set_tests_properties(example_flyer_plate_mpi_equal PROPERTIES LABELS mpi
-                       FIXTURES_REQUIRED "flyer_mpi_np1;flyer_mpi_np2")
-endif()

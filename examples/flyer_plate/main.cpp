@@ -26,12 +26,10 @@
 #include <shatter/material/presets.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
-#ifdef SHATTER_WITH_MPI
-#include <shatter/solver/mpi.hpp>
-#endif
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
+#include "common/processes.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
 #include "flyer_plate/case.hpp"
@@ -76,9 +74,7 @@ struct Scheme : shatter::SchemeDefaults<Dim> {
                                         shatter::boundary::None,
                                         shatter::boundary::SymmetryPlanes<Dim, double, F>>;
   using Bonds = shatter::bond::PseudoSpring<shatter::bond::MeanDamage>;
-#ifdef SHATTER_WITH_MPI
-  using Communication = shatter::solver::Mpi;
-#endif
+  using Communication = cases::Comm;
   using Materials =
       m::Set<m::Elastic<m::Linear<double>>, m::JH1<m::Polynomial<double>>,
              m::JH2<m::Polynomial<double>>, m::JHB<m::Polynomial<double>>,
@@ -403,9 +399,7 @@ int by_dim(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef SHATTER_WITH_MPI
-  shatter::solver::MpiEnvironment mpi(argc, argv);
-#endif
+  const sc::Processes procs(argc, argv);
   Options o;
   CLI::App app{
       "Flyer-plate impact on SiC (pseudo-spring SPH, shatter), chapter section 7.4. SI units "
@@ -488,9 +482,9 @@ int main(int argc, char** argv) {
   sc::add_scene_options(app, "flyer_plate");
 #ifdef SHATTER_WITH_MPI
   sc::add_halo_margin_option(app, o.halo_margin, "2.2 velocity x end time, no migration");
-  o.rank = shatter::solver::Mpi{}.rank();
-  o.ranks = shatter::solver::Mpi{}.ranks();
 #endif
+  o.rank = procs.rank;
+  o.ranks = procs.ranks;
   CLI11_PARSE(app, argc, argv);
   sc::install_stop_handlers();
   sc::warn_threads("flyer_plate", o.threads);
@@ -535,9 +529,5 @@ int main(int argc, char** argv) {
     if (o.rank == 0) sc::write_run_json(o.out, app, argc, argv);
     return by_dim(o);
   });
-#ifdef SHATTER_WITH_MPI
-  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
-#else
-  return status;
-#endif
+  return procs.end(status);  // under mpirun, one rank's error ends every rank
 }

@@ -10,19 +10,11 @@ shatter_output_test(taylor_bar short ARGS --spacing 1e-3 --end-time 2e-6
 # against one, to 8 us: the lengths, diameters, strains and energies to round-off.
 if(SHATTER_MPI)
   target_link_libraries(taylor_bar PRIVATE shatter::mpi)
-  if(SHATTER_BUILD_TESTS)
-    set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
-    set(mpi_env "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-    foreach(form axisymmetric 3d)
-      foreach(np 1 2)
-        add_test(NAME example_taylor_bar_mpi_${form}_np${np}
-                 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
-                         $<TARGET_FILE:taylor_bar> --formulation ${form} --spacing 0.8e-3
-                         --end-time 8e-6 --snapshot-interval 4e-6 --out ${out}/mpi_${form}_np${np})
-        set_tests_properties(example_taylor_bar_mpi_${form}_np${np} PROPERTIES LABELS mpi
-                             ENVIRONMENT "${mpi_env}" FIXTURES_SETUP taylor_mpi_${form}_np${np})
-      endforeach()
-      add_test(NAME example_taylor_bar_mpi_${form}_equal COMMAND /usr/bin/python3 -c "import csv, json
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/test_out)
+  foreach(form axisymmetric 3d)
+    shatter_mpi_equal_test(taylor_bar_mpi_${form} taylor_bar OUT ${out}/mpi_${form}
+      ARGS --formulation ${form} --spacing 0.8e-3 --end-time 8e-6 --snapshot-interval 4e-6
+      CHECK "import csv, json
 d = '${out}/mpi_${form}_np'
 one, two = (json.load(open(d + n + '/summary.json')) for n in '12')
 print({k: (one[k], two[k]) for k in ('final_length_m', 'face_diameter_m', 'max_plastic_strain', 'migrations')})
@@ -33,8 +25,5 @@ for k in ('final_length_m', 'face_diameter_m', 'max_diameter_m', 'max_plastic_st
           'max_temperature_k', 'final_mean_axial_velocity_m_per_s', 'energy_closure'):
     assert abs(one[k] - two[k]) <= 1e-9 * max(abs(one[k]), 1e-300), (k, one[k], two[k])
 print('mpi taylor bar (${form}) equals the one-process run')")
-      set_tests_properties(example_taylor_bar_mpi_${form}_equal PROPERTIES LABELS mpi
-                           FIXTURES_REQUIRED "taylor_mpi_${form}_np1;taylor_mpi_${form}_np2")
-    endforeach()
-  endif()
+  endforeach()
 endif()

@@ -14,12 +14,10 @@
 #include <shatter/io/json.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
-#ifdef SHATTER_WITH_MPI
-#include <shatter/solver/mpi.hpp>
-#endif
 
 #include "common/checkpoint.hpp"
 #include "common/options.hpp"
+#include "common/processes.hpp"
 #include "common/run_record.hpp"
 #include "common/scene_file.hpp"
 #include "taylor_bar/case.hpp"
@@ -32,11 +30,7 @@ namespace {
 
 // -DSHATTER_MPI=ON: the same program over the ranks of mpirun (solver/mpi.hpp); rank 0 writes
 // the outputs, every rank its VTK pieces.
-#ifdef SHATTER_WITH_MPI
-using Comm = shatter::solver::Mpi;
-#else
-using Comm = shatter::solver::Serial;
-#endif
+using sc::Comm;
 
 // impact-cases.md §4 T1 (DynELA / Abaqus, frictionless): the references of the default case.
 constexpr double ref_length_axi = 26.54e-3, ref_diameter_axi = 11.155e-3;  // means of the two
@@ -138,12 +132,8 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef SHATTER_WITH_MPI
-  shatter::solver::MpiEnvironment mpi(argc, argv);
-  const int rank = shatter::solver::Mpi{}.rank(), ranks = shatter::solver::Mpi{}.ranks();
-#else
-  const int rank = 0, ranks = 1;
-#endif
+  const sc::Processes procs(argc, argv);
+  const int rank = procs.rank, ranks = procs.ranks;
   sc::TaylorConfig cfg;
   std::string out = "out/taylor_bar", vtk_format = "binary";
   int threads = 0;
@@ -222,9 +212,5 @@ int main(int argc, char** argv) {
                  r.health_failure);
     return sc::exit_status(r.status);
   });
-#ifdef SHATTER_WITH_MPI
-  return shatter::solver::MpiEnvironment::end(status);  // one rank's error ends every rank
-#else
-  return status;
-#endif
+  return procs.end(status);  // under mpirun, one rank's error ends every rank
 }
