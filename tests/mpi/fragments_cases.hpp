@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Fragments across the ranks (observe::fragments_of under solver::Mpi) against one process:
 // included at the end of mpi_flyer_plate.cpp (one translation unit), whose scenes and helpers it
-// uses (small_plate, Spall2, run_decomposed, rank, ranks).
+// uses (small_plate, Spall2, run_decomposed, add_half_impact, rank, ranks).
 #pragma once
 
 #include <algorithm>
@@ -164,19 +164,11 @@ TEST_CASE("MPI: a half model's fragments with mirror ghosts and a rebuilt rod eq
   // The rod impact as a half model (mpi_flyer_plate's HalfFlowing2): the plane y = 0 of symmetry
   // by mirror ghosts, which never join, and the rod's list rebuilt every step, whose entries
   // join its particles across the cuts as the target's springs do. Migrating by travel.
-  const double s = 0.4e-3, t_end = 2.0e-6, v = 700.0;
-  auto make = [&](auto& sim) {
-    sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(8e-3, 8e-3), s),
-                 material::presets::sic_jh1());
-    auto rod = scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0));
-    rod.interaction = sph::ListKind::all;
-    sim.add_body(rod, material::presets::steel4340_jc());
-    sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
-  };
+  const double t_end = 2.0e-6, v = half_velocity;
   Simulation<HalfFlowing2<solver::Serial>> one;
   Simulation<HalfFlowing2<solver::Mpi>> many;
-  make(one);
-  make(many);
+  add_half_impact(one);
+  add_half_impact(many);
   many.communication.halo_margin = 0.05 * v * t_end;
   one.run(t_end);
   many.run(t_end);

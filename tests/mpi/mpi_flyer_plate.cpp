@@ -505,23 +505,42 @@ struct Scatter {
   }
 };
 
+// The half models' spacing [m] and rod velocity [m/s].
+constexpr double half_spacing = 0.4e-3, half_velocity = 700.0;
+
+// The rod on an 8 x 8 mm SiC target, a half model on the plane y = 0 of symmetry (the deep-target
+// case's set-up); with sph::PerBody the rod's list is rebuilt every step.
 template <class S>
-ImpactRecord run_half_impact(double margin, int scatter_every) {
-  const double s = 0.4e-3, t_end = 2.0e-6, v = 700.0;
-  Simulation<S> sim;
+void add_half_impact(Simulation<S>& sim) {
+  const double s = half_spacing;
   sim.add_body(scene::box_body<2>("target", Vec<2>(0, 0), Vec<2>(8e-3, 8e-3), s),
                material::presets::sic_jh1());
-  auto rod = scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0));
+  auto rod =
+      scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(half_velocity, 0));
   if constexpr (S::Interaction::per_body) rod.interaction = sph::ListKind::all;
   sim.add_body(rod, material::presets::steel4340_jc());
   sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
-  if constexpr (requires { sim.boundaries.walls; })
-    sim.boundaries.walls.add({Vec<2>(8e-3, 0), Vec<2>(-1, 0), 0.3});
-  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
+}
+
+// Runs a half model to t_end [s], its halo margin `margin` times v t_end, its particles scattered
+// over the ranks every `scatter_every` steps (0: never), the energies every 5 steps.
+template <class S>
+ImpactRecord run_recorded(Simulation<S>& sim, double t_end, double margin, int scatter_every) {
+  if constexpr (S::Communication::enabled)
+    sim.communication.halo_margin = margin * half_velocity * t_end;
   observe::EnergyTally<2> energies(5);
   Scatter<S> scatter{scatter_every};
   sim.run(t_end, energies, scatter);
-  auto r = record_impact(sim, energies);
+  return record_impact(sim, energies);
+}
+
+template <class S>
+ImpactRecord run_half_impact(double margin, int scatter_every) {
+  Simulation<S> sim;
+  add_half_impact(sim);
+  if constexpr (requires { sim.boundaries.walls; })
+    sim.boundaries.walls.add({Vec<2>(8e-3, 0), Vec<2>(-1, 0), 0.3});
+  const auto r = run_recorded(sim, 2.0e-6, margin, scatter_every);
   if constexpr (requires { sim.boundaries.walls; }) {
     // The target's rear face meets the wall once the wave arrives (0.7 us): it stores energy
     // and friction works against the face's lateral motion.
@@ -571,21 +590,18 @@ namespace {
 // are in all three states (bonded, softening, broken by the law or by failed ceramic).
 template <class S>
 ImpactRecord run_bilayer(double margin, int scatter_every) {
-  const double s = 0.4e-3, t_end = 0.7e-6, v = 700.0;
+  const double s = half_spacing;
   Simulation<S> sim;
   sim.add_body(scene::box_body<2>("tile", Vec<2>(0, 0), Vec<2>(4e-3, 8e-3), s),
                material::presets::sic_jh1());
-  sim.add_body(scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(v, 0)),
-               material::presets::steel4340_jc());
+  sim.add_body(
+      scene::box_body<2>("rod", Vec<2>(-8e-3, 0), Vec<2>(0, 2e-3), s, Vec<2>(half_velocity, 0)),
+      material::presets::steel4340_jc());
   sim.add_body(scene::box_body<2>("backing", Vec<2>(4e-3, 0), Vec<2>(8e-3, 8e-3), s),
                material::presets::al2024t3_jc());
   sim.bond_bodies(0, 2, bond::CohesiveLaw{483e6, 483e6 / std::sqrt(3.0), 300.0, 0.4});
   sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});
-  if constexpr (S::Communication::enabled) sim.communication.halo_margin = margin * v * t_end;
-  observe::EnergyTally<2> energies(5);
-  Scatter<S> scatter{scatter_every};
-  sim.run(t_end, energies, scatter);
-  return record_impact(sim, energies);
+  return run_recorded(sim, 0.7e-6, margin, scatter_every);
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 //
 // The registry idea follows Cabana's particle list of field tags (slice(FieldTag{})); lookup is
 // by type with concepts and `if constexpr` instead of enable_if accessors.
+#include <cstddef>
 #include <cstdint>
 #include <tuple>
 #include <type_traits>
@@ -132,6 +133,9 @@ SHATTER_FIELD(InterfaceGap, "interface_opening", "m", interface, float);
 SHATTER_FIELD(InterfaceOnset, "interface_onset_vector", "m", interface, Real);
 SHATTER_FIELD(InterfaceFirst, "interface_row_first", "", interface, std::uint32_t);
 SHATTER_FIELD(InterfaceMate, "interface_mate", "", interface, std::uint32_t);
+/// Values an array of interface extent holds a spring: Dim for the onset vector, one otherwise.
+template <class Tag, int Dim>
+inline constexpr std::size_t values_per_spring = std::is_same_v<Tag, InterfaceOnset> ? Dim : 1;
 // Pair lists (neighbour/pair_list.hpp), as compressed rows.
 SHATTER_FIELD(InteractionList, "interaction_list", "", list, std::uint32_t);
 SHATTER_FIELD(ContactList, "contact_candidates", "", list, std::uint32_t);

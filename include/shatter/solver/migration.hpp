@@ -138,13 +138,11 @@ void for_each_group_indexed(Groups& groups, F&& f) {
 }
 
 // The state arrays of the interface springs: every array of interface extent but the index
-// arrays made again on arrival. The onset vector has Dim values a spring.
+// arrays made again on arrival (field::values_per_spring values a spring).
 template <class Tag>
 inline constexpr bool interface_state =
     Tag::extent == field::Extent::interface && !std::is_same_v<Tag, field::InterfaceEntry> &&
     !std::is_same_v<Tag, field::InterfaceFirst> && !std::is_same_v<Tag, field::InterfaceMate>;
-template <class Tag, int Dim>
-inline constexpr std::size_t interface_width = std::is_same_v<Tag, field::InterfaceOnset> ? Dim : 1;
 
 // Bytes of one interface spring's state.
 template <Scheme S>
@@ -153,7 +151,7 @@ std::size_t interface_bytes(State<S>& st) {
   for_each_array(st, [&](auto tag, auto& a) {
     using Tag = decltype(tag);
     using T = typename std::remove_reference_t<decltype(a)>::value_type;
-    if constexpr (interface_state<Tag>) bytes += interface_width<Tag, S::dim> * sizeof(T);
+    if constexpr (interface_state<Tag>) bytes += field::values_per_spring<Tag, S::dim> * sizeof(T);
   });
   return bytes;
 }
@@ -219,9 +217,9 @@ void pack_record(State<S>& st, std::size_t i, std::uint64_t mask,
       detail::put(out, std::uint32_t(entry[q] - b));
       for_each_array(st, [&](auto tag, auto& a) {
         using Tag = decltype(tag);
+        constexpr std::size_t w = field::values_per_spring<Tag, S::dim>;
         if constexpr (detail::interface_state<Tag>)
-          for (std::size_t c = 0; c < detail::interface_width<Tag, S::dim>; ++c)
-            detail::put(out, a[q * detail::interface_width<Tag, S::dim> + c]);
+          for (std::size_t c = 0; c < w; ++c) detail::put(out, a[q * w + c]);
       });
     }
   }
@@ -422,7 +420,7 @@ void restore_interfaces(State<S>& st, const KeyedRows& rows, std::uint64_t mask,
     using Tag = decltype(tag);
     using T = typename std::remove_reference_t<decltype(a)>::value_type;
     if constexpr (interface_state<Tag>) {
-      constexpr std::size_t w = interface_width<Tag, S::dim>;
+      constexpr std::size_t w = field::values_per_spring<Tag, S::dim>;
       a.resize(n * w);
       for (std::size_t q = 0; q < n; ++q)
         std::memcpy(static_cast<void*>(&a[q * w]),

@@ -268,8 +268,9 @@ void permute(State<S>& st, std::span<const std::uint32_t> order) {
           return sp.iface_entry[p] < sp.iface_entry[q];
         });
         for_each_array(st, [&](auto tag, auto& a) {
-          if constexpr (decltype(tag)::extent == field::Extent::interface) {
-            const std::size_t w = a.size() / m;  // values a spring (the onset vector: Dim)
+          using Tag = decltype(tag);
+          if constexpr (Tag::extent == field::Extent::interface) {
+            constexpr std::size_t w = field::values_per_spring<Tag, S::dim>;
             auto old = a;
             for (std::size_t q = 0; q < m; ++q)
               for (std::size_t c = 0; c < w; ++c) a[q * w + c] = old[by_entry[q] * w + c];
