@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Signal tools for measured histories: interpolation, the L1 error against a reference, first
-// crossings of a level.
+// crossings of a level, the pullback of a spall signal.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,6 +63,47 @@ inline double first_crossing(const std::vector<double>& t, const std::vector<dou
     }
   }
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// \brief The spall signal of a free-surface history: plateau, first minimum after it, pullback.
+struct Pullback {
+  double plateau = 0;          ///< mean velocity over the middle half of the first pulse [m/s]
+  double minimum = 0;          ///< first minimum after the plateau [m/s]
+  double time_of_minimum = 0;  ///< [s]
+  bool recovered = false;      ///< the velocity rose again after the minimum (a spall signal)
+  double pullback() const { return plateau - minimum; }  ///< Delta v_sp [m/s]
+};
+
+/// \brief Finds the pullback of a free-surface history (t, v) whose first pulse arrives at t1
+/// and lasts tau [s] (from the exact elastic solution of the same geometry).
+///
+/// Plateau: the mean over [t1 + tau/4, t1 + 3 tau/4], away from the rounded fronts. Minimum:
+/// in [t1 + 3 tau/4, t1 + 3 tau/2], the lowest velocity before the history rises again by more
+/// than `recovery` [m/s] above it (the spall signal, Dandekar & Bartkowski 2001); without such a
+/// rise, the lowest velocity in the window. The same definition as the flyer-plate case's
+/// (examples/flyer_plate/case.hpp), so the SPH and the 1D reference are read alike.
+inline Pullback find_pullback(const std::vector<double>& t, const std::vector<double>& v, double t1,
+                              double tau, double recovery) {
+  Pullback p;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= t1 + 0.25 * tau && t[k] <= t1 + 0.75 * tau) sum += v[k], ++n;
+  p.plateau = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+  p.minimum = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < t1 + 0.75 * tau) continue;
+    if (t[k] > t1 + 1.5 * tau) break;
+    if (v[k] < p.minimum) {
+      p.minimum = v[k];
+      p.time_of_minimum = t[k];
+    } else if (v[k] > p.minimum + recovery) {
+      p.recovered = true;
+      break;
+    }
+  }
+  if (!std::isfinite(p.minimum)) p.minimum = std::numeric_limits<double>::quiet_NaN();
+  return p;
 }
 
 }  // namespace shatter::analysis

@@ -1,0 +1,282 @@
+// SPDX-License-Identifier: MIT
+// The 1D Lagrangian reference of uniaxial strain (analysis/lagrangian_1d.hpp): a staggered-grid
+// finite-difference flyer plate that runs the SPH solver's material-point update. Verified
+// first against the exact elastic pulse (analysis/plate_impact.hpp), then run with JH-1 of
+// chapter table 7.1 (the spall problem of section 7.4) and with a Johnson-Cook steel, whose
+// two-wave structure has closed forms. The resolutions here are CI-sized; the finer study is
+// bench/spall_reference.
+//
+// The exact pulse is built from E, nu and rho written in this file, never from the model under
+// test, so an error in the model's wave speed cannot move both together.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "shatter/analysis/lagrangian_1d.hpp"
+#include "shatter/analysis/plate_impact.hpp"
+#include "shatter/analysis/signal.hpp"
+#include "shatter/material/material_point.hpp"
+#include "shatter/material/presets.hpp"
+#include "shatter/material/strength/elastic.hpp"
+
+using namespace shatter;
+
+namespace {
+// SiC of the chapter (section 7.4): rho 3215 kg/m^3, E 449 GPa, nu 0.16; flyer 3.128 mm on a
+// 6.256 mm target at 148 m/s.
+constexpr double rho_sic = 3215.0, E_sic = 449e9, nu_sic = 0.16, v_impact = 148.0;
+constexpr double w_flyer = 3.128e-3, w_target = 6.256e-3;
+// C_l = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)) = 12195.2 m/s (physics-notes section 4).
+const double cl_sic = std::sqrt(E_sic * (1 - nu_sic) / ((1 + nu_sic) * (1 - 2 * nu_sic) * rho_sic));
+const double K_sic = E_sic / (3 * (1 - 2 * nu_sic)), G_sic = E_sic / (2 * (1 + nu_sic));
+// The JH-1 card of table 7.1: K1 = 220 GPa, G = E / (2 (1 + nu)): C_l = 12194.0 m/s.
+const double cl_jh1 = std::sqrt((220e9 + 4.0 / 3.0 * G_sic) / rho_sic);
+
+/// JH-1 of table 7.1 with C = 0: the table has no rate term (the preset's C = 0.009 is from
+/// Holmquist & Johnson 2002 and marked unconfirmed), and with C = 0 the spall problem has no
+/// time scale of the material's, as the outside reference assumes.
+material::JH1<material::Polynomial<double>> sic_jh1_rate_free() {
+  const auto base = material::presets::sic_jh1();
+  auto q = base.params();
+  q.C = 0;
+  return {base.eos(), q};
+}
+
+analysis::Lagrangian1dConfig plate(int target_zones, double end_time) {
+  analysis::Lagrangian1dConfig cfg;
+  cfg.velocity = v_impact, cfg.flyer_thickness = w_flyer, cfg.target_thickness = w_target;
+  cfg.target_zones = target_zones, cfg.end_time = end_time;
+  return cfg;
+}
+
+/// Arrival [s] at the free surface of wt of the compressive front of amplitude v/2 in a material
+/// with p = K1 mu + K2 mu^2 (mu = rho/rho0 - 1) and a hypoelastic deviator (log strain): not
+/// linear in the engineering strain eps = 1 - rho0/rho = u_p / C_l (6.1e-3 here), its front
+/// moves at U = C_l (1 + eps/2 (K1 + K2 + 2G/3) / (K1 + 4G/3)) (sigma(eps) to second order,
+/// U^2 = sigma / (rho0 eps)): 0.22% faster than C_l for the linear EOS, 0.45% for table 7.1's.
+double front_arrival(double wt, double cl, double K1, double K2, double G) {
+  const double eps = 0.5 * v_impact / cl;
+  return wt / (cl * (1 + 0.5 * eps * (K1 + K2 + 2 * G / 3) / (K1 + 4 * G / 3)));
+}
+
+/// The time between the first rise through `level` and the next fall through it [s].
+double pulse_duration(const std::vector<double>& t, const std::vector<double>& v, double level) {
+  const double up = analysis::first_crossing(t, v, level);
+  for (std::size_t k = 1; k < t.size(); ++k)
+    if (t[k] > up && v[k - 1] >= level && v[k] < level)
+      return t[k - 1] + (v[k - 1] - level) / (v[k - 1] - v[k]) * (t[k] - t[k - 1]) - up;
+  return NAN;
+}
+}  // namespace
+
+TEST_CASE("1D reference: bad parameters are rejected with their name, value and range",
+          "[analysis]") {
+  const auto sic = material::make_elastic(rho_sic, E_sic, nu_sic);
+  auto cfg = plate(2, 1e-6);
+  CHECK_THROWS_WITH(analysis::run_lagrangian_1d(sic, cfg),
+                    Catch::Contains("target zones = 2") && Catch::Contains("[4, 1e7]"));
+  cfg = plate(100, 1e-6);
+  cfg.cfl = 1.5;
+  CHECK_THROWS_WITH(analysis::run_lagrangian_1d(sic, cfg), Catch::Contains("cfl = 1.5"));
+  cfg = plate(100, 1e-6);
+  cfg.c_linear = -0.1;
+  CHECK_THROWS_WITH(analysis::run_lagrangian_1d(sic, cfg),
+                    Catch::Contains("linear viscosity c_linear = -0.1"));
+  cfg = plate(100, 1e-6);
+  cfg.target_thickness = 1e-3;
+  CHECK_THROWS_AS(analysis::run_lagrangian_1d(sic, cfg), ParameterError);
+  cfg = plate(100, 1e-6);
+  cfg.gauge_depths = {7e-3};
+  CHECK_THROWS_WITH(analysis::run_lagrangian_1d(sic, cfg), Catch::Contains("gauge depth = 0.007"));
+}
+
+TEST_CASE("1D reference converges to the exact elastic pulse of a flyer plate", "[analysis]") {
+  // Elastic SiC against ElasticPlateImpact: arrival wt / C_l, plateau = v (equal materials),
+  // pulse 2w / C_l, then the target leaves the resting flyer and the pulse returns after
+  // 2 wt / C_l: the window [0, 9w / C_l] holds the second pulse, so a contact that held in
+  // tension (no separation) would show in the error.
+  const auto sic = material::make_elastic(rho_sic, E_sic, nu_sic);
+  const analysis::ElasticPlateImpact ex{v_impact, w_flyer, w_target, cl_sic};
+  const double t1 = 9 * w_flyer / cl_sic;
+  // Two viscosities: the default (c_quad 1.5, c_linear 0.06, the LS-DYNA bulk-viscosity pair)
+  // and linear only (c_quad 0, c_linear 0.2). Linear elasticity has only linearly degenerate
+  // waves: a front does not steepen, so it spreads under the linear term's diffusivity
+  // nu = c_linear C_l dx to a width sqrt(nu t) ~ dx^(1/2), and the L1 error of a history of
+  // jumps falls like dx^(1/2). Measured (100 / 200 / 400 / 800 zones): linear only 0.0353,
+  // 0.0248, 0.0175, 0.0125 (orders 0.51, 0.50, 0.49); default 0.0252, 0.0162, 0.0108, 0.0074
+  // (0.63, 0.59, 0.54: the quadratic term, which acts on the compressive fronts only and spreads
+  // them like dx^(2/3), dominates at coarse zones, the linear one at fine).
+  struct Viscosity {
+    double c_quad, c_linear, order_lo, order_hi;
+  };
+  for (const Viscosity vis : {Viscosity{0.0, 0.2, 0.45, 0.55}, Viscosity{1.5, 0.06, 0.5, 0.7}}) {
+    std::vector<double> l1;
+    for (int n : {100, 200, 400, 800}) {
+      auto cfg = plate(n, t1);
+      cfg.c_quad = vis.c_quad, cfg.c_linear = vis.c_linear;
+      const auto r = analysis::run_lagrangian_1d(sic, cfg);
+      const double dx = w_target / n, err = analysis::l1_error(r.time, r.velocity, ex, 0.0, t1);
+      l1.push_back(err);
+      INFO("c_quad " << vis.c_quad << ", c_linear " << vis.c_linear << ", " << n << " zones: L1 "
+                     << err);
+      // Internal forces cancel node by node and the contact exchanges momentum: conserved to
+      // round-off. The energy lost is the impact's: the two face nodes meet inelastically,
+      // half a zone each, so the loss falls like dx (measured 0.44% / 0.22% / 0.11% / 0.05%).
+      CHECK(std::abs(r.momentum - r.momentum0) < 1e-12 * std::abs(r.momentum0));
+      CHECK(r.energy < r.energy0);
+      CHECK(r.energy0 - r.energy < 0.5 * dx / w_flyer * r.energy0);
+      // Arrival at half height: that of the finite-strain front (front_arrival: 1.1 ns before
+      // wt / C_l; measured 0.9 ns before at 800 zones), within 1.5 zones' transit and 0.1% (the
+      // third-order terms and the reflection at the free surface).
+      const double arrival = analysis::first_crossing(r.time, r.velocity, 0.5 * v_impact);
+      CHECK(std::abs(arrival - front_arrival(w_target, cl_sic, K_sic, 0, G_sic)) <
+            1.5 * dx / cl_sic + 0.001 * ex.arrival());
+      // Plateau (find_pullback's mean over the middle half of the pulse) = v, and the pulse
+      // lasts 2w / C_l, both to the same resolution.
+      const auto pb = analysis::find_pullback(r.time, r.velocity, ex.arrival(), ex.pulse_length(),
+                                              0.05 * v_impact);
+      CHECK(pb.plateau == Approx(v_impact).epsilon(0.005));
+      CHECK(pulse_duration(r.time, r.velocity, 0.5 * v_impact) ==
+            Approx(ex.pulse_length()).margin(2 * dx / cl_sic + 0.003 * ex.pulse_length()));
+    }
+    for (std::size_t k = 1; k < l1.size(); ++k) {
+      const double order = std::log2(l1[k - 1] / l1[k]);
+      INFO("c_quad " << vis.c_quad << ": order " << order << " between " << 50 * (1 << k) << " and "
+                     << 100 * (1 << k) << " zones");
+      CHECK(order > vis.order_lo);
+      CHECK(order < vis.order_hi);
+    }
+    CHECK(l1.back() < 0.015);
+  }
+}
+
+TEST_CASE("1D reference, JH-1 spall: a plane that narrows to the zone, the tension at the envelope",
+          "[analysis]") {
+  // Table 7.1 SiC (C = 0) at 148 m/s: the 2.9 GPa pulse is elastic (HEL 11.6 GPa); the release
+  // waves meet w below the free surface (section 7.4), where the tension reaches JH-1's
+  // uniaxial-strain limit and the material fails. 200 to 1,600 zones through the target (the
+  // SPH's default spacing, 0.1955 mm, is 32): ~9 s in Release.
+  const auto jh1 = sic_jh1_rate_free();
+  // The material point's peak tension in uniaxial strain: the envelope's own number (0.903 GPa;
+  // tests/material), which the spall plane must reach at every resolution.
+  material::PathOptions<double> path;
+  path.tension = true, path.strain_max = 0.01, path.strain_rate = 1e5, path.steps = 20000;
+  double envelope = 0;
+  for (const auto& s : material::drive(jh1, path)) envelope = std::max(envelope, s.stress_xx);
+  REQUIRE(envelope == Approx(0.903e9).epsilon(0.01));
+  const analysis::ElasticPlateImpact ex{v_impact, w_flyer, w_target, cl_jh1};
+  const double dv_acoustic = 2 * envelope / (rho_sic * cl_jh1);  // 46.1 m/s
+  std::vector<double> band1, band05;
+  for (int n : {200, 400, 800, 1600}) {
+    const double dx = w_target / n;
+    const auto r = analysis::run_lagrangian_1d(jh1, plate(n, 1.6e-6));
+    const auto pb = analysis::find_pullback(r.time, r.velocity, ex.arrival(), ex.pulse_length(),
+                                            0.05 * v_impact);
+    const auto failed = analysis::damage_band(r, 1.0), half = analysis::damage_band(r, 0.5);
+    INFO(n << " zones: plateau " << pb.plateau << " m/s, pullback " << pb.pullback()
+           << " m/s, plane " << failed.centre << " m, D = 1 band " << failed.width << " m ("
+           << failed.zones << " zones), D >= 0.5 band " << half.width << " m, peak tension "
+           << analysis::peak_tension(r) << " Pa");
+    // Plateau and arrival as the elastic pulse's (the pulse stays elastic).
+    CHECK(pb.plateau == Approx(v_impact).epsilon(0.005));
+    // (the finite-strain front of the polynomial EOS, K2 = 361 GPa: 2.3 ns before wt / C_l;
+    // measured 2.2 ns before at 1,600 zones).
+    const double arrival = analysis::first_crossing(r.time, r.velocity, 0.5 * v_impact);
+    CHECK(std::abs(arrival - front_arrival(w_target, cl_jh1, 220e9, 361e9, G_sic)) <
+          1.5 * dx / cl_jh1 + 0.001 * ex.arrival());
+    // The spall plane w below the free surface, within two zones (measured within half a
+    // zone: 3.1436 / 3.1260 / 3.1336 / 3.1266 mm); one contiguous band.
+    REQUIRE(failed.zones > 0);
+    CHECK(std::abs(failed.centre - w_flyer) < 2 * dx);
+    CHECK(failed.extent < failed.width + 4 * dx);
+    // The peak tension is the envelope's, not more (measured 0.9027 / 0.9026 / 0.9025 /
+    // 0.9025 GPa): the plane fails where the material point does.
+    CHECK(analysis::peak_tension(r) == Approx(envelope).epsilon(0.01));
+    // Pullback: a spall signal, below the undamped acoustic value 2 sigma / (rho0 C_l) = 46.1
+    // m/s. JH-1 with C = 0 has no time scale: the notch in the release is as sharp as the
+    // scheme lets it be and is filled by the same dissipation, so the pullback is the
+    // dissipation's (measured 28.8 / 27.2 / 31.4 / 31.6 m/s; 36.2 at 800 zones with c_linear
+    // 0.2, 17.8 with 0.02; bench/README.md "What sets the spall band"). Asserted: a
+    // recovered signal between half and all of the acoustic value.
+    CHECK(pb.recovered);
+    CHECK(pb.pullback() < dv_acoustic);
+    CHECK(pb.pullback() > 0.5 * dv_acoustic);
+    band1.push_back(failed.width);
+    band05.push_back(half.width);
+  }
+  // The failed band narrows in millimetres with each halving of the zone (measured 0.219,
+  // 0.125, 0.070, 0.051 mm: 7, 8, 9, 13 zones; the D >= 0.5 band 0.250, 0.172, 0.117, 0.082
+  // mm): the continuum's band shrinks toward a plane. 0.85 per halving (half of what the
+  // measured ratios 0.57-0.72 take off), and the finest below a third of the coarsest.
+  for (std::size_t k = 1; k < band1.size(); ++k) {
+    CHECK(band1[k] < 0.85 * band1[k - 1]);
+    CHECK(band05[k] < 0.85 * band05[k - 1]);
+  }
+  CHECK(band1.back() < band1.front() / 3);
+}
+
+TEST_CASE(
+    "1D reference, Johnson-Cook steel: the elastic precursor at the HEL, then the plastic wave",
+    "[analysis]") {
+  // 42CrMo4 (the Taylor-bar set; linear EOS K = E / (3 (1 - 2 nu)), nu = 0.3; no damage
+  // constants) with B = 0 and C = 0: perfectly plastic at Y0 = A = 806 MPa, so the precursor is
+  // a plateau at the Hugoniot elastic limit of a J2 material in uniaxial strain,
+  // sigma_HEL = (1 - nu) / (1 - 2 nu) Y0 = 1.4105 GPa (Meyers 1994, Dynamic Behavior of
+  // Materials, section 7.2). A 5 mm flyer on a 10 mm target at 200 m/s (u_p = 100 m/s, past
+  // the HEL's 30 m/s). Behind it the plastic wave travels at the bulk speed sqrt(K / rho0).
+  const auto base = material::presets::steel42crmo4_jc();
+  auto q = base.params();
+  q.B = 0, q.C = 0;
+  const material::JohnsonCook<material::Linear<double>> steel(base.eos(), q);
+  constexpr double E = 206.9e9, nu = 0.3, rho0 = 7830, Y0 = 806e6, v = 200;
+  const double K = E / (3 * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  const double cl = std::sqrt((K + 4 * G / 3) / rho0), cb = std::sqrt(K / rho0);
+  const double sigma_hel = (1 - nu) / (1 - 2 * nu) * Y0;
+  analysis::Lagrangian1dConfig cfg;
+  cfg.velocity = v, cfg.flyer_thickness = 5e-3, cfg.target_thickness = 10e-3;
+  cfg.target_zones = 400, cfg.end_time = 2.1e-6;
+  const double depth = 5e-3;  // the gauge: mid-target
+  cfg.gauge_depths = {depth};
+  const auto r = analysis::run_lagrangian_1d(steel, cfg);
+  const double L = cfg.target_thickness, x = L - depth, dx = L / cfg.target_zones;
+  // Free surface between the elastic and the plastic arrivals: 2 sigma_HEL / (rho0 C_l)
+  // (59.5 m/s), to 1%: the hypoelastic update measures the strain logarithmically, which puts
+  // the stress at yield 0.15% above the small-strain closed form (measured +0.6%).
+  const double t_el = L / cl, t_pl = L / cb;
+  double sum = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < r.time.size(); ++k)
+    if (r.time[k] > t_el + 0.25 * (t_pl - t_el) && r.time[k] < t_el + 0.6 * (t_pl - t_el))
+      sum += r.velocity[k], ++n;
+  REQUIRE(n > 10);
+  const double u_precursor = sum / n;
+  INFO("precursor at the free surface " << u_precursor << " m/s");
+  CHECK(u_precursor == Approx(2 * sigma_hel / (rho0 * cl)).epsilon(0.01));
+  // The gauge: -sigma_xx on the precursor's plateau is sigma_HEL; after the plastic wave the
+  // symmetric impact's state, sigma_HEL + rho0 C_b (v/2 - sigma_HEL / (rho0 C_l)) (the
+  // Rayleigh lines of the two waves), 3.979 GPa.
+  const auto& g = r.gauges.front();
+  const double t_gel = x / cl, t_gpl = x / cb;
+  const double sigma_final = sigma_hel + rho0 * cb * (0.5 * v - sigma_hel / (rho0 * cl));
+  double hel_gauge = 0, final_gauge = 0, eps_p = 0;
+  for (std::size_t k = 0; k < r.gauge_time.size(); ++k) {
+    const double t = r.gauge_time[k];
+    if (t > t_gel + 0.3 * (t_gpl - t_gel) && t < t_gel + 0.6 * (t_gpl - t_gel))
+      hel_gauge = -g.sigma_xx[k];  // the last sample of the window
+    if (t > t_gpl + 0.2e-6 && t < t_pl) final_gauge = -g.sigma_xx[k], eps_p = g.plastic_strain[k];
+  }
+  INFO("gauge: precursor " << hel_gauge << " Pa, plastic state " << final_gauge << " Pa");
+  CHECK(hel_gauge == Approx(sigma_hel).epsilon(0.01));
+  CHECK(final_gauge == Approx(sigma_final).epsilon(0.01));
+  // The plastic front reaches the gauge at x / C_b (to 3 zones' transit): the stress crosses
+  // the middle between the two states then.
+  const double mid = 0.5 * (sigma_hel + sigma_final);
+  std::vector<double> compression(g.sigma_xx.size());
+  for (std::size_t k = 0; k < g.sigma_xx.size(); ++k) compression[k] = -g.sigma_xx[k];
+  CHECK(analysis::first_crossing(r.gauge_time, compression, mid) ==
+        Approx(t_gpl).margin(3 * dx / cb));
+  // Plastic strain behind the plastic wave: in uniaxial strain the equivalent plastic strain
+  // is 2/3 of the axial strain beyond yield, (2/3)(u_p - u_HEL)(1/C_b).
+  const double eps_plastic = 2.0 / 3.0 * (0.5 * v - sigma_hel / (rho0 * cl)) / cb;
+  CHECK(eps_p == Approx(eps_plastic).epsilon(0.03));
+}
