@@ -4,6 +4,7 @@
 // observe::FreeSurfaceProbe.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,8 +13,11 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "shatter/bond/pseudo_spring.hpp"
@@ -26,6 +30,8 @@
 #include "shatter/material/strength/elastic.hpp"
 #include "shatter/neighbour/brute_force.hpp"
 #include "shatter/neighbour/concepts.hpp"
+#include "shatter/observe/crack_output.hpp"
+#include "shatter/observe/cracks.hpp"
 #include "shatter/observe/energies.hpp"
 #include "shatter/observe/face_probe.hpp"
 #include "shatter/observe/fragments.hpp"
@@ -1072,3 +1078,259 @@ TEST_CASE("An atomic file replaces the old one whole, or not at all", "[observe]
                     Catch::Contains("cannot open") && Catch::Contains("such.csv.tmp"));
   fs::remove_all(dir);
 }
+
+// Cracks (observe/cracks.hpp, observe/crack_output.hpp): the facets of springs broken by hand
+// along lattice planes, counted once, with their length or area against the cut's geometry; the
+// view of an intact and of a failed lattice; the .vtp, .pvd and CSV of the crack frames.
+namespace crack_tests {
+namespace {
+
+struct Springs2 : SchemeDefaults<2> {
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+};
+struct HalfSprings2 : SchemeDefaults<2> {
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Boundaries = boundary::SymmetryPlanes<2>;
+};
+const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
+constexpr double dp = 1e-4;  // spacing [m]
+
+/// A plate of nx x ny particles from x = x_lo, y = 0, at rest; springs to the default radius
+/// sqrt(2) + 0.05 spacings: 4 sides and 4 diagonals. Cut (springs broken) across x = x_cut.
+template <class S>
+Simulation<S> cut_plate(int nx, int ny, double x_lo, double x_cut) {
+  Simulation<S> sim;
+  if constexpr (!std::is_same_v<typename S::Boundaries, boundary::None>)
+    sim.boundaries.add({Vec<2>(0, 0), Vec<2>(1, 0)});
+  sim.add_body(scene::box_body<2>("plate", Vec<2>(x_lo, 0), Vec<2>(x_lo + nx * dp, ny * dp), dp),
+               sic);
+  sim.initialise();
+  sim.break_springs(
+      [&](const Vec<2>& a, const Vec<2>& b) { return (a[0] - x_cut) * (b[0] - x_cut) < 0; });
+  return sim;
+}
+
+std::string crack_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST_CASE("Cracks: springs crossing a lattice plane", "[observe][cracks]") {
+  // The default radius sqrt(Dim) + 0.05 spacings reaches the offsets n with |n|^2 <= Dim; those
+  // with n_0 > 0 and their n_0 summed: 1D {1}: 1; 2D (1, 0), (1, +-1): 3; 3D (1, b, c) with
+  // |b|, |c| <= 1: 9. At 2.05 spacings 2D adds (2, 0) (n_0 = 2): 5.
+  CHECK(observe::crossing_springs(1, 1.05) == 1);
+  CHECK(observe::crossing_springs(2, std::sqrt(2.0) + 0.05) == 3);
+  CHECK(observe::crossing_springs(3, std::sqrt(3.0) + 0.05) == 9);
+  CHECK(observe::crossing_springs(2, 2.05) == 5);
+  CHECK(observe::crack_facet_measure(2, dp, (std::sqrt(2.0) + 0.05) * dp) == Approx(dp / 3));
+  CHECK_THROWS_WITH(observe::crossing_springs(2, 0.5), Catch::Contains("(1, inf)"));
+}
+
+TEST_CASE(
+    "Cracks: a 2D lattice cut along x = x0 gives facets on the line, counted once, of the "
+    "cut's length less the two ends' missing diagonals",
+    "[observe][cracks]") {
+  const int nx = 12, ny = 10;
+  const double x0 = 5 * dp;  // between columns 4 and 5 (particles at (i + 1/2) dp)
+  auto sim = cut_plate<Springs2>(nx, ny, 0.0, x0);
+  const auto view = observe::cracks_of(sim);
+  // Each row's particle left of the cut loses its side spring and its two diagonals across it,
+  // but the bottom row has no diagonal down and the top row none up: 3 ny - 2 springs, each
+  // facet dp / 3 long, so the length is ny dp (the cut's) less 2 dp / 3.
+  REQUIRE(view.facets.size() == std::size_t(3 * ny - 2));
+  REQUIRE(view.bodies.size() == 1);
+  CHECK(view.bodies[0] == Approx((3 * ny - 2) * dp / 3).epsilon(1e-14));
+  CHECK(std::abs(view.bodies[0] - ny * dp) == Approx(2 * dp / 3).epsilon(1e-12));
+  CHECK(view.debonded == 0);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (const auto& f : view.facets) {
+    CHECK(f.centre[0] == Approx(x0).margin(1e-12 * dp));  // on the cut
+    CHECK(f.status == observe::CrackStatus::broken);
+    CHECK(f.body == 0);
+    CHECK(f.id_i < f.id_j);
+    CHECK(std::abs(f.opening) < 1e-6 * dp);  // at rest; r0 is stored as float
+    CHECK(std::abs(f.normal[0]) > 0.7);      // across the cut: a side or a diagonal spring
+    const auto c = observe::facet_corners(f);
+    REQUIRE(c.size() == 2);
+    CHECK(std::hypot(c[1][0] - c[0][0], c[1][1] - c[0][1]) == Approx(f.measure));
+    // The segment is normal to the spring.
+    CHECK(std::abs((c[1][0] - c[0][0]) * f.normal[0] + (c[1][1] - c[0][1]) * f.normal[1]) <
+          1e-12 * dp);
+    pairs.insert({f.id_i, f.id_j});
+  }
+  CHECK(pairs.size() == view.facets.size());  // no pair twice
+  // Orientation: T = sum w n n^T. Side springs (ny of them) give w x x^T; the 2 (ny - 1)
+  // diagonals w (1, +-1)(1, +-1)^T / 2, whose xy terms cancel in pairs: T_xx = w (2 ny - 1),
+  // T_yy = w (ny - 1), T_xy = 0: the mean normal is x, the crack runs along y.
+  const auto T = observe::orientation_tensor(view.facets);
+  const double w = dp / 3;
+  CHECK(T[0] == Approx(w * (2 * ny - 1)).epsilon(1e-12));
+  CHECK(T[3] == Approx(w * (ny - 1)).epsilon(1e-12));
+  CHECK(std::abs(T[1]) < 1e-12 * dp);
+  CHECK(T[0] + T[3] == Approx(view.bodies[0]).epsilon(1e-12));  // the trace is the length
+}
+
+TEST_CASE(
+    "Cracks: a half model's springs to its mirror ghosts are the facets on the symmetry "
+    "plane, as the full plate cut at its middle gives",
+    "[observe][cracks]") {
+  const int ny = 8;
+  auto half = cut_plate<HalfSprings2>(6, ny, 0.0, 0.0);
+  REQUIRE(half.particles().size() > half.owned());  // mirror ghosts are there
+  auto full = cut_plate<Springs2>(12, ny, -6 * dp, 0.0);
+  const auto h = observe::cracks_of(half), f = observe::cracks_of(full);
+  REQUIRE(h.facets.size() == std::size_t(3 * ny - 2));
+  REQUIRE(f.facets.size() == h.facets.size());
+  CHECK(h.bodies[0] == Approx(f.bodies[0]).epsilon(1e-14));
+  for (const auto& c : h.facets) CHECK(std::abs(c.centre[0]) < 1e-12 * dp);
+}
+
+TEST_CASE(
+    "Cracks: an intact lattice has none, a failed closed one none, a failed open one a "
+    "facet per spring",
+    "[observe][cracks]") {
+  Simulation<Springs2> sim;
+  sim.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(6 * dp, 5 * dp), dp), sic);
+  sim.initialise();
+  auto view = observe::cracks_of(sim);
+  CHECK(view.facets.empty());
+  CHECK(view.bodies == std::vector<double>{0.0});
+  auto& sp = sim.state().springs;
+  // Damaged but still joined (0 < f < 1): not a crack.
+  sp.f.assign(sp.f.size(), sph::PairFactor::pack(0.25));
+  CHECK(observe::cracks_of(sim).facets.empty());
+  sp.status.assign(sp.status.size(), bond::SpringStatus::failed);
+  sp.f.assign(sp.f.size(), sph::PairFactor::one);  // failed, closed: carries compression
+  CHECK(observe::cracks_of(sim).facets.empty());
+  sp.f.assign(sp.f.size(), 0);  // failed and open
+  view = observe::cracks_of(sim);
+  // Every spring once: the entries are both ends' (6 x 5 plate: 5*5 + 6*4 sides, 2*5*4
+  // diagonals = 89 springs).
+  REQUIRE(sim.pairs().entries() == 2 * 89);
+  REQUIRE(view.facets.size() == 89);
+  for (const auto& c : view.facets) CHECK(c.status == observe::CrackStatus::open);
+  CHECK(view.bodies[0] == Approx(89 * dp / 3).epsilon(1e-14));
+  sp.status.assign(sp.status.size(), bond::SpringStatus::separated);
+  for (const auto& c : observe::cracks_of(sim).facets)
+    CHECK(c.status == observe::CrackStatus::separated);
+}
+
+TEST_CASE("Cracks: a 3D lattice cut along x = x0 gives square facets of the cut's area",
+          "[observe][cracks]") {
+  // 4 x 5 x 6 particles, springs to sqrt(3) + 0.05 spacings (26 neighbours), cut at x = 2 s.
+  const int nx = 4, ny = 5, nz = 6;
+  Particles<3> ps;
+  ps.resize(std::size_t(nx * ny * nz));
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t q = std::size_t((k * ny + j) * nx + i);
+        ps.x[q] = Vec<3>((i + 0.5) * dp, (j + 0.5) * dp, (k + 0.5) * dp);
+        ps.id[q] = std::uint32_t(q);
+      }
+  const double radius = (std::sqrt(3.0) + 0.05) * dp;
+  neighbour::PairList pairs;
+  neighbour::BruteForce<3>{}.find(std::span<const Vec<3>>(ps.x), radius, pairs,
+                                  neighbour::detail::AcceptAll{});
+  bond::SpringState<double> sp;
+  std::vector<std::uint32_t> entry_row;
+  bond::init_springs(ps, pairs, {}, sp, entry_row);
+  const double x0 = 2 * dp;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (std::uint32_t e = pairs.begin(i); e < pairs.end(i); ++e)
+      if ((ps.x[i][0] - x0) * (ps.x[pairs.index[e]][0] - x0) < 0) sp.f[e] = 0;
+  const double a = observe::crack_facet_measure(3, dp, radius);
+  CHECK(a == Approx(dp * dp / 9));
+  const auto facets = observe::crack_facets(ps, ps.size(), ps.size(), pairs, sp, {a});
+  // A particle left of the cut at lattice site (j, k) has the 9 springs (1, b, c) across it
+  // where j + b and k + c stay in the plate: (3 ny - 2)(3 nz - 2) springs in all, so the area is
+  // ny nz s^2 less the edges' missing diagonals.
+  const std::size_t n = std::size_t((3 * ny - 2) * (3 * nz - 2));
+  REQUIRE(facets.size() == n);
+  double area = 0;
+  for (const auto& f : facets) {
+    area += f.measure;
+    CHECK(f.centre[0] == Approx(x0).margin(1e-12 * dp));
+    const auto c = observe::facet_corners(f);
+    REQUIRE(c.size() == 4);
+    for (int q = 0; q < 4; ++q) {
+      const auto& p = c[q];
+      const auto& r = c[(q + 1) % 4];
+      // Each side is sqrt(a) long, and each corner lies in the plane through the centre normal
+      // to the spring.
+      CHECK(std::hypot(r[0] - p[0], r[1] - p[1], r[2] - p[2]) == Approx(std::sqrt(a)));
+      double dn = 0;
+      for (int d = 0; d < 3; ++d) dn += (p[d] - f.centre[d]) * f.normal[d];
+      CHECK(std::abs(dn) < 1e-12 * dp);
+    }
+  }
+  CHECK(area == Approx(double(n) * dp * dp / 9).epsilon(1e-13));
+}
+
+TEST_CASE("Crack frames: .vtp lines with their cell data, the .pvd and the CSV",
+          "[observe][cracks][io]") {
+  const int ny = 6;
+  auto sim = cut_plate<Springs2>(8, ny, 0.0, 3 * dp);
+  const std::size_t n = std::size_t(3 * ny - 2);
+  const auto dir = std::filesystem::temp_directory_path() / "shatter_test_cracks";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (auto format : {io::VtkFormat::binary, io::VtkFormat::ascii}) {
+    const std::string prefix = format == io::VtkFormat::binary ? "bin" : "txt";
+    observe::CrackSnapshots cracks(dir.string(), {}, prefix, format);
+    sample_now(sim, cracks);  // the start frame; the end is at the same time
+    REQUIRE(cracks.written() == 1);
+    const std::string s = crack_text(dir / (prefix + "_0000.vtp"));
+    CHECK(s.find("NumberOfPoints=\"" + std::to_string(2 * n) +
+                 "\" NumberOfVerts=\"0\" "
+                 "NumberOfLines=\"" +
+                 std::to_string(n) + "\"") != std::string::npos);
+    CHECK(s.find("<CellData>") != std::string::npos);
+    CHECK(s.find("<Lines>") != std::string::npos);
+    const auto body = vtp_array(s, "body"), status = vtp_array(s, "status");
+    const auto opening = vtp_array(s, "opening"), measure = vtp_array(s, "measure");
+    const auto points = vtp_array(s, "Points"), offsets = vtp_array(s, "offsets");
+    const auto conn = vtp_array(s, "connectivity");
+    REQUIRE(body.size() == n);
+    REQUIRE(status.size() == n);
+    REQUIRE(opening.size() == n);
+    REQUIRE(points.size() == 6 * n);
+    REQUIRE(offsets.size() == n);
+    REQUIRE(conn.size() == 2 * n);
+    double length = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      CHECK(body[c] == 0);
+      CHECK(status[c] == observe::CrackStatus::broken);
+      CHECK(offsets[c] == double(2 * (c + 1)));
+      const double* p = &points[3 * std::size_t(conn[2 * c])];
+      const double* q = &points[3 * std::size_t(conn[2 * c + 1])];
+      CHECK(std::hypot(q[0] - p[0], q[1] - p[1]) == Approx(measure[c]));
+      length += measure[c];
+    }
+    CHECK(length == Approx(n * dp / 3).epsilon(1e-13));
+    REQUIRE(cracks.records().size() == 1);
+    CHECK(cracks.records()[0].bodies[0] == Approx(length).epsilon(1e-14));
+    CHECK(cracks.records()[0].facets == n);
+    const std::string pvd = crack_text(dir / (prefix + ".pvd"));
+    CHECK(pvd.find("file=\"" + prefix + "_0000.vtp\"") != std::string::npos);
+    const std::string json = cracks.json().str(0);
+    CHECK(json.find("\"plate\"") != std::string::npos);
+    cracks.write_csv((dir / (prefix + ".csv")).string());
+    const std::string csv = crack_text(dir / (prefix + ".csv"));
+    CHECK(csv.rfind("x0_m,y0_m,x1_m,y1_m,body,opening_m,status,length_m", 0) == 0);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == std::ptrdiff_t(n + 1));
+  }
+  // Both forms hold the same numbers.
+  const std::string b = crack_text(dir / "bin_0000.vtp"), t = crack_text(dir / "txt_0000.vtp");
+  for (const char* name : {"Points", "opening", "status", "connectivity"})
+    CHECK(vtp_array(b, name) == vtp_array(t, name));
+  CHECK_THROWS_WITH(io::write_vtp_cells((dir / "bad.vtp").string(), {0, 0, 0}, io::VtkCells::lines,
+                                        {0, 1}, {2}, {}),
+                    Catch::Contains("names point 1 of 1"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace crack_tests

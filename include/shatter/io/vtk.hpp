@@ -170,6 +170,103 @@ inline void write_vtp(const std::string& path, const std::vector<double>& xyz,
   file.commit(ok);
 }
 
+/// \brief The kind of a .vtp file's cells (write_vtp_cells): VTK's Verts, Lines or Polys.
+enum class VtkCells { verts, lines, polys };
+
+/// \brief Writes a .vtp of points (x, y, z) and cells of one kind: cell c joins the points
+/// connectivity[offsets[c - 1] .. offsets[c]) (offsets holds each cell's end, VTK format 1.0),
+/// with per-cell fields (`cell_fields`, sized cells * components, as PointField holds them),
+/// binary appended (default) or ASCII as write_vtp writes them. Throws shatter::Error if a
+/// field's size does not match the cells, a cell points past the points, or the file cannot be
+/// written.
+inline void write_vtp_cells(const std::string& path, const std::vector<double>& xyz, VtkCells kind,
+                            const std::vector<std::int64_t>& connectivity,
+                            const std::vector<std::int64_t>& offsets,
+                            const std::vector<PointField>& cell_fields,
+                            VtkFormat format = VtkFormat::binary) {
+  const std::size_t n = xyz.size() / 3, cells = offsets.size();
+  for (const auto& f : cell_fields)
+    if (f.components < 1 || f.size() != cells * std::size_t(f.components))
+      throw Error(
+          fmt::format("write_vtp_cells {}: field {} has {} values for {} cells of {} "
+                      "components",
+                      path, f.name, f.size(), cells, f.components));
+  std::int64_t last = 0;
+  for (std::int64_t o : offsets) {
+    if (o < last || std::size_t(o) > connectivity.size())
+      throw Error(
+          fmt::format("write_vtp_cells {}: cell offsets not rising within the {} "
+                      "connectivity entries",
+                      path, connectivity.size()));
+    last = o;
+  }
+  for (std::int64_t p : connectivity)
+    if (p < 0 || std::size_t(p) >= n)
+      throw Error(fmt::format("write_vtp_cells {}: a cell names point {} of {}", path, p, n));
+  // In file order: the cell fields, the points, the cells.
+  std::vector<detail::VtpArray> arrays;
+  for (const auto& f : cell_fields)
+    arrays.push_back({detail::array_attributes(f), f.components, f.integer ? nullptr : &f.values,
+                      f.integer ? &f.integers : nullptr});
+  const std::size_t first = arrays.size();
+  arrays.push_back({"type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"", 3, &xyz, nullptr});
+  arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", 1, nullptr, &connectivity});
+  arrays.push_back({"type=\"Int64\" Name=\"offsets\"", 1, nullptr, &offsets});
+  const char* tag = kind == VtkCells::verts ? "Verts" : kind == VtkCells::lines ? "Lines" : "Polys";
+  const bool binary = format == VtkFormat::binary;
+  std::uint64_t offset = 0;
+  std::string body;
+  for (std::size_t k = 0; k < arrays.size(); ++k) {
+    const auto& a = arrays[k];
+    const std::size_t count = a.reals ? a.reals->size() : a.ints->size();
+    if (k == first) body += "</CellData>\n<Points>\n";
+    if (k == first + 1) body += fmt::format("</Points>\n<{}>\n", tag);
+    if (binary) {
+      body +=
+          fmt::format("<DataArray {} format=\"appended\" offset=\"{}\"/>\n", a.attributes, offset);
+      offset += 8 + 8 * std::uint64_t(count);
+      continue;
+    }
+    body += fmt::format("<DataArray {} format=\"ascii\">\n", a.attributes);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (a.reals)
+        fmt::format_to(std::back_inserter(body), "{}", (*a.reals)[i]);
+      else
+        fmt::format_to(std::back_inserter(body), "{}", (*a.ints)[i]);
+      body += (i + 1) % a.components ? ' ' : '\n';
+    }
+    body += "</DataArray>\n";
+  }
+  std::string xml = fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n<Piece "
+      "NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"{}\">\n<CellData>\n",
+      n, kind == VtkCells::verts ? cells : 0, kind == VtkCells::lines ? cells : 0,
+      kind == VtkCells::polys ? cells : 0);
+  xml += body + fmt::format("</{}>\n</Piece>\n</PolyData>\n", tag);
+  if (binary) xml += "<AppendedData encoding=\"raw\">\n_";
+  AtomicFile file(path, "wb");
+  std::FILE* out = file.get();
+  bool ok = std::fwrite(xml.data(), 1, xml.size(), out) == xml.size();
+  if (binary) {
+    std::string block;
+    for (const auto& a : arrays) {
+      block.clear();
+      const std::size_t count = a.reals ? a.reals->size() : a.ints->size();
+      detail::put_le(block, std::uint64_t(8 * count));
+      if (a.reals)
+        for (double v : *a.reals) detail::put_le(block, v);
+      else
+        for (std::int64_t v : *a.ints) detail::put_le(block, v);
+      ok = ok && std::fwrite(block.data(), 1, block.size(), out) == block.size();
+    }
+    ok = ok && std::fputs("\n</AppendedData>\n", out) >= 0;
+  }
+  ok = ok && std::fputs("</VTKFile>\n", out) >= 0;
+  file.commit(ok);
+}
+
 /// \brief A .pvd collection: (time, file) pairs, written (atomically) once at the end.
 /// \brief The parallel file of one frame written in pieces (a run over MPI ranks, each writing
 /// its own particles with write_vtp): the arrays every piece holds (`fields` as write_vtp took
