@@ -260,6 +260,31 @@ TEMPLATE_TEST_CASE("kernel gradient agrees with central finite differences", "[k
   }
 }
 
+TEMPLATE_TEST_CASE("kernel dW_r is dW / r, finite at r = 0, zero outside the support", "[kernel]",
+                   SHATTER_ALL_KERNEL_CASES) {
+  // The pair passes take grad_i W_ij = dW_r(r, h) x_ij (sph/pair_rates.hpp); dW_r is written
+  // with the factor q of dW cancelled, so it must equal dW / r to round-off where both exist.
+  using K = typename TestType::Kernel;
+  constexpr int d = TestType::dim;
+  for (const double h : {1.0, 0.37, 2.5e-4}) {
+    const double scale = std::abs(K::template dW<d>(0.5 * h, h)) / (0.5 * h);  // a typical value
+    double worst = 0;
+    for (int k = 1; k < 1000; ++k) {
+      const double r = K::support * h * k / 1000;
+      worst = std::max(worst,
+                       std::abs(K::template dW_r<d>(r, h) - K::template dW<d>(r, h) / r) / scale);
+    }
+    CAPTURE(K::name, d, h, worst);
+    CHECK(worst < 1e-13);
+    // r -> 0: the limit W''(0), the value of dW / r at a small r (W' is odd, W'' smooth at 0).
+    const double r0 = 1e-7 * h;
+    CHECK(std::isfinite(K::template dW_r<d>(0.0, h)));
+    CHECK(K::template dW_r<d>(0.0, h) == Approx(K::template dW<d>(r0, h) / r0).epsilon(1e-5));
+    CHECK(K::template dW_r<d>(K::support * h, h) == 0.0);
+    CHECK(K::template dW_r<d>(1.5 * K::support * h, h) == 0.0);
+  }
+}
+
 TEMPLATE_TEST_CASE("kernel has compact support, is positive inside and decreasing", "[kernel]",
                    SHATTER_ALL_KERNEL_CASES) {
   using K = typename TestType::Kernel;

@@ -893,6 +893,48 @@ TEST_CASE("A particle's own floor bounds its correction gain, continuously", "[s
 }
 
 namespace {
+/// invert on random symmetric M = R diag(lambda) R^T whose smallest eigenvalue lies on either
+/// side of the floor: the exact inverse (true) exactly when lambda_min >= max(floor,
+/// lambda_max / max_condition), the eigenvalue definition of the two bounds, whichever of its
+/// tests (the cheap one or the eigensolver) decided. Near-ties (within 1e-9) are left out.
+template <int Dim>
+void check_invert_decisions() {
+  const sph::RandlesLibersky corr;
+  std::mt19937 gen(7 + Dim);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int exact = 0, floored = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double floor = 0.2 + 0.3 * u(gen);
+    Vec<Dim> lam;
+    for (int a = 0; a < Dim; ++a) lam[a] = floor * (0.5 + 1.5 * u(gen));
+    if (trial % 3 == 0) lam[0] = lam[Dim - 1];  // isotropic pairs: det / tr = lambda / 2
+    const Mat<Dim> Q = Mat<Dim>::Random().householderQr().householderQ();
+    const Mat<Dim> M = Q * lam.asDiagonal() * Q.transpose();
+    const double lmin = lam.minCoeff(), lmax = lam.maxCoeff();
+    const double bound = std::max(floor, lmax / corr.max_condition);
+    if (std::abs(lmin - bound) < 1e-9 * bound) continue;
+    Mat<Dim> C;
+    const bool ok = corr.invert(M, 8, C, floor);
+    INFO("trial " << trial << ", lambda_min " << lmin << ", floor " << floor);
+    REQUIRE(ok == (lmin >= bound));
+    if (ok) {
+      CHECK((C * M - Mat<Dim>::Identity()).norm() < 1e-12);
+      ++exact;
+    } else {
+      ++floored;
+    }
+  }
+  CHECK(exact > 500);  // both sides sampled
+  CHECK(floored > 500);
+}
+}  // namespace
+
+TEST_CASE("The correction's cheap test decides as its eigenvalue bounds do (2D and 3D)", "[sph]") {
+  check_invert_decisions<2>();
+  check_invert_decisions<3>();
+}
+
+namespace {
 /// Pass 2 twice, without and with dissipation `visc`: the dissipation's accelerations (the
 /// difference) and its heating rates de_i [W/kg].
 /// Corrections C (pass 1 of `corr`) are used by the pass when given (the pair normalisation

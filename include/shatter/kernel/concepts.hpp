@@ -12,6 +12,9 @@ namespace shatter::kernel {
 /// - `K::template dW<Dim>(r, h)`: radial derivative dW/dr [1/m^(Dim+1)], so that
 ///   grad_i W_ij = dW(r_ij, h) * x_ij / r_ij;
 /// - `K::name`: label for output.
+/// Optional: `K::template dW_r<Dim>(r, h)` = dW/dr / r [1/m^(Dim+2)], the form the pair passes
+/// use (grad_i W_ij = dW_r x_ij), written without the divisions dW / r costs; without it they
+/// take dW(r, h) / r.
 /// Kernels are stateless: the solver never stores one, the compiler inlines the calls.
 template <class K, int Dim, class Real = double>
 concept Kernel = requires(Real r, Real h) {

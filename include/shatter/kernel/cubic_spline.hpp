@@ -43,6 +43,21 @@ struct CubicSpline {
     }
     return sigma<Dim>(h) / h * (Real(-3) * q + Real(2.25) * q * q);
   }
+  /// \brief dW/dr / r [1/m^(Dim+2)], so that grad_i W_ij = dW_r(r, h) x_ij: the pair passes'
+  /// form. On q < 1 the factor q of dW cancels against 1/r (finite at r = 0); one division by
+  /// q remains on 1 <= q < 2.
+  template <int Dim, class Real>
+  static constexpr Real dW_r(Real r, Real h) {
+    const Real ih = Real(1) / h;
+    const Real q = r * ih;
+    if (q >= Real(2)) return Real(0);
+    const Real c = sigma<Dim>(h) * ih * ih;
+    if (q >= Real(1)) {
+      const Real t = Real(2) - q;
+      return -c * Real(0.75) * t * t / q;
+    }
+    return c * (Real(-3) + Real(2.25) * q);
+  }
 };
 
 }  // namespace shatter::kernel

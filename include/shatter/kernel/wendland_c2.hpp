@@ -44,6 +44,25 @@ struct WendlandC2 {
       return sig * (Real(-20) * s * t * t * t) / (Real(2) * h);
     }
   }
+  /// \brief dW/dr / r [1/m^(Dim+2)], so that grad_i W_ij = dW_r(r, h) x_ij: the pair passes'
+  /// form. The factor s = r / (2h) of dW cancels against 1/r, which leaves one division (1/h)
+  /// where dW(r, h) / r takes four, and a finite value at r = 0.
+  template <int Dim, class Real>
+  static constexpr Real dW_r(Real r, Real h) {
+    static_assert(Dim >= 1 && Dim <= 3, "WendlandC2: Dim must be 1, 2 or 3");
+    constexpr Real pi = std::numbers::pi_v<Real>;
+    const Real ih = Real(1) / h;
+    const Real s = Real(0.5) * r * ih;
+    if (s >= Real(1)) return Real(0);
+    const Real t = Real(1) - s;
+    if constexpr (Dim == 1) {
+      return Real(-15.0 / 8.0) * t * t * ih * ih * ih;
+    } else {
+      const Real sig =
+          Dim == 2 ? Real(7) / (Real(4) * pi) * ih * ih : Real(21) / (Real(16) * pi) * ih * ih * ih;
+      return Real(-5) * sig * t * t * t * ih * ih;
+    }
+  }
 };
 
 }  // namespace shatter::kernel

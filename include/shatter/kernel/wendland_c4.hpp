@@ -51,6 +51,22 @@ struct WendlandC4 {
     }
     return sigma<Dim>(h) * d / (Real(2) * h);
   }
+  /// \brief dW/dr / r [1/m^(Dim+2)], so that grad_i W_ij = dW_r(r, h) x_ij: the pair passes'
+  /// form. The factor s = r / (2h) of dW cancels against 1/r: finite at r = 0.
+  template <int Dim, class Real>
+  static constexpr Real dW_r(Real r, Real h) {
+    const Real ih = Real(1) / h;
+    const Real s = Real(0.5) * r * ih;
+    if (s >= Real(1)) return Real(0);
+    const Real t = Real(1) - s;
+    const Real t2 = t * t;
+    Real d;  // d/ds of the profile, over s
+    if constexpr (Dim == 1)
+      d = -t2 * t2 * Real(14) * (Real(4) * s + Real(1));
+    else
+      d = -t2 * t2 * t * Real(56) * (Real(5) * s + Real(1));
+    return sigma<Dim>(h) * d * Real(0.25) * ih * ih;
+  }
 };
 
 }  // namespace shatter::kernel

@@ -103,19 +103,26 @@ struct RandlesLibersky {
       C = M.inverse().transpose();
       return true;
     } else {
-      // Cheap sufficient test first (every interior and surface particle takes it): all
-      // eigenvalues positive, lambda_min / lambda_max >= det / tr^2 (2D), >= 4 det / tr^3
-      // (3D, from lambda_max <= tr and lambda_mid lambda_max <= tr^2 / 4), and
-      // lambda_min >= det / tr (2D), >= 4 det / tr^2 (3D) at least the floor `lo`.
+      // Cheap test first (every interior and surface particle takes it): all eigenvalues
+      // positive and lambda_min / lambda_max >= det / tr^2 (2D), >= 4 det / tr^3 (3D, from
+      // lambda_max <= tr and lambda_mid lambda_max <= tr^2 / 4), a sufficient test of the
+      // condition bound; and lambda_min > lo exactly, as M - lo I positive definite (Sylvester's
+      // criterion: its leading principal minors positive). A bound such as lambda_min >= det / tr
+      // is not enough here: an isotropic M_i has det / tr = lambda / 2, which is the intact
+      // floor itself (max_gain_growth 2), so every particle took the eigensolver below (2D: +74%
+      // of the correction's instructions; 3D: every particle).
       const Real tr = M.trace(), det = M.determinant();
+      const Mat<Dim, Real> Ml = M - lo * Mat<Dim, Real>::Identity();
       bool well = false;
       if constexpr (Dim == 2) {
-        well = tr > Real(0) && det > Real(0) && kappa * det >= tr * tr && det >= lo * tr;
+        well = tr > Real(0) && det > Real(0) && kappa * det >= tr * tr && Ml(0, 0) > Real(0) &&
+               Ml(0, 0) * Ml(1, 1) - Ml(0, 1) * Ml(1, 0) > Real(0);
       } else {
         const Real i2 = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) + M(0, 0) * M(2, 2) -
                         M(0, 2) * M(2, 0) + M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
         well = tr > Real(0) && i2 > Real(0) && det > Real(0) &&
-               Real(4) * kappa * det >= tr * tr * tr && Real(4) * det >= lo * tr * tr;
+               Real(4) * kappa * det >= tr * tr * tr && Ml(0, 0) > Real(0) &&
+               Ml(0, 0) * Ml(1, 1) - Ml(0, 1) * Ml(1, 0) > Real(0) && Ml.determinant() > Real(0);
       }
       Eigen::SelfAdjointEigenSolver<Mat<Dim, Real>> es;
       if (!well) {

@@ -106,7 +106,8 @@ inline RiemannPair<Real> riemann_pair(const Particles<Dim, Real>& ps,
 /// \brief Visits the interacting pairs of row i of the list: entries whose factor is 0 (broken
 /// springs) are skipped; visit(j, f_ij, x_ij = x_i - x_j [m], r = |x_ij| [m], h_ij [m],
 /// s = W'(r, h_ij) / r [m^-(Dim+2)]) is called for the others, so grad_i W_ij = s x_ij, with
-/// h_ij = (h_i + h_j) / 2.
+/// h_ij = (h_i + h_j) / 2. s is the kernel's dW_r where it has one (one division a pair, where
+/// dW / r takes up to four: the passes are bound by instruction latency, bench/README.md).
 template <class K, int Dim, class Real, class Weights, class Visit>
 inline void for_each_pair(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                           Weights weights, std::size_t i, Visit&& visit) {
@@ -121,7 +122,10 @@ inline void for_each_pair(const Particles<Dim, Real>& ps, const neighbour::PairL
     const Vec<Dim, Real> xij = xi - ps.x[j];
     const Real r = xij.norm();
     const Real hij = Real(0.5) * (hi + ps.h[j]);
-    visit(j, Real(f), xij, r, hij, K::template dW<Dim>(r, hij) / r);
+    if constexpr (requires { K::template dW_r<Dim>(r, hij); })
+      visit(j, Real(f), xij, r, hij, K::template dW_r<Dim>(r, hij));
+    else
+      visit(j, Real(f), xij, r, hij, K::template dW<Dim>(r, hij) / r);
   }
 }
 }  // namespace detail
