@@ -49,10 +49,12 @@ struct Lagrangian1dConfig {
   }
 };
 
-/// \brief Histories of one target zone (the zone holding the gauge depth), at full steps.
+/// \brief Histories of one target zone (the zone holding the gauge depth) at the result's
+/// gauge_time (full steps); `velocity` is the mean of its two nodes half a step earlier.
 struct Lagrangian1dGauge {
   double depth = 0;  ///< reference depth of the zone centre below the free surface [m]
   std::vector<double> sigma_xx, damage, plastic_strain;  ///< [Pa] tension positive, [-], [-]
+  std::vector<double> velocity;                          ///< [m/s]
 };
 
 /// \brief What one run gives back. Zones are the target's, ordered from the impact face to the
@@ -180,6 +182,7 @@ Lagrangian1dResult run_lagrangian_1d(const M& model, const Lagrangian1dConfig& c
       for (auto& g : r.gauges) {
         const int j = nf + std::clamp(int((wt - g.depth) / r.zone_thickness), 0, nt - 1);
         g.sigma_xx.push_back(sigma(j));
+        g.velocity.push_back(0.5 * (u[left(j)] + u[left(j) + 1]));
         g.damage.push_back(double(model.damage(st[j])));
         g.plastic_strain.push_back(double(material::detail::plastic_strain_of(model, st[j])));
       }
