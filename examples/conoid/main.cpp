@@ -12,6 +12,7 @@
 
 #include <shatter/io/csv.hpp>
 #include <shatter/io/json.hpp>
+#include <shatter/observe/crack_output.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
@@ -42,7 +43,8 @@ void set_optional(io::JsonObject& o, const std::string& key, const std::optional
 }
 
 void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const std::string& out,
-                   const std::string& label, const io::JsonObject& recovery) {
+                   const std::string& label, const io::JsonObject& recovery,
+                   const shatter::observe::CrackSnapshots& cracks) {
   io::write_csv(
       out + "/gauges.csv",
       {"time_s", "interface_axis_velocity_m_per_s", "backing_rear_axis_velocity_m_per_s",
@@ -88,6 +90,8 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
     const std::string t = sc::us_label(s.requested_s);
     io::write_csv(out + "/damage_" + t + ".csv", {"x_m", "y_m", "damage", "body"},
                   {s.x, s.y, s.damage, std::vector<double>(s.body.begin(), s.body.end())});
+    // The broken and open springs of the same step, for the panel's crack lines.
+    cracks.write_csv(out + "/cracks_" + t + ".csv", cracks.frame_at(s.time_s));
     std::vector<std::vector<double>> f(8);
     for (const auto& g : s.fragments)
       for (auto [q, v] : {std::pair{0, double(g.body)},
@@ -158,6 +162,10 @@ void write_outputs(const sc::ConoidConfig& cfg, const sc::ConoidResult& r, const
       .set("fragments", r.fragments_end)
       .set("energy_closure", r.energy_closure)
       .set("broken_springs", r.broken_springs)
+      .set("crack_length",
+           cracks.json().set("scope", cfg.half ? "the modelled half, x >= 0 (facets on the "
+                                                 "symmetry axis once)"
+                                               : "the whole strip"))
       .set("failed_springs", r.failed_springs)
       .set("interface_springs", r.interface_springs)
       .set("interface_springs_broken", r.interface_broken)
@@ -320,15 +328,18 @@ int main(int argc, char** argv) {
       shatter::observe::VtkSnapshots vtk(dir, "conoid", cfg.snapshots, sc::vtk_format(vtk_format));
       auto in_dir = plan;
       in_dir.dir = dir;
+      shatter::observe::CrackSnapshots cracks(dir, cfg.snapshots, "cracks",
+                                              sc::vtk_format(vtk_format));
       shatter::observe::Checkpoints ck(in_dir);
-      const auto r = cfg.axisymmetric ? sc::run_conoid<AxiScheme>(cfg, progress, vtk, ck)
-                                      : sc::run_conoid<PlaneScheme>(cfg, progress, vtk, ck);
+      const auto r = cfg.axisymmetric ? sc::run_conoid<AxiScheme>(cfg, progress, vtk, cracks, ck)
+                                      : sc::run_conoid<PlaneScheme>(cfg, progress, vtk, cracks, ck);
       if (rank != 0) {  // rank 0 writes
         if (r.status == "interrupted") return sc::exit_status(r.status);
         if (!r.health_failure.empty()) rc = 3;
         continue;
       }
-      write_outputs(cfg, r, dir, label, sc::recovery_json(ck, vtk));
+      write_outputs(cfg, r, dir, label, sc::recovery_json(ck, vtk), cracks);
+      cracks.write_csv(dir + "/cracks_final.csv");
       fmt::print(
           "  particles {}  steps {}  wall {:.1f} s  interface arrival {:.3f} us  rear arrival "
           "{:.3f} us  stress ratio {:.3f}  conoid {}  debond {}  KE(end) {:.3g} {}  Wp(end) "

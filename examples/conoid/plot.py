@@ -5,7 +5,9 @@
 usage: plot.py OUT    (OUT holds thick/ and/or thin/ as written by the conoid example)
 
 Writes into OUT: damage_<t>.png for every snapshot time (thick | thin, the half model mirrored
-about the axis, the fitted conoid drawn at 2 us), energies.png (plastic work and kinetic energy
+about the axis, the fitted conoid drawn at 2 us, the broken and open springs of cracks_<t>.csv
+drawn over the damage as their facets: white in the bodies, magenta where the interface
+debonded), energies.png (plastic work and kinetic energy
 against time, fig. 7.18 a and b), fragments.png (fragment-size distribution at the last
 snapshot, the tile's pieces) and gauges.png (axis velocities, axial stresses, the interface's
 debond).
@@ -20,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 
 
 def read_csv(path):
@@ -27,6 +30,25 @@ def read_csv(path):
         rows = list(csv.reader(f))
     head, data = rows[0], rows[1:]
     return {h: [float(r[k]) for r in data] for k, h in enumerate(head)}
+
+
+def draw_cracks(ax, path, half):
+    """Draws the crack facets of cracks_<t>.csv [mm] (mirrored for a half model): white inside a
+    body, magenta for debonded interface springs (status 4). Returns the tile's crack length in
+    the modelled part [mm] (body 1), or None without the file."""
+    if not os.path.isfile(path):
+        return None
+    c = read_csv(path)
+    for debond, colour in ((False, "w"), (True, "m")):
+        segs = [((1e3 * a, 1e3 * b), (1e3 * e, 1e3 * f))
+                for a, b, e, f, st in zip(c["x0_m"], c["y0_m"], c["x1_m"], c["y1_m"], c["status"])
+                if (int(st) == 4) == debond]
+        if half:
+            segs += [((-p[0], p[1]), (-q[0], q[1])) for p, q in segs]
+        if segs:
+            ax.add_collection(LineCollection(segs, colors=colour, linewidths=1.0))
+    return 1e3 * sum(n for n, b, st in zip(c["length_m"], c["body"], c["status"])
+                     if int(b) == 1 and int(st) != 4)
 
 
 def main():
@@ -67,6 +89,7 @@ def main():
             sc = ax.scatter([x * 1e3 for x in xs], [y * 1e3 for y in ys], c=ds,
                             s=(s * 1e3 * pts) ** 2, marker="s", cmap="jet", vmin=0, vmax=1,
                             linewidths=0)
+            length = draw_cracks(ax, os.path.join(out, b, f"cracks_{t}.csv"), half)
             angle = summary[b].get("conoid_half_angle_deg")
             if t == "2us" and angle is not None:
                 hc = summary[b]["parameters"]["tile_thickness_m"] * 1e3
@@ -77,7 +100,11 @@ def main():
                 ax.text(0.02, 0.04, f"conoid {angle:.1f} deg", transform=ax.transAxes, color="k")
             ax.set_xlabel("x [mm]")
             ax.set_ylabel("y [mm]")
-            ax.set_title(f"{label[b]}, t = {t[:-2]} us")
+            ax.set_title(f"{label[b]}, t = {t[:-2]} us" +
+                         ("" if length is None else
+                          f"\ncracks (white): tile {length:.0f} mm"
+                          f"{' in the half' if half else ''}"),
+                         fontsize=9)
         fig.colorbar(sc, ax=axes[0].tolist(), label="damage D")
         fig.savefig(os.path.join(out, f"damage_{t}.png"), dpi=130)
         plt.close(fig)

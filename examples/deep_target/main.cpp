@@ -11,6 +11,7 @@
 
 #include <shatter/io/csv.hpp>
 #include <shatter/io/json.hpp>
+#include <shatter/observe/crack_output.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
@@ -36,7 +37,8 @@ using AxiScheme =
     sc::DeepTargetScheme<shatter::kernel::WendlandC2, shatter::formulation::Axisymmetric, Comm>;
 
 void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& r,
-                   const std::string& out, int threads, const io::JsonObject& recovery) {
+                   const std::string& out, int threads, const io::JsonObject& recovery,
+                   const ob::CrackSnapshots& cracks) {
   // Energies of the whole strip per metre of depth, or of the whole rod and cylinder (r-z).
   const std::string u = cfg.axisymmetric ? "J" : "J_per_m";
   io::write_csv(out + "/gauges.csv",
@@ -71,6 +73,9 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
     io::write_csv(out + "/damage_" + sc::us_label(s.requested_s) + ".csv",
                   {"x_m", "y_m", "damage", "body"},
                   {s.x, s.y, s.damage, std::vector<double>(s.body.begin(), s.body.end())});
+    // The broken and open springs of the same step, for the panel's crack lines.
+    cracks.write_csv(out + "/cracks_" + sc::us_label(s.requested_s) + ".csv",
+                     cracks.frame_at(s.time_s));
     snap_t.push_back(s.time_s);
     pen.push_back(s.penetration_m);
     growth.push_back(s.face_growth_m);
@@ -148,6 +153,10 @@ void write_outputs(const sc::DeepTargetConfig& cfg, const sc::DeepTargetResult& 
       .set("energy_closure", r.energy_closure)
       .set("broken_springs", r.broken_springs)
       .set("failed_springs", r.failed_springs)
+      .set("crack_length",
+           cracks.json().set("scope", cfg.half ? "the modelled half, x >= 0 (facets on the "
+                                                 "symmetry axis once)"
+                                               : "the whole strip"))
       .set("correction_fallbacks", r.correction_fallbacks)
       .set("first_dt_s", r.first_dt_s)
       .set("min_dt_s", r.min_dt_s)
@@ -249,10 +258,13 @@ int main(int argc, char** argv) {
     ob::Progress progress(cfg.end_time, 5.0);
     std::vector<double> vtk_times = cfg.snapshots;
     ob::VtkSnapshots vtk(out, "deep_target", vtk_times, sc::vtk_format(vtk_format));
-    const auto r = cfg.axisymmetric ? sc::run_deep_target<AxiScheme>(cfg, progress, vtk, ck)
-                                    : sc::run_deep_target<PlaneScheme>(cfg, progress, vtk, ck);
+    ob::CrackSnapshots cracks(out, vtk_times, "cracks", sc::vtk_format(vtk_format));
+    const auto r = cfg.axisymmetric
+                       ? sc::run_deep_target<AxiScheme>(cfg, progress, vtk, cracks, ck)
+                       : sc::run_deep_target<PlaneScheme>(cfg, progress, vtk, cracks, ck);
     if (rank != 0) return sc::exit_status(r.status);  // rank 0 writes
-    write_outputs(cfg, r, out, shatter::thread_count(), sc::recovery_json(ck, vtk));
+    write_outputs(cfg, r, out, shatter::thread_count(), sc::recovery_json(ck, vtk), cracks);
+    cracks.write_csv(out + "/cracks_final.csv");
     fmt::print(
         "particles {} (+{} ghosts)  steps {}  wall {:.1f} s  rear arrival {:.3f} us (H/C_l "
         "{:.3f} us)  first damage {:.3f} us  rear spall {}  cone {}  energy closure {:.4f}  "
@@ -265,6 +277,9 @@ int main(int argc, char** argv) {
     for (const auto& s : r.snapshots)
       fmt::print("  t = {:.2f} us: nose penetration {:.3f} mm, face growth {:.3f} mm\n",
                  s.time_s * 1e6, s.penetration_m * 1e3, s.face_growth_m * 1e3);
+    for (const auto& c : cracks.records())
+      fmt::print("  cracks at t = {:.2f} us: {} facets, target {:.2f} mm\n", c.time_s * 1e6,
+                 c.facets, c.bodies.size() > 1 ? c.bodies[1] * 1e3 : 0.0);  // body 1: target
     fmt::print("wrote {}/\n", out);
     if (!r.health_failure.empty())
       fmt::print(stderr, "deep_target: {}: {}; outputs written up to it\n",

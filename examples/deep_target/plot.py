@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """Plots of a deep-target run (examples/deep_target): the damage panels of chapter fig. 7.13
-(damage_<t>us.png, damage 0-1, projectile drawn in grey; a half model is mirrored about the
-axis for display), the energies by mechanism (energies.png) and the two gauges (gauges.png).
+(damage_<t>us.png, damage 0-1, projectile drawn in grey, the broken and open springs of
+cracks_<t>us.csv drawn over it as their facets, white; a half model is mirrored about the axis
+for display), the energies by mechanism (energies.png) and the two gauges (gauges.png).
 
 Usage: /usr/bin/python3 examples/deep_target/plot.py OUT_DIR [OUT_DIR ...]
 Debian's matplotlib is installed for /usr/bin/python3."""
@@ -16,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 
 
 def columns(path):
@@ -23,6 +25,19 @@ def columns(path):
         rows = list(csv.reader(f))
     head, body = rows[0], rows[1:]
     return {h: [float(r[k]) for r in body] for k, h in enumerate(head)}
+
+
+def crack_segments(path, half):
+    """The crack facets of cracks_<t>us.csv as segments [mm] (mirrored about x = 0 for a half
+    model), and their total length in the modelled part [mm]."""
+    if not os.path.isfile(path):
+        return [], 0.0
+    c = columns(path)
+    segs = [((1e3 * a, 1e3 * b), (1e3 * e, 1e3 * f))
+            for a, b, e, f in zip(c["x0_m"], c["y0_m"], c["x1_m"], c["y1_m"])]
+    if half:
+        segs += [((-p[0], p[1]), (-q[0], q[1])) for p, q in segs]
+    return segs, 1e3 * sum(c["length_m"])
 
 
 def damage_panel(path, out, summary):
@@ -42,17 +57,23 @@ def damage_panel(path, out, summary):
     depth = 1e3 * summary["parameters"]["target_depth_m"]
     fig, ax = plt.subplots(figsize=(9, 9 * (depth + 25) / width + 0.8))
     size = max(0.05, (72.0 * 9 * spacing * 1e3 / width) ** 2)
+    segs, length = crack_segments(path.replace("damage_", "cracks_"), half)
     sc = ax.scatter(tx, ty, c=td, s=size, marker="s", cmap="jet", vmin=0, vmax=1, linewidths=0)
     ax.scatter(px, py, c="0.55", s=size, marker="s", linewidths=0)
+    if segs:
+        # White: it stands out on the failed (dark red) particles the cracks run between.
+        ax.add_collection(LineCollection(segs, colors="w", linewidths=1.2))
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     t_us = float(os.path.basename(path)[len("damage_"):-len("us.csv")])
     ax.set_title(f"damage at {t_us:g} us ({summary['parameters']['velocity_m_per_s']:g} m/s, "
-                 f"spacing {1e3 * spacing:g} mm{', half model mirrored' if half else ''})")
+                 f"spacing {1e3 * spacing:g} mm{', half model mirrored' if half else ''})\n"
+                 f"white: broken and open springs (crack facets), {length:.0f} mm of crack"
+                 f"{' in the half' if half else ''}", fontsize=10)
     fig.colorbar(sc, ax=ax, label="damage D [-]", shrink=0.6)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    fig.savefig(out, dpi=160)
     plt.close(fig)
 
 

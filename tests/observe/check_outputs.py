@@ -13,7 +13,9 @@ and the file ends right after the last array; the arrays the examples promise ar
 their types and component counts; ids are unique whole numbers; damage lies in [0, 1]; the
 pressure is minus the mean normal stress and von_mises matches the stress tensor's deviator
 (which checks the order and count of the six components); the .pvd lists the frames in time
-order. --ascii-twin: two runs of one scene, binary and ASCII, hold the same arrays with
+order; a crack series (cracks.pvd, observe::CrackSnapshots), where there is one, lists its
+cracks_*.vtp frames, each with cells of one kind whose offsets and connectivity agree and the
+cell arrays body, status (1-4), opening, measure (> 0) and normal (unit). --ascii-twin: two runs of one scene, binary and ASCII, hold the same arrays with
 bit-identical values. --final-state: the last frame's points, damage and body equal
 final_state.csv (written by another path of the program, to 9 digits).
 --final-plastic-strain: the last frame's plastic strain equals particles_end.csv's (the Taylor
@@ -47,8 +49,10 @@ def fail(msg):
     raise SystemExit("check_outputs: " + msg)
 
 
-def read_vtp(path):
-    """(xml root, {name: (type, components, [values])}) of a binary-appended or ASCII .vtp."""
+def read_vtp(path, cracks=False):
+    """(xml root, {name: (type, components, [values])}) of a binary-appended or ASCII .vtp: a
+    particle frame (one vertex cell a point, point data), or with cracks=True a crack frame
+    (cells of one kind, vertices, lines or polygons, with cell data)."""
     data = open(path, "rb").read()
     marker = data.find(b'<AppendedData encoding="raw">')
     head = data if marker < 0 else data[:marker] + b"</VTKFile>"
@@ -58,38 +62,69 @@ def read_vtp(path):
     arrays, expected_offset = {}, 0
     piece = root.find("PolyData/Piece")
     n = int(piece.get("NumberOfPoints"))
-    if int(piece.get("NumberOfVerts")) != n:
-        fail(f"{path}: {piece.get('NumberOfVerts')} vertex cells for {n} points")
+    cells = {k: int(piece.get("NumberOf" + k, "0")) for k in ("Verts", "Lines", "Strips", "Polys")}
+    if not cracks:
+        if cells["Verts"] != n:
+            fail(f"{path}: {piece.get('NumberOfVerts')} vertex cells for {n} points")
+        kind, ncells = "Verts", n
+    else:
+        kinds = [k for k, c in cells.items() if c]
+        if len(kinds) > 1 or cells["Strips"]:
+            fail(f"{path}: a crack frame holds cells of one kind, not {cells}")
+        kind = kinds[0] if kinds else next(
+            (k for k in ("Verts", "Lines", "Polys") if piece.find(k) is not None), "Lines")
+        ncells = cells[kind]
     if marker >= 0:
         if (root.get("version"), root.get("header_type")) != ("1.0", "UInt64"):
             fail(f"{path}: appended data needs version 1.0 and header_type UInt64: {root.attrib}")
         start = data.index(b"_", marker) + 1
         if data[marker:start].strip() != b'<AppendedData encoding="raw">\n_'.strip():
             fail(f"{path}: unexpected bytes before the appended block")
-    for el in root.iter("DataArray"):
-        name, vtype = el.get("Name"), el.get("type")
-        comps = int(el.get("NumberOfComponents", "1"))
-        if el.get("format") == "appended":
-            offset = int(el.get("offset"))
-            if offset != expected_offset:
-                fail(f"{path}: {name} starts at {offset}, the previous array ends at "
-                     f"{expected_offset}")
-            (nbytes,) = struct.unpack_from("<Q", data, start + offset)
-            count = n * comps
-            if nbytes != count * SIZES[vtype]:
-                fail(f"{path}: {name}: header says {nbytes} bytes, {n} points x {comps} "
-                     f"components of {vtype} are {count * SIZES[vtype]}")
-            values = list(struct.unpack_from(f"<{count}{FORMATS[vtype]}", data,
-                                             start + offset + 8))
-            expected_offset = offset + 8 + nbytes
-        elif el.get("format") == "ascii":
-            conv = int if vtype.startswith("Int") else float
-            values = [conv(t) for t in el.text.split()]
-        else:
-            fail(f"{path}: {name}: format {el.get('format')}")
-        if len(values) != n * comps:
-            fail(f"{path}: {name} has {len(values)} values for {n} points x {comps}")
-        arrays[name] = (vtype, comps, values)
+    for section in piece:
+        for el in section.iter("DataArray"):
+            name, vtype = el.get("Name"), el.get("type")
+            comps = int(el.get("NumberOfComponents", "1"))
+            # Values each array must hold: per point, per cell, or (connectivity) as many as the
+            # cells' offsets say, checked below.
+            if section.tag in ("PointData", "Points"):
+                count = n * comps
+            elif section.tag == "CellData" or (section.tag == kind and name == "offsets"):
+                count = ncells * comps
+            elif section.tag == kind and name == "connectivity":
+                count = None
+            else:
+                fail(f"{path}: array {name} in <{section.tag}>")
+            if el.get("format") == "appended":
+                offset = int(el.get("offset"))
+                if offset != expected_offset:
+                    fail(f"{path}: {name} starts at {offset}, the previous array ends at "
+                         f"{expected_offset}")
+                (nbytes,) = struct.unpack_from("<Q", data, start + offset)
+                if count is None:
+                    count = nbytes // SIZES[vtype]
+                if nbytes != count * SIZES[vtype]:
+                    fail(f"{path}: {name}: header says {nbytes} bytes, {count // comps} x {comps} "
+                         f"components of {vtype} are {count * SIZES[vtype]}")
+                values = list(struct.unpack_from(f"<{count}{FORMATS[vtype]}", data,
+                                                 start + offset + 8))
+                expected_offset = offset + 8 + nbytes
+            elif el.get("format") == "ascii":
+                conv = int if vtype.startswith("Int") else float
+                values = [conv(t) for t in (el.text or "").split()]
+                if count is None:
+                    count = len(values)
+            else:
+                fail(f"{path}: {name}: format {el.get('format')}")
+            if len(values) != count:
+                fail(f"{path}: {name} has {len(values)} values for {count // comps} x {comps}")
+            arrays[name] = (vtype, comps, values)
+    if cracks:
+        offsets, conn = arrays["offsets"][2], arrays["connectivity"][2]
+        if any(b < a for a, b in zip([0] + offsets, offsets)) or (offsets or [0])[-1] != len(conn):
+            fail(f"{path}: cell offsets {offsets[:8]}... do not end at the {len(conn)} "
+                 f"connectivity entries")
+        if any(not 0 <= p < n for p in conn):
+            fail(f"{path}: a cell names a point outside [0, {n})")
     if marker >= 0:
         tail = data[start + expected_offset:]
         if tail != b"\n</AppendedData>\n</VTKFile>\n":
@@ -168,21 +203,49 @@ def check_frame(path):
     return arrays
 
 
-def frames(folder):
-    """The .vtp files of the folder's .pvd, in time order (checked)."""
-    pvds = [f for f in os.listdir(folder) if f.endswith(".pvd")]
+def frames(folder, cracks=False):
+    """The .vtp files of the folder's particle .pvd (or with cracks=True of cracks.pvd), in time
+    order (checked): each series lists exactly its files on disk (cracks_*.vtp for the cracks)."""
+    def crack_file(f):
+        return f == "cracks.pvd" or f.startswith("cracks_")
+    pvds = [f for f in os.listdir(folder) if f.endswith(".pvd") and crack_file(f) == cracks]
     if len(pvds) != 1:
-        fail(f"{folder}: {len(pvds)} .pvd files")
+        fail(f"{folder}: {len(pvds)} {'crack' if cracks else 'particle'} .pvd files")
     root = ET.parse(os.path.join(folder, pvds[0])).getroot()
     sets = root.findall("Collection/DataSet")
     times = [float(d.get("timestep")) for d in sets]
     if not sets or times != sorted(times):
         fail(f"{folder}: {pvds[0]}: frames not in time order: {times}")
     files = [d.get("file") for d in sets]
-    on_disk = sorted(f for f in os.listdir(folder) if f.endswith(".vtp"))
+    on_disk = sorted(f for f in os.listdir(folder)
+                     if f.endswith(".vtp") and crack_file(f) == cracks)
     if sorted(files) != on_disk:
         fail(f"{folder}: the .pvd lists {files}, the folder holds {on_disk}")
     return [os.path.join(folder, f) for f in files]
+
+
+CRACK_ARRAYS = {"body": ("Int64", 1), "status": ("Int64", 1), "opening": ("Float64", 1),
+                "measure": ("Float64", 1), "normal": ("Float64", 3)}
+
+
+def check_crack_frame(path):
+    """A crack frame (observe::CrackSnapshots): its cell data, status codes 1-4 (open, separated,
+    broken, debonded), facet measures > 0 and unit normals."""
+    root, arrays = read_vtp(path, cracks=True)
+    for name, (vtype, comps) in CRACK_ARRAYS.items():
+        if name not in arrays:
+            fail(f"{path}: no cell array {name}")
+        if arrays[name][:2] != (vtype, comps):
+            fail(f"{path}: {name} is {arrays[name][:2]}, expected {(vtype, comps)}")
+    if any(v not in (1, 2, 3, 4) for v in arrays["status"][2]):
+        fail(f"{path}: a crack status outside 1-4")
+    if any(not v > 0 for v in arrays["measure"][2]):
+        fail(f"{path}: a facet measure <= 0")
+    nv = arrays["normal"][2]
+    for c in range(len(nv) // 3):
+        if abs(math.hypot(*nv[3 * c:3 * c + 3]) - 1) > 1e-9:
+            fail(f"{path}: cell {c}: normal {nv[3 * c:3 * c + 3]} is not a unit vector")
+    return arrays
 
 
 def main():
@@ -195,20 +258,28 @@ def main():
     a = ap.parse_args()
     for d in a.dirs:
         check_run_json(d, a.commit)
-        paths = frames(d) if any(f.endswith(".vtp") for f in os.listdir(d)) else []
+        paths = frames(d) if any(f.endswith(".vtp") and not f.startswith("cracks_")
+                                 for f in os.listdir(d)) else []
         for path in paths:
             check_frame(path)
-        print(f"{d}: run.json and {len(paths)} VTK frames ok")
+        crack_paths = frames(d, cracks=True) if os.path.isfile(os.path.join(d, "cracks.pvd")) \
+            else []
+        for path in crack_paths:
+            check_crack_frame(path)
+        print(f"{d}: run.json, {len(paths)} VTK frames and {len(crack_paths)} crack frames ok")
     if a.ascii_twin:
         b_dir, t_dir = a.ascii_twin
         b_frames, t_frames = frames(b_dir), frames(t_dir)
         if [os.path.basename(f) for f in b_frames] != [os.path.basename(f) for f in t_frames]:
             fail(f"{b_dir} and {t_dir} hold different frames")
-        for fb, ft in zip(b_frames, t_frames):
+        pairs = [(fb, ft, False) for fb, ft in zip(b_frames, t_frames)]
+        if os.path.isfile(os.path.join(b_dir, "cracks.pvd")):
+            pairs += [(fb, ft, True) for fb, ft in zip(frames(b_dir, True), frames(t_dir, True))]
+        for fb, ft, cracks in pairs:
             if b"<AppendedData" not in open(fb, "rb").read() or \
                     b"<AppendedData" in open(ft, "rb").read():
                 fail(f"{fb} must be binary and {ft} ASCII")
-            ab, at = read_vtp(fb)[1], read_vtp(ft)[1]
+            ab, at = read_vtp(fb, cracks)[1], read_vtp(ft, cracks)[1]
             if ab.keys() != at.keys():
                 fail(f"{fb}, {ft}: arrays differ: {sorted(ab.keys() ^ at.keys())}")
             for name in ab:

@@ -1280,7 +1280,7 @@ TEST_CASE("Crack frames: .vtp lines with their cell data, the .pvd and the CSV",
   std::filesystem::create_directories(dir);
   for (auto format : {io::VtkFormat::binary, io::VtkFormat::ascii}) {
     const std::string prefix = format == io::VtkFormat::binary ? "bin" : "txt";
-    observe::CrackSnapshots cracks(dir.string(), {}, prefix, format);
+    observe::CrackSnapshots cracks(dir.string(), std::vector<double>{}, prefix, format);
     sample_now(sim, cracks);  // the start frame; the end is at the same time
     REQUIRE(cracks.written() == 1);
     const std::string s = crack_text(dir / (prefix + "_0000.vtp"));

@@ -5,12 +5,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "shatter/core/error.hpp"
 #include "shatter/io/csv.hpp"
 #include "shatter/io/json.hpp"
 #include "shatter/io/vtk.hpp"
@@ -32,14 +34,14 @@ struct CrackRecord {
 };
 
 /// \brief Writes DIR/PREFIX_NNNN.vtp, the crack facets (cracks_of) at the start, at the first
-/// step at or after each of `times` [s] and at the end, and DIR/PREFIX.pvd listing them: the
-/// same schedule and frame numbers as a VtkSnapshots given the same times, so each crack frame
-/// lies beside its particles' frame. Cells: points (1D), lines (2D, the facet segments) or
-/// quadrilaterals (3D); cell data `body` (Int64), `status` (Int64, CrackStatus: 1 open, 2
-/// separated, 3 broken, 4 debonded), `opening` [m] (r - r0), `measure` (the facet's length [m]
-/// in 2D, area [m^2] in 3D) and `normal` (unit, padded to 3). Keeps each frame's CrackRecord and
-/// the last frame's facets for write_csv. Under MPI every rank computes the view (collective)
-/// and rank 0 writes one whole file a frame. The view is computed at frames only.
+/// step at or after each of `times` [s] (or every `interval`) and at the end, and DIR/PREFIX.pvd
+/// listing them: the same schedule and frame numbers as a VtkSnapshots given the same times, so
+/// each crack frame lies beside its particles' frame. Cells: points (1D), lines (2D, the facet
+/// segments) or quadrilaterals (3D); cell data `body` (Int64), `status` (Int64, CrackStatus: 1
+/// open, 2 separated, 3 broken, 4 debonded), `opening` [m] (r - r0), `measure` (the facet's length
+/// [m] in 2D, area [m^2] in 3D) and `normal` (unit, padded to 3). Keeps each frame's CrackRecord
+/// and every frame's facets for write_csv. Under MPI every rank computes the view (collective) and
+/// rank 0 writes one whole file a frame. The view is computed at frames only.
 class CrackSnapshots {
  public:
   CrackSnapshots(std::string dir, std::vector<double> times, std::string prefix = "cracks",
@@ -50,6 +52,14 @@ class CrackSnapshots {
         times_(std::move(times)) {
     std::sort(times_.begin(), times_.end());
     next_ = times_.empty() ? std::numeric_limits<double>::infinity() : times_.front();
+  }
+
+  /// \brief ... or every `interval` seconds of simulated time (and at the start and end), as a
+  /// VtkSnapshots with that interval.
+  CrackSnapshots(std::string dir, double interval, std::string prefix = "cracks",
+                 io::VtkFormat format = io::VtkFormat::binary)
+      : dir_(std::move(dir)), prefix_(std::move(prefix)), format_(format), interval_(interval) {
+    require_positive("CrackSnapshots", "interval", interval, "s");
   }
 
   template <class Sim>
@@ -69,10 +79,25 @@ class CrackSnapshots {
   const std::vector<CrackRecord>& records() const { return records_; }
   std::size_t written() const { return series_.size(); }
 
-  /// \brief The last frame's facets as CSV: 2D x0_m,y0_m,x1_m,y1_m (the segment's ends),
-  /// body, opening_m, status, length_m; 1D x_m, body, opening_m, status; 3D centre x_m,y_m,z_m,
-  /// normal nx,ny,nz, area_m2, body, opening_m, status.
-  void write_csv(const std::string& path) const { io::write_csv(path, header_, columns_); }
+  /// \brief Frame `frame`'s facets (the last by default) as CSV: 2D x0_m,y0_m,x1_m,y1_m (the
+  /// segment's ends), body, opening_m, status, length_m; 1D x_m, body, opening_m, status; 3D
+  /// centre x_m,y_m,z_m, normal nx,ny,nz, area_m2, body, opening_m, status.
+  void write_csv(const std::string& path, std::size_t frame = npos) const {
+    require(!tables_.empty(), "CrackSnapshots::write_csv", "frames written", 0, "at least one");
+    const std::size_t f = frame == npos ? tables_.size() - 1 : frame;
+    require(f < tables_.size(), "CrackSnapshots::write_csv", "frame", double(f),
+            fmt::format("[0, {})", tables_.size()));
+    io::write_csv(path, header_, tables_[f]);
+  }
+  /// \brief The frame nearest the time t [s] (npos before the first).
+  std::size_t frame_at(double t) const {
+    std::size_t best = npos;
+    for (std::size_t k = 0; k < records_.size(); ++k)
+      if (best == npos || std::abs(records_[k].time_s - t) < std::abs(records_[best].time_s - t))
+        best = k;
+    return best;
+  }
+  static constexpr std::size_t npos = std::size_t(-1);
 
   /// \brief The crack measure of every frame: {"unit", "time_s": [...], "<body name>": [...] for
   /// each body with springs, "debonded": [...]} (body names as the scene gives them).
@@ -97,19 +122,20 @@ class CrackSnapshots {
 
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(next_, last_, next_time_, series_, records_, header_, columns_, names_, springs_, unit_);
+    ar(next_, last_, next_time_, series_, records_, header_, tables_, names_, springs_, unit_);
   }
 
  private:
   template <class Sim>
   void write(const Sim& sim) {
     constexpr int dim = Sim::dim;
+    using S = typename Sim::StateT::SchemeT;
     const CrackView<dim> view = cracks_of(sim);
     names_.clear();
     springs_.clear();
     for (const auto& b : sim.bodies()) {
       names_.push_back(b.name);
-      springs_.push_back(!b.rebuilt);
+      springs_.push_back(S::Bonds::enabled && !b.rebuilt);
     }
     unit_ = dim == 1 ? "cracks per unit cross-section [-] (uniaxial strain)"
             : dim == 2
@@ -118,10 +144,14 @@ class CrackSnapshots {
                 : "m^2: crack area";
     const std::string name = fmt::format("{}_{:04d}.vtp", prefix_, series_.size());
     if (rank_of(sim) == 0) write_vtp(dir_ + "/" + name, view);
-    fill_csv(view);
+    tables_.push_back(table(view));
     records_.push_back({double(sim.time()), view.bodies, view.debonded, view.facets.size()});
     series_.add(double(sim.time()), name);
     last_ = double(sim.time());
+    if (interval_ > 0) {
+      while (next_ <= last_ * (1 + 1e-12)) next_ += interval_;
+      return;
+    }
     while (next_time_ < times_.size() && times_[next_time_] <= last_ * (1 + 1e-12)) ++next_time_;
     next_ =
         next_time_ < times_.size() ? times_[next_time_] : std::numeric_limits<double>::infinity();
@@ -153,14 +183,14 @@ class CrackSnapshots {
   }
 
   template <int Dim>
-  void fill_csv(const CrackView<Dim>& view) {
+  std::vector<std::vector<double>> table(const CrackView<Dim>& view) {
     if constexpr (Dim == 1)
       header_ = {"x_m", "body", "opening_m", "status"};
     else if constexpr (Dim == 2)
       header_ = {"x0_m", "y0_m", "x1_m", "y1_m", "body", "opening_m", "status", "length_m"};
     else
       header_ = {"x_m", "y_m", "z_m", "nx", "ny", "nz", "area_m2", "body", "opening_m", "status"};
-    columns_.assign(header_.size(), {});
+    std::vector<std::vector<double>> columns(header_.size());
     for (const auto& f : view.facets) {
       std::vector<double> row;
       if constexpr (Dim == 2) {
@@ -175,20 +205,22 @@ class CrackSnapshots {
       }
       row.insert(row.end(), {double(f.body), f.opening, double(f.status)});
       if constexpr (Dim == 2) row.push_back(f.measure);
-      for (std::size_t k = 0; k < row.size(); ++k) columns_[k].push_back(row[k]);
+      for (std::size_t k = 0; k < row.size(); ++k) columns[k].push_back(row[k]);
     }
+    return columns;
   }
 
   std::string dir_, prefix_;
   io::VtkFormat format_;
   std::vector<double> times_;
+  double interval_ = 0;  ///< > 0: frames on this interval instead of at times_ [s]
   double next_ = 0, last_ = -1;
   std::size_t next_time_ = 0;
   io::PvdSeries series_;
   std::vector<CrackRecord> records_;
   std::vector<std::string> header_, names_;
-  std::vector<std::vector<double>> columns_;
-  std::vector<std::uint8_t> springs_;  // whether each body has springs
+  std::vector<std::vector<std::vector<double>>> tables_;  // each frame's CSV columns
+  std::vector<std::uint8_t> springs_;                     // whether each body has springs
   std::string unit_;
 };
 
