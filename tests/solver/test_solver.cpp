@@ -565,6 +565,38 @@ TEST_CASE("Per-body lists: a rebuilt flyer on a fixed plate conserves momentum",
   CHECK(tally.closure_error() < 0.01);
 }
 
+TEST_CASE("Per-body lists: the rebuilt body's own search finds what brute force finds",
+          "[solver]") {
+  // The rebuilt list is searched over the rebuilt bodies' particles only (solver/neighbours.hpp):
+  // each row must be every particle of the same body within the kernel support, ascending,
+  // after the flyer has moved into the plate (40 steps) as at t = 0.
+  using K = sph::ListKind;
+  for (const int steps : {0, 40}) {
+    const auto sim = flyer_on_plate<PerBody2>(K::all, K::fixed, steps);
+    const auto& st = sim.state();
+    const auto& ps = st.particles;
+    const double sup = PerBody2::Kernel::support;
+    std::size_t rows = 0, worst = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      std::vector<std::uint32_t> expect;
+      if (st.bodies[ps.body[i]].rebuilt)
+        for (std::uint32_t j = 0; j < ps.size(); ++j) {
+          const double rr = sup * 0.5 * (ps.h[i] + ps.h[j]);
+          if (j != i && ps.body[j] == ps.body[i] && (ps.x[i] - ps.x[j]).squaredNorm() < rr * rr)
+            expect.push_back(j);
+        }
+      const std::vector<std::uint32_t> got(
+          st.rebuilt_pairs.index.begin() + st.rebuilt_pairs.begin(i),
+          st.rebuilt_pairs.index.begin() + st.rebuilt_pairs.end(i));
+      worst += got != expect;
+      rows += !expect.empty();
+    }
+    INFO("steps " << steps);
+    CHECK(rows == st.bodies[1].end - st.bodies[1].begin);  // every flyer particle has a row
+    CHECK(worst == 0);
+  }
+}
+
 TEST_CASE("A body asking for a list its scheme does not offer is rejected by name", "[solver]") {
   Simulation<SchemeDefaults<2>> sim;
   auto b = scene::box_body<2>("projectile", Vec<2>(0, 0), Vec<2>(1e-3, 1e-3), 1e-4);

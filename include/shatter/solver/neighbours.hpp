@@ -4,6 +4,7 @@
 // the contact candidates between bodies and fragments.
 #include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <span>
 #include <vector>
 
@@ -11,6 +12,7 @@
 
 #include "shatter/bond/connectivity.hpp"
 #include "shatter/core/error.hpp"
+#include "shatter/neighbour/pair_list.hpp"
 #include "shatter/solver/state.hpp"
 
 namespace shatter::solver {
@@ -153,13 +155,36 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
       });
   } else if constexpr (S::Interaction::per_body) {
     if (any_rebuilt(st)) {
-      search.build(x, r);
-      built = true;
-      search.find(x, r, st.rebuilt_pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+      // Searched over the rebuilt bodies' particles only (owned and ghosts), in their own cell
+      // list: a projectile of a few thousand particles no longer pays for a search, with a
+      // filter, over every particle of the scene each step (bench/README.md, issue 34). The
+      // subset keeps ascending indices, so its sorted rows map to the same sorted rows, and the
+      // list is the one the whole-scene search gave, entry for entry.
+      std::vector<std::uint32_t> sub;
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (st.bodies[ps.body[i]].rebuilt) sub.push_back(std::uint32_t(i));
+      std::vector<Vec<S::dim, Real>> xs(sub.size());
+      for (std::size_t a = 0; a < sub.size(); ++a) xs[a] = ps.x[sub[a]];
+      typename S::NeighbourSearch own_search;
+      const std::span<const Vec<S::dim, Real>> xsub(xs);
+      own_search.build(xsub, r);
+      neighbour::PairList local;
+      own_search.find(xsub, r, local, [&](std::uint32_t a, std::uint32_t b, Real d2) {
+        const std::uint32_t i = sub[a], j = sub[b];
         const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
-        return i < owned && ps.body[i] == ps.body[j] && st.bodies[ps.body[i]].rebuilt &&
-               d2 < rr * rr;
+        return i < owned && ps.body[i] == ps.body[j] && d2 < rr * rr;
       });
+      auto& out = st.rebuilt_pairs;
+      out.offset.assign(ps.size() + 1, 0);
+      for (std::size_t a = 0; a < sub.size(); ++a)
+        out.offset[sub[a] + 1] = local.end(a) - local.begin(a);
+      std::partial_sum(out.offset.begin(), out.offset.end(), out.offset.begin());
+      out.index.resize(local.index.size());
+      for (std::size_t a = 0; a < sub.size(); ++a) {
+        std::uint32_t k = out.offset[sub[a]];
+        for (std::uint32_t q = local.begin(a); q < local.end(a); ++q)
+          out.index[k++] = sub[local.index[q]];
+      }
     } else if (st.rebuilt_pairs.particles() != ps.size()) {
       st.rebuilt_pairs.offset.assign(ps.size() + 1, 0);
     }
