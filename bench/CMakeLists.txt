@@ -52,3 +52,16 @@ if(SHATTER_MPI)
       "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
 endif()
+
+# The regression guard on the cost of a step (bench/scripts/instruction_guard.py): callgrind's
+# instructions per particle-step of `throughput` on fixed tiny blocks against the bounds in
+# bench/instruction_bounds.json, which hold for the Release build of CI's toolchain without
+# -march=native (elsewhere the counts differ, and the guard is not registered).
+find_program(SHATTER_VALGRIND valgrind)
+if(SHATTER_BUILD_TESTS AND SHATTER_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release"
+   AND NOT SHATTER_NATIVE AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME bench_instruction_guard
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/instruction_guard.py
+                   --throughput $<TARGET_FILE:throughput>)
+  set_tests_properties(bench_instruction_guard PROPERTIES LABELS bench)
+endif()
