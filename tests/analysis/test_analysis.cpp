@@ -90,6 +90,48 @@ TEST_CASE("1D reference: bad parameters are rejected with their name, value and 
   CHECK_THROWS_WITH(analysis::run_lagrangian_1d(sic, cfg), Catch::Contains("gauge depth = 0.007"));
 }
 
+TEST_CASE("Spall measures: pullback of a V-shaped signal, damage bands of a zone profile",
+          "[analysis]") {
+  // A free-surface history built by hand: 0 until t1 = 1 us, 100 m/s on the pulse (tau = 1 us),
+  // a linear fall to 70 m/s at t1 + tau, a rise back to 90 m/s by t1 + 1.25 tau.
+  std::vector<double> t, v;
+  for (int k = 0; k <= 4000; ++k) {
+    const double s = 1e-9 * k, u = (s - 1e-6) / 1e-6;  // pulse time in units of tau
+    t.push_back(s);
+    v.push_back(u < 0     ? 0
+                : u < 0.8 ? 100
+                : u < 1   ? 100 - 150 * (u - 0.8)
+                          : std::min(90.0, 70 + 80 * (u - 1)));
+  }
+  const auto pb = analysis::find_pullback(t, v, 1e-6, 1e-6, 5.0);
+  CHECK(pb.plateau == Approx(100.0));
+  CHECK(pb.minimum == Approx(70.0));
+  CHECK(pb.time_of_minimum == Approx(2e-6).margin(1e-9));
+  CHECK(pb.recovered);
+  CHECK(pb.pullback() == Approx(30.0));
+  // Without the rise the minimum is the window's lowest value and no spall signal is seen.
+  for (std::size_t k = 0; k < t.size(); ++k) v[k] = std::min(v[k], t[k] > 2e-6 ? 70.0 : v[k]);
+  CHECK_FALSE(analysis::find_pullback(t, v, 1e-6, 1e-6, 5.0).recovered);
+  // Ten zones of 1 mm, depths 9.5 ... 0.5 mm from the free surface: D = 1 at depths 4.5 and
+  // 5.5 mm and again at 7.5 mm, D = 0.6 at 3.5 mm.
+  analysis::Lagrangian1dResult r;
+  r.zone_thickness = 1e-3;
+  for (int j = 0; j < 10; ++j) {
+    r.depth.push_back((9.5 - j) * 1e-3);
+    r.damage.push_back(0.0);
+  }
+  r.damage[4] = r.damage[5] = r.damage[2] = 1.0, r.damage[6] = 0.6;
+  const auto failed = analysis::damage_band(r, 1.0), half = analysis::damage_band(r, 0.5);
+  CHECK(failed.zones == 3);
+  CHECK(failed.width == Approx(3e-3));
+  CHECK(failed.extent == Approx(4e-3));  // zones centred 4.5 to 7.5 mm: 4 to 8 mm
+  CHECK(failed.centre == Approx((4.5 + 5.5 + 7.5) / 3 * 1e-3));
+  CHECK(analysis::spall_plane(r) == Approx(failed.centre));
+  CHECK(half.zones == 4);
+  CHECK(half.extent == Approx(5e-3));
+  CHECK(std::isnan(analysis::damage_band(r, 1.5).centre));
+}
+
 TEST_CASE("1D reference converges to the exact elastic pulse of a flyer plate", "[analysis]") {
   // Elastic SiC against ElasticPlateImpact: arrival wt / C_l, plateau = v (equal materials),
   // pulse 2w / C_l, then the target leaves the resting flyer and the pulse returns after
