@@ -265,7 +265,7 @@ TEST_CASE(
   // a plateau at the Hugoniot elastic limit of a J2 material in uniaxial strain,
   // sigma_HEL = (1 - nu) / (1 - 2 nu) Y0 = 1.4105 GPa (Meyers 1994, Dynamic Behavior of
   // Materials, section 7.2). A 5 mm flyer on a 10 mm target at 200 m/s (u_p = 100 m/s, past
-  // the HEL's 30 m/s). Behind it the plastic wave travels at the bulk speed sqrt(K / rho0).
+  // the HEL's 30 m/s). Behind it the plastic wave travels at about the bulk speed sqrt(K / rho0).
   const auto base = material::presets::steel42crmo4_jc();
   auto q = base.params();
   q.B = 0, q.C = 0;
@@ -281,9 +281,24 @@ TEST_CASE(
   cfg.gauge_depths = {depth};
   const auto r = analysis::run_lagrangian_1d(steel, cfg);
   const double L = cfg.target_thickness, x = L - depth, dx = L / cfg.target_zones;
+  // The two states at finite strain, for the tight checks. The model measures the deviator in
+  // the log strain and p = K mu, mu = rho/rho0 - 1: the elastic front ends where
+  // ln(rho/rho0) = Y0 / (2G), and the plastic state lies on sigma(eps) = K eps / (1 - eps) +
+  // 2 Y0 / 3 (eps = 1 - rho0/rho) where the Rayleigh line from the elastic state meets it
+  // (Lagrangian jumps [sigma] = rho0 U [u], [eps] = [u] / U; u = v/2 by symmetry).
+  const double ln_e = Y0 / (2 * G), eps_e = 1 - std::exp(-ln_e);
+  const double sigma_e = K * std::expm1(ln_e) + 2 * Y0 / 3;  // 1.4127 GPa, +0.15%
+  const double u_e = std::sqrt(sigma_e * eps_e / rho0);
+  auto rayleigh = [&](double eps) {
+    return K * eps / (1 - eps) + 2 * Y0 / 3 - sigma_e -
+           rho0 * std::pow(0.5 * v - u_e, 2) / (eps - eps_e);
+  };
+  double lo = eps_e * 1.0001, hi = 0.1;  // rayleigh(lo) < 0 < rayleigh(hi)
+  for (int it = 0; it < 200; ++it) (rayleigh(0.5 * (lo + hi)) < 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double eps_f = 0.5 * (lo + hi), sigma_f = K * eps_f / (1 - eps_f) + 2 * Y0 / 3;
   // Free surface between the elastic and the plastic arrivals: 2 sigma_HEL / (rho0 C_l)
-  // (59.5 m/s), to 1%: the hypoelastic update measures the strain logarithmically, which puts
-  // the stress at yield 0.15% above the small-strain closed form (measured +0.6%).
+  // (60.41 m/s) to 1% (the finite strain puts it 0.05% lower), and 2 u_e to 0.2% (measured
+  // 60.41 against 60.38).
   const double t_el = L / cl, t_pl = L / cb;
   double sum = 0;
   int n = 0;
@@ -294,12 +309,13 @@ TEST_CASE(
   const double u_precursor = sum / n;
   INFO("precursor at the free surface " << u_precursor << " m/s");
   CHECK(u_precursor == Approx(2 * sigma_hel / (rho0 * cl)).epsilon(0.01));
-  // The gauge: -sigma_xx on the precursor's plateau is sigma_HEL; after the plastic wave the
-  // symmetric impact's state, sigma_HEL + rho0 C_b (v/2 - sigma_HEL / (rho0 C_l)) (the
-  // Rayleigh lines of the two waves), 3.979 GPa.
+  CHECK(u_precursor == Approx(2 * u_e).epsilon(0.002));
+  // The gauge: -sigma_xx on the precursor's plateau is sigma_HEL (to 1%; the finite-strain
+  // sigma_e to 0.5%: measured 1.4158 GPa, the plateau's slight rise toward the plastic front);
+  // after the plastic wave the finite-strain state sigma_f = 4.0100 GPa to 0.2% (measured
+  // 4.0098; the small-strain Rayleigh line sigma_HEL + rho0 C_b (v/2 - u_HEL) gives 3.975).
   const auto& g = r.gauges.front();
   const double t_gel = x / cl, t_gpl = x / cb;
-  const double sigma_final = sigma_hel + rho0 * cb * (0.5 * v - sigma_hel / (rho0 * cl));
   double hel_gauge = 0, final_gauge = 0, eps_p = 0;
   for (std::size_t k = 0; k < r.gauge_time.size(); ++k) {
     const double t = r.gauge_time[k];
@@ -309,16 +325,19 @@ TEST_CASE(
   }
   INFO("gauge: precursor " << hel_gauge << " Pa, plastic state " << final_gauge << " Pa");
   CHECK(hel_gauge == Approx(sigma_hel).epsilon(0.01));
-  CHECK(final_gauge == Approx(sigma_final).epsilon(0.01));
-  // The plastic front reaches the gauge at x / C_b (to 3 zones' transit): the stress crosses
-  // the middle between the two states then.
-  const double mid = 0.5 * (sigma_hel + sigma_final);
+  CHECK(hel_gauge == Approx(sigma_e).epsilon(0.005));
+  CHECK(final_gauge == Approx(sigma_f).epsilon(0.002));
+  // The plastic front reaches the gauge at x / U, U = [u] / [eps] = 4752 m/s (in reference
+  // coordinates, from the impact): 1.0523 us, to 3 zones' transit (measured 1.0588 us, the
+  // midpoint of a front a few zones wide); the stress crosses the middle of the two states then.
+  const double t_front = x * (eps_f - eps_e) / (0.5 * v - u_e);
+  const double mid = 0.5 * (sigma_e + sigma_f);
   std::vector<double> compression(g.sigma_xx.size());
   for (std::size_t k = 0; k < g.sigma_xx.size(); ++k) compression[k] = -g.sigma_xx[k];
   CHECK(analysis::first_crossing(r.gauge_time, compression, mid) ==
-        Approx(t_gpl).margin(3 * dx / cb));
-  // Plastic strain behind the plastic wave: in uniaxial strain the equivalent plastic strain
-  // is 2/3 of the axial strain beyond yield, (2/3)(u_p - u_HEL)(1/C_b).
-  const double eps_plastic = 2.0 / 3.0 * (0.5 * v - sigma_hel / (rho0 * cl)) / cb;
-  CHECK(eps_p == Approx(eps_plastic).epsilon(0.03));
+        Approx(t_front).margin(3 * dx / cb));
+  // Plastic strain behind the plastic wave: in uniaxial strain the equivalent plastic strain is
+  // 2/3 of the axial (log) strain beyond yield, 2/3 (-ln(1 - eps_f) - Y0 / (2G)) = 0.009918
+  // (measured 0.009921).
+  CHECK(eps_p == Approx(2.0 / 3.0 * (-std::log1p(-eps_f) - ln_e)).epsilon(0.002));
 }
