@@ -189,8 +189,11 @@ Lagrangian1dResult run_lagrangian_1d(const M& model, const Lagrangian1dConfig& c
     }
     dt_old = dt;
     dt = time_step();
-    require(std::isfinite(dt) && dt > 1e-9 * cfg.end_time / nt, "lagrangian 1d", "time step", dt,
-            "(1e-9 end time / zones, inf): the grid collapsed", "s");
+    if (!(std::isfinite(dt) && dt > 1e-9 * cfg.end_time / nt))
+      throw HealthError(
+          fmt::format("lagrangian 1d: the time step collapsed to {:g} s at t = {:g} "
+                      "s, step {} (a zone inverted or its state is not finite)",
+                      dt, t, r.steps));
   }
   totals(r.momentum, r.energy);
   for (int j = nf; j < nz; ++j) {
