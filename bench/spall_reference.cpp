@@ -3,7 +3,8 @@
 // chapter's spall case: SiC JH-1 of table 7.1 (C = 0 unless --rate), 3.128 mm on 6.256 mm at
 // 148 m/s. Per resolution: plateau, arrival, pullback and its time, spall plane, the widths of
 // the D = 1 and D >= 0.5 bands, the peak tension. bench/README.md "What sets the spall band"
-// holds a table of it beside the SPH's. --history DIR writes each run's free-surface history.
+// holds a table of it beside the SPH's. --history DIR writes each run's free-surface history
+// and its final zone profile (depth, damage, plastic strain, peak tension).
 // The gauge at --gauge-depth (2 mm, outside the band) gives the pullback its right-going
 // characteristic J+ = u - sigma_xx / (rho0 C_l) carries to the free surface (Meyers 1994,
 // Dynamic Behavior of Materials, sections 2.2 and 3.1), as the SPH example's gauges do, so the
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--gauge-depth", gauge_depth, "gauge depth below the free surface [m]")
       ->check(CLI::Range(0.0, 6.256e-3));
   app.add_flag("--rate", rate, "keep the preset's rate constant C = 0.009 (table 7.1 has none)");
-  app.add_option("--history", history, "folder for each run's free-surface history (csv)");
+  app.add_option("--history", history,
+                 "folder for each run's free-surface history and final zone profile (csv)");
   app.add_flag("--smoke", smoke, "one coarse run (CI)");
   CLI11_PARSE(app, argc, argv);
   if (smoke) zones = {50};
@@ -96,6 +98,15 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < r.time.size(); ++k)
           std::fprintf(f, "%.9e,%.6f\n", r.time[k], r.velocity[k]);
         std::fclose(f);
+        // The final zone profile, for row-by-row comparisons with the SPH's final_state.csv.
+        const std::string zpath = fmt::format("{}/reference_{}_zones.csv", history, n);
+        std::FILE* z = std::fopen(zpath.c_str(), "w");
+        if (!z) throw Error("cannot write " + zpath);
+        std::fprintf(z, "depth_m,damage,plastic_strain,peak_tension_pa\n");
+        for (std::size_t j = 0; j < r.depth.size(); ++j)
+          std::fprintf(z, "%.9e,%.6f,%.6e,%.6e\n", r.depth[j], r.damage[j], r.plastic_strain[j],
+                       r.peak_tension[j]);
+        std::fclose(z);
       }
     }
   } catch (const Error& e) {
