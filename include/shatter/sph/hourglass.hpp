@@ -59,9 +59,40 @@ struct RateHourglass {
 
 static_assert(Hourglass<NoHourglass> && Hourglass<RateHourglass>);
 
+/// \brief The hourglass pair term of i and j (see the top of this file) as pass 2 fuses it
+/// (force_pair_pass's `Extra`): adds the pair's acceleration [m/s^2] to `acc` and its heating
+/// rate [W/kg] to `q`. L holds the velocity gradients of pass 1 for every particle a row
+/// reaches; F the formulation (its mass weight, r-z).
+template <class F, int Dim, class Real>
+struct HourglassTerm {
+  static constexpr bool enabled = true;
+  const Mat<Dim, Real>* L = nullptr;
+  Real alpha = 0;
+  void operator()(const Particles<Dim, Real>& ps, std::size_t i, std::uint32_t j, Real f,
+                  const Vec<Dim, Real>& vi, const Vec<Dim, Real>& xij, Real r, Real hij, Real s,
+                  Vec<Dim, Real>& acc, Real& q) const {
+    using V = Vec<Dim, Real>;
+    const V vij = vi - ps.v[j];
+    const V gamma = vij - Real(0.5) * (L[i] * xij + L[j] * xij);
+    const Real mu = hij * gamma.dot(xij) / (r * r + Real(0.01) * hij * hij);
+    const Real pij =
+        -alpha * Real(0.5) * (ps.c[i] + ps.c[j]) * mu / (Real(0.5) * (ps.rho[i] + ps.rho[j]));
+    Real fmp = f * ps.m[j] * pij;
+    if constexpr (!std::is_same_v<F, formulation::Cartesian>)
+      // |m_j| over the pair's mean |weight|: symmetric, and the mass of a plane-strain particle
+      // (ghosts of an r-z axis weigh -m).
+      fmp = f * std::abs(ps.m[j]) * pij /
+            (Real(0.5) * (std::abs(F::weight(ps.x[i])) + std::abs(F::weight(ps.x[j]))));
+    const V g = s * xij;
+    acc.noalias() -= fmp * g;
+    q += Real(0.5) * fmp * vij.dot(g);
+  }
+};
+
 /// \brief Adds the hourglass acceleration [m/s^2] of particles [begin, end) to ps.a (call it
 /// after force_pair_pass, which overwrites ps.a) and hands each particle's heating rate de_i
-/// [W/kg] to `heat(i, de_i)` (StoreHeating or AddHeating, as the force pass does). L holds the
+/// [W/kg] to `heat(i, de_i)` (StoreHeating or AddHeating, as the force pass does): the term of
+/// HourglassTerm in a pass of its own (the step fuses it into pass 2 instead). L holds the
 /// velocity gradients of pass 1 for every particle a row of the list reaches. Gather form: each
 /// particle writes only its own entries.
 template <class K, class F = formulation::Cartesian, int Dim, class Real, class Heat,
@@ -70,32 +101,15 @@ void hourglass_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps
                     const neighbour::PairList& pairs, const std::vector<Mat<Dim, Real>>& L,
                     const RateHourglass& hg, Heat heat, Weights weights = {}) {
   using V = Vec<Dim, Real>;
-  using M = Mat<Dim, Real>;
-  const Real alpha = Real(hg.alpha);
+  const HourglassTerm<F, Dim, Real> term{L.data(), Real(hg.alpha)};
   parallel_for(begin, end, [&](std::size_t i) {
     const V vi = ps.v[i];
-    const M& Li = L[i];
     V acc = V::Zero();
     Real q = 0;
-    detail::for_each_pair<K>(
-        ps, pairs, weights, i,
-        [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
-          const V vij = vi - ps.v[j];
-          const V gamma = vij - Real(0.5) * (Li * xij + L[j] * xij);
-          const Real mu = hij * gamma.dot(xij) / (r * r + Real(0.01) * hij * hij);
-          const Real pij =
-              -alpha * Real(0.5) * (ps.c[i] + ps.c[j]) * mu / (Real(0.5) * (ps.rho[i] + ps.rho[j]));
-          Real fmp = f * ps.m[j] * pij;
-          if constexpr (!std::is_same_v<F, formulation::Cartesian>)
-            // |m_j| over the pair's mean |weight|: symmetric, and the
-            // mass of a plane-strain particle (ghosts of an r-z axis
-            // weigh -m).
-            fmp = f * std::abs(ps.m[j]) * pij /
-                  (Real(0.5) * (std::abs(F::weight(ps.x[i])) + std::abs(F::weight(ps.x[j]))));
-          const V g = s * xij;
-          acc.noalias() -= fmp * g;
-          q += Real(0.5) * fmp * vij.dot(g);
-        });
+    detail::for_each_pair<K>(ps, pairs, weights, i,
+                             [&](std::uint32_t j, Real f, const V& xij, Real r, Real hij, Real s) {
+                               term(ps, i, j, f, vi, xij, r, hij, s, acc, q);
+                             });
     ps.a[i] += acc;
     heat(i, q);
   });

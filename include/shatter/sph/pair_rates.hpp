@@ -52,6 +52,11 @@ struct EntryWeights {
   float operator()(std::size_t entry) const { return PairFactor::value(f[entry]); }
 };
 
+/// \brief No extra pair term in pass 2 (force_pair_pass's `Extra`; sph::HourglassTerm is one).
+struct NoPairTerm {
+  static constexpr bool enabled = false;
+};
+
 /// \brief Where the force pass puts each particle's viscous heating rate de_i [W/kg]: stored,
 /// one value per particle (for tests and custom solvers).
 template <class Real>
@@ -258,13 +263,15 @@ inline Mat<Dim, Real> stress_factor(const Particles<Dim, Real>& ps, std::size_t 
 ///
 /// This overload runs over the particles [begin, end) only (rows of one body, e.g. with a list
 /// per body: sph::PerBody). A pair-form dissipation (sph::RiemannDissipation) reads `in`: the
-/// velocity gradients, shear wave speeds and damage of every particle.
+/// velocity gradients, shear wave speeds and damage of every particle. `extra` is a further
+/// pair term over the same pairs (e.g. sph::HourglassTerm), fused so that its pairs are not
+/// visited, nor their kernels evaluated, a second time.
 template <class K, class Corr, class Visc, int Dim, class Real, class Heat,
-          class Weights = UnitWeights>
+          class Weights = UnitWeights, class Extra = NoPairTerm>
 void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& ps,
                      const neighbour::PairList& pairs, const std::vector<SymMat<Dim, Real>>& C,
                      const Visc& visc, const std::vector<Mat<Dim, Real>>& A, Heat heat,
-                     Weights weights = {}, PairInputs<Dim, Real> in = {}) {
+                     Weights weights = {}, PairInputs<Dim, Real> in = {}, Extra extra = {}) {
   using V = Vec<Dim, Real>;
   using M = Mat<Dim, Real>;
   if constexpr (Corr::enabled && is_pairwise<Visc>)
@@ -293,6 +300,7 @@ void force_pair_pass(std::size_t begin, std::size_t end, Particles<Dim, Real>& p
           const V g = s * xij;
           const Real fm = f * ps.m[j];
           acc.noalias() += fm * ((Ai + A[j]) * g);
+          if constexpr (Extra::enabled) extra(ps, i, j, f, vi, xij, r, hij, s, acc, q);
           if constexpr (is_pairwise<Visc>) {
             const V e = xij / r;
             const auto [Zp0, Zs0, Zp, Zs, coef, fma, Wp] =
