@@ -189,11 +189,12 @@ struct SpringState {
 /// failed springs from the pair's stretch (see PseudoSpring). Gather form over rows; both rows of
 /// a pair compute the same symmetric value. Springs between two undamaged particles are left as
 /// they are (BondRule). Returns how many entries ended their interaction for good in this call
-/// (broken without failed pairs, or separated), which makes new contact pairs.
+/// (broken without failed pairs, or separated), which makes new contact pairs; with
+/// `ended_rows` (ps.size() bytes, zero on entry) it marks the rows where that happened.
 template <class Rule, int Dim, class Real>
 std::size_t update_springs(const PseudoSpring<Rule>& bonds, const Particles<Dim, Real>& ps,
                            const neighbour::PairList& pairs, const std::vector<float>& damage,
-                           SpringState<Real>& s) {
+                           SpringState<Real>& s, std::vector<std::uint8_t>* ended_rows = nullptr) {
   using F = sph::PairFactor;
   // The float rest length is allowed a relative 1e-6 (a pair at rest stays closed).
   const Real open = Real(1) + Real(bonds.open_strain) + Real(1e-6);
@@ -227,6 +228,7 @@ std::size_t update_springs(const PseudoSpring<Rule>& bonds, const Particles<Dim,
         s.f[k] = r > open * r0 ? 0 : F::one;
       }
     }
+    if (ended_rows && ended > 0) (*ended_rows)[i] = 1;
     return ended;
   });
 }
@@ -257,12 +259,14 @@ std::vector<Vec<Dim, Real>> interface_normals(const Particles<Dim, Real>& ps,
 /// interface normals `normal` (interface_normals). Both ends of a pair compute the same factor
 /// from the same numbers (the normal and the opening change sign with the end, the traction and
 /// the effective opening do not). Returns the springs broken in this call (each counted from
-/// both ends), which make new contact pairs.
+/// both ends), which make new contact pairs; with `broken` (one byte an interface spring, zero
+/// on entry) it marks them.
 template <int Dim, class Real>
 std::size_t update_interfaces(const Particles<Dim, Real>& ps, const neighbour::PairList& pairs,
                               const std::vector<std::uint32_t>& row_of_entry,
                               const std::vector<float>& damage, SpringState<Real>& s,
-                              const std::vector<Vec<Dim, Real>>& normal) {
+                              const std::vector<Vec<Dim, Real>>& normal,
+                              std::vector<std::uint8_t>* broken = nullptr) {
   using V = Vec<Dim, Real>;
   using F = sph::PairFactor;
   const std::size_t n = s.iface_entry.size();
@@ -271,6 +275,7 @@ std::size_t update_interfaces(const Particles<Dim, Real>& ps, const neighbour::P
     auto brk = [&] {
       s.iface_status[q] = InterfaceStatus::broken;
       s.f[k] = 0;
+      if (broken) (*broken)[q] = 1;
       return std::size_t(1);
     };
     if (s.iface_status[q] == InterfaceStatus::broken) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "shatter/core/parallel.hpp"
 #include "shatter/core/particles.hpp"
@@ -25,8 +26,22 @@ class Candidates {
  public:
   neighbour::PairList pairs;
 
-  /// The next update() searches whatever the displacement bound says.
-  void invalidate() { stale_ = true; }
+  /// The next update() searches whatever the displacement bound says (indices changed, ghosts
+  /// made anew, a scene cut): the pairs kept for it are dropped, the search finds them.
+  void invalidate() {
+    stale_ = true;
+    pending_i_.clear();
+    pending_j_.clear();
+  }
+  /// \brief Pair (i, j) becomes a candidate at the next update() (a spring between them has
+  /// broken): merged into row i without a search. Each ordered pair is added on its own (the
+  /// rows hold both). Exact by the Verlet argument: a pair that was no candidate at the last
+  /// search (too far, or connected) and is not added here is, until the next search, at least
+  /// the skin's travel farther apart than the search radius minus the skin, i.e. out of contact.
+  void add(std::uint32_t i, std::uint32_t j) {
+    pending_i_.push_back(i);
+    pending_j_.push_back(j);
+  }
   /// How many times the candidates were searched.
   std::size_t searches() const { return searches_; }
 
@@ -45,7 +60,9 @@ class Candidates {
       travel_ += dt * std::sqrt(-v2);
       need = Real(2) * travel_ >= s;
     }
-    if (!need) return;
+    if (!need) return merge_pending();
+    pending_i_.clear();
+    pending_j_.clear();
     const std::span<const Vec<Dim, Real>> x(ps.x);
     if (!search_built || rc > built_radius) search.build(x, std::max(rc, built_radius));
     search.find(x, rc, pairs, [&](std::uint32_t i, std::uint32_t j, Real) { return accept(i, j); });
@@ -63,10 +80,42 @@ class Candidates {
   /// The search bookkeeping (checkpoints; the pairs are in the state registry).
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(travel_, searches_, stale_);
+    ar(travel_, searches_, stale_, pending_i_, pending_j_);
   }
 
  private:
+  /// The added pairs into their rows, ascending, each once (rows stay sorted, as a search
+  /// leaves them, so contact sums run in the same order).
+  void merge_pending() {
+    if (pending_i_.empty()) return;
+    std::vector<std::uint64_t> add(pending_i_.size());
+    for (std::size_t q = 0; q < add.size(); ++q)
+      add[q] = (std::uint64_t(pending_i_[q]) << 32) | pending_j_[q];
+    std::sort(add.begin(), add.end());
+    add.erase(std::unique(add.begin(), add.end()), add.end());
+    pending_i_.clear();
+    pending_j_.clear();
+    const std::size_t n = pairs.particles();
+    neighbour::PairList merged;
+    merged.offset.assign(n + 1, 0);
+    merged.index.reserve(pairs.index.size() + add.size());
+    std::size_t q = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t k = pairs.begin(i);
+      const std::uint32_t e = pairs.end(i);
+      for (; q < add.size() && (add[q] >> 32) == i; ++q) {
+        const auto j = std::uint32_t(add[q]);
+        while (k < e && pairs.index[k] < j) merged.index.push_back(pairs.index[k++]);
+        if (k < e && pairs.index[k] == j) continue;  // a candidate already
+        merged.index.push_back(j);
+      }
+      while (k < e) merged.index.push_back(pairs.index[k++]);
+      merged.offset[i + 1] = std::uint32_t(merged.index.size());
+    }
+    pairs = std::move(merged);
+  }
+
+  std::vector<std::uint32_t> pending_i_, pending_j_;  // pairs added since the last update
   Real travel_ = 0;  // bound on any particle's displacement since the last search [m]
   std::size_t searches_ = 0;
   bool stale_ = true;

@@ -43,6 +43,7 @@
 #include "shatter/solver/health.hpp"
 #include "shatter/solver/neighbours.hpp"
 #include "shatter/solver/state.hpp"
+#include "shatter/sph/hourglass.hpp"
 #include "shatter/sph/pair_rates.hpp"
 
 namespace shatter::solver {
@@ -288,17 +289,44 @@ template <Scheme S>
 void update_bonds(State<S>& st, Policies<S>& pol) {
   if constexpr (S::Bonds::enabled) {
     const auto& damage = st.template get<field::Damage>();
-    if (bond::update_springs(pol.bonds, st.particles, st.pairs, damage, st.springs) > 0)
-      st.contact.invalidate();
-    if (st.interfaces.empty()) return;
-    // Each end of a pair needs the other's interface normal: a halo ghost's comes from its
-    // owner (one exchange a step, only in scenes with bonded interfaces).
-    auto normal = bond::interface_normals(st.particles, st.pairs, st.entry_row, st.springs);
-    if constexpr (requires { pol.communication.exchange_array(normal); })
-      pol.communication.exchange_array(normal);
-    if (bond::update_interfaces(st.particles, st.pairs, st.entry_row, damage, st.springs, normal) >
-        0)
-      st.contact.invalidate();
+    // Rows where a spring ended: their pairs join the contact candidates at the next update
+    // (contact::Candidates::add) without a search of the whole scene. Every step breaks springs
+    // in a fracturing tile, and a search after each had cost the conoid a third of its step.
+    std::vector<std::uint8_t> ended_rows;
+    if constexpr (S::Contact::enabled) ended_rows.assign(st.particles.size(), 0);
+    auto* rows = S::Contact::enabled ? &ended_rows : nullptr;
+    std::size_t ended =
+        bond::update_springs(pol.bonds, st.particles, st.pairs, damage, st.springs, rows);
+    if (!st.interfaces.empty()) {
+      // Each end of a pair needs the other's interface normal: a halo ghost's comes from its
+      // owner (one exchange a step, only in scenes with bonded interfaces).
+      auto normal = bond::interface_normals(st.particles, st.pairs, st.entry_row, st.springs);
+      if constexpr (requires { pol.communication.exchange_array(normal); })
+        pol.communication.exchange_array(normal);
+      std::vector<std::uint8_t> broken;
+      if constexpr (S::Contact::enabled) broken.assign(st.springs.iface_entry.size(), 0);
+      const std::size_t debonded =
+          bond::update_interfaces(st.particles, st.pairs, st.entry_row, damage, st.springs, normal,
+                                  S::Contact::enabled ? &broken : nullptr);
+      ended += debonded;
+      if constexpr (S::Contact::enabled)
+        if (debonded > 0)
+          for (std::size_t q = 0; q < broken.size(); ++q)
+            if (broken[q]) ended_rows[st.entry_row[st.springs.iface_entry[q]]] = 1;
+    }
+    if constexpr (S::Contact::enabled) {
+      if (ended == 0) return;
+      // The rows' pairs that no longer interact, as the candidates' filter (solver/neighbours.hpp)
+      // accepts them; pairs already candidates are merged once.
+      const std::size_t n = std::min(st.owned(), st.pairs.particles());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!ended_rows[i]) continue;
+        for (std::uint32_t k = st.pairs.begin(i); k < st.pairs.end(i); ++k) {
+          const std::uint32_t j = st.pairs.index[k];
+          if (!connected(st, std::uint32_t(i), j)) st.contact.add(std::uint32_t(i), j);
+        }
+      }
+    }
   }
 }
 
@@ -370,43 +398,42 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
       Dd.clear();
     }
   }
+  // Hourglass control acts on the fixed stencil only (bodies on st.pairs), fused into their
+  // pass 2 (sph::HourglassTerm); its heat is tallied with the viscosity's (artificial
+  // dissipation).
   auto pass = [&](std::size_t begin, std::size_t end, const neighbour::PairList& pairs, auto w) {
-    if constexpr (State<S>::template has<field::ViscousHeat>) {
-      auto& heat = st.template get<field::ViscousHeat>();
-      if (heat.size() != ps.size()) heat.resize(ps.size(), Real(0));
-      sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
-          begin, end, ps, pairs, C, pol.viscosity, A,
-          detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, w, in);
-    } else {
-      sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
-          begin, end, ps, pairs, C, pol.viscosity, A, sph::AddHeating<Real>{ps.e.data(), dt_heat},
-          w, in);
+    auto run = [&](auto extra) {
+      if constexpr (State<S>::template has<field::ViscousHeat>) {
+        auto& heat = st.template get<field::ViscousHeat>();
+        if (heat.size() != ps.size()) heat.resize(ps.size(), Real(0));
+        sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
+            begin, end, ps, pairs, C, pol.viscosity, A,
+            detail::AddAndTallyHeating<Real>{ps.e.data(), heat.data(), dt_heat}, w, in, extra);
+      } else {
+        sph::force_pair_pass<typename S::Kernel, typename S::Correction>(
+            begin, end, ps, pairs, C, pol.viscosity, A, sph::AddHeating<Real>{ps.e.data(), dt_heat},
+            w, in, extra);
+      }
+    };
+    if constexpr (S::Hourglass::enabled) {
+      if (&pairs == &st.pairs) {
+        const auto& L = st.template get<field::VelocityGradient>();
+        return run(sph::HourglassTerm<typename S::Formulation, S::dim, Real>{
+            L.data(), Real(pol.hourglass.alpha)});
+      }
     }
+    run(sph::NoPairTerm{});
   };
   detail::for_each_list(st, pass);
-  if constexpr (S::Hourglass::enabled) {
-    // After every row's pass 2 (which sets ps.a), on the fixed stencil only; its heat is
-    // tallied with the viscosity's (artificial dissipation).
-    const auto& L = st.template get<field::VelocityGradient>();
-    auto hg = [&](std::size_t begin, std::size_t end) {
-      if constexpr (State<S>::template has<field::ViscousHeat>)
-        sph::hourglass_pass<typename S::Kernel, typename S::Formulation>(
-            begin, end, ps, st.pairs, L, pol.hourglass,
-            detail::AddAndTallyHeating<Real>{ps.e.data(),
-                                             st.template get<field::ViscousHeat>().data(), dt_heat},
-            detail::weights(st));
-      else
-        sph::hourglass_pass<typename S::Kernel, typename S::Formulation>(
-            begin, end, ps, st.pairs, L, pol.hourglass, sph::AddHeating<Real>{ps.e.data(), dt_heat},
-            detail::weights(st));
-    };
-    for (const auto& b : st.bodies)
-      if (!b.rebuilt) hg(b.begin, b.end);
-  }
   if constexpr (S::Formulation::has_source)
     parallel_for(0, st.owned(), [&](std::size_t i) { S::Formulation::add_source(ps, i); });
-  if constexpr (requires { S::Formulation::axial; })
-    if (st.ghosts > 0) balance_axial_momentum<S>(st, pol);
+  if constexpr (requires { S::Formulation::axial; }) {
+    // Not with a plane z = z0 (a wall as mirror ghosts): its reaction is no residual.
+    bool reaction = false;
+    if constexpr (requires { pol.boundaries.axial_plane(); })
+      reaction = pol.boundaries.axial_plane();
+    if (st.ghosts > 0 && !reaction) balance_axial_momentum<S>(st, pol);
+  }
 }
 
 /// \brief Ghosts of boundaries that keep them (symmetry planes): kinematics after the drift.
