@@ -24,6 +24,7 @@
 #include <shatter/kernel/wendland_c2.hpp>
 #include <shatter/kernel/wendland_c4.hpp>
 #include <shatter/material/presets.hpp>
+#include <shatter/observe/crack_output.hpp>
 #include <shatter/observe/output.hpp>
 #include <shatter/version.hpp>
 
@@ -152,7 +153,8 @@ template <int Dim, bool Axi = false>
 int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
                   const sc::FlyerPlateEstimate& est, shatter::io::JsonObject scheme,
                   const shatter::io::JsonObject& recovery,
-                  const std::vector<shatter::io::JsonObject>& gauges) {
+                  const std::vector<shatter::io::JsonObject>& gauges,
+                  const ob::CrackSnapshots& cracks) {
   namespace io = shatter::io;
   io::write_csv(o.out + "/free_surface_velocity.csv", {"time_s", "velocity_m_per_s"},
                 {r.time, r.velocity});
@@ -179,6 +181,8 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
     h.resize(Dim);
     for (const char* n : {"damage", "intact_spring_fraction", "body"}) h.push_back(n);
     io::write_csv(o.out + "/final_state.csv", h, fs);
+    // The broken and open springs at the end, for the damage map's crack lines.
+    cracks.write_csv(o.out + "/cracks_final.csv");
   }
   // Axisymmetric energies are per radian: times 2 pi for the whole discs [J].
   const std::string u = Axi ? "J" : Dim == 1 ? "J_per_m2" : Dim == 2 ? "J_per_m" : "J";
@@ -261,6 +265,7 @@ int write_outputs(const Options& o, const sc::FlyerPlateResult<Dim>& r,
     s.set_null("pullback_m_per_s").set_null("spall_stress_pa");
   s.set("spall_plane_position_m", r.spall_plane_position_m)
       .set("broken_springs", r.broken_springs)
+      .set("crack_length", cracks.json())
       .set("contact_searches", r.contact_searches)
       .set("max_damage", r.max_damage)
       .set("correction_fallbacks", r.correction_fallbacks)
@@ -365,13 +370,14 @@ int by_material(const Options& o) {
   ob::Progress progress(o.cfg.end_time);
   ob::VtkSnapshots snapshots(o.out, "flyer_plate", o.snapshot_interval,
                              sc::vtk_format(o.vtk_format));
+  ob::CrackSnapshots cracks(o.out, o.snapshot_interval, "cracks", sc::vtk_format(o.vtk_format));
   ob::Checkpoints checkpoints(o.plan);
-  const auto r =
-      sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots, gauges, checkpoints);
+  const auto r = sc::run_flyer_plate_in(o.cfg, sim, mats, start, progress, snapshots, cracks,
+                                        gauges, checkpoints);
   if (sim.communication.rank() != 0) return sc::exit_status(r.status);  // rank 0 writes
   return write_outputs<Dim, sc::is_axisymmetric<S>>(o, r, est, sc::scheme_json<S>(),
                                                     sc::recovery_json(checkpoints, snapshots),
-                                                    write_gauges(o, r, gauges));
+                                                    write_gauges(o, r, gauges), cracks);
 }
 
 template <int Dim, class F = shatter::formulation::Cartesian>

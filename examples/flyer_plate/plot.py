@@ -12,8 +12,10 @@ first OUT_DIR:
                              whole and zoomed on the spall band, particles drawn as squares one
                              spacing wide; beside it the damage of every run against the distance
                              from the free surface (centre half of the width), with the plane
-                             where the release waves meet. 1D: damage and intact-spring fraction
-                             against x.
+                             where the release waves meet; in 2D the broken and open springs
+                             of cracks_final.csv drawn over the map as their facets (cyan).
+                             1D: damage and intact-spring fraction against x, the cracks as
+                             vertical lines.
   gauges.png                 with --gauge-depth: the free-surface velocity each centre-line
                              gauge predicts from its right-going characteristic
                              u_x - sigma_xx / (rho0 C_l), delayed by depth / C_l, over the
@@ -31,6 +33,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 DPI = 120
@@ -118,6 +121,12 @@ def background_fraction(fig, ax, x0, x1, y0, y1):
     return float((box > 245).all(axis=2).mean()) if box.size else 0.0
 
 
+def cracks_final(d):
+    """cracks_final.csv of run folder d (the broken and open springs at the end), or None."""
+    path = os.path.join(d, "cracks_final.csv")
+    return read_columns(path) if os.path.isfile(path) else None
+
+
 def damage_plot_2d(dirs, runs, finals):
     # The run to map: the first with damage, else the first.
     k_map = next((k for k, (_, s) in enumerate(runs) if s.get("max_damage", 0) > 0), 0)
@@ -156,12 +165,21 @@ def damage_plot_2d(dirs, runs, finals):
     zoom.set_ylim(xc - zx, xc + zx)
     sc = squares(fig, over, ys, xs, dmg, sp)
     squares(fig, zoom, ys, xs, dmg, sp)
+    cracks = cracks_final(dirs[k_map])
+    crack_note = ""
+    if cracks is not None and "x0_m" in cracks:  # 2D (3D cracks are facets, not drawn here)
+        # The map's axes are (y, x): the facets' ends swapped likewise [mm].
+        segs = [((1e3 * b, 1e3 * a), (1e3 * f, 1e3 * e)) for a, b, e, f in
+                zip(cracks["x0_m"], cracks["y0_m"], cracks["x1_m"], cracks["y1_m"])]
+        for ax in (over, zoom):
+            ax.add_collection(LineCollection(segs, colors="c", linewidths=0.8))
+        crack_note = f"; cyan: crack facets, {1e3 * sum(cracks['length_m']):.1f} mm"
     fig.colorbar(sc, cax=cax, label="damage")
     over.add_patch(Rectangle((-zy, xc - zx), 2 * zy, 2 * zx, fill=False, ls="--", lw=0.8,
                              ec="C0"))
     slice_note = ", mid-plane z = 0" if "z_m" in f else ""
-    over.set_title(f"damage at t = {p['end_time_s'] * 1e6:g} µs{slice_note} — {label(s)}",
-                   fontsize=9)
+    over.set_title(f"damage at t = {p['end_time_s'] * 1e6:g} µs{slice_note} — {label(s)}"
+                   f"{crack_note}", fontsize=9)
     zoom.set_title("zoom on the spall band (dashed box above)\nwhite: open cracks", fontsize=8)
 
     # Damage against the distance from the free surface, centre half of the width, all runs.
@@ -216,7 +234,14 @@ def damage_plot_1d(dirs, runs, finals):
         else:
             ax.plot(x, f["damage"], f"C{k + 2}--", lw=1.2, label=f"damage — {label(s)}")
     p = runs[0][1]["parameters"]
-    ax.set_title(f"damage at t = {p['end_time_s'] * 1e6:g} µs", fontsize=9)
+    cracks = cracks_final(dirs[0])
+    note = ""
+    if cracks is not None and cracks["x_m"]:
+        for k, x in enumerate(cracks["x_m"]):
+            ax.axvline(1e3 * x, color="k", lw=0.8, ls="-", label="crack (open spring)" if k == 0
+                       else None)
+        note = f"; {len(cracks['x_m'])} broken or open springs"
+    ax.set_title(f"damage at t = {p['end_time_s'] * 1e6:g} µs{note}", fontsize=9)
     ax.set_ylim(-0.05, 1.05)
     ax.legend(fontsize=8, loc="center left")
     ax.set_xlabel("x [mm] (flyer x < 0 at impact, target x > 0)")

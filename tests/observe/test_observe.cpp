@@ -23,6 +23,7 @@
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/boundary/symmetry_plane.hpp"
+#include "shatter/core/archive.hpp"
 #include "shatter/io/atomic_file.hpp"
 #include "shatter/io/csv.hpp"
 #include "shatter/io/json.hpp"
@@ -1127,6 +1128,8 @@ TEST_CASE("Cracks: springs crossing a lattice plane", "[observe][cracks]") {
   CHECK(observe::crossing_springs(2, 2.05) == 5);
   CHECK(observe::crack_facet_measure(2, dp, (std::sqrt(2.0) + 0.05) * dp) == Approx(dp / 3));
   CHECK_THROWS_WITH(observe::crossing_springs(2, 0.5), Catch::Contains("(1, inf)"));
+  // Facets travel between MPI ranks as their bytes (cracks_of gathers them).
+  static_assert(archive::flat<observe::CrackFacet<2>> && archive::flat<observe::CrackFacet<3>>);
 }
 
 TEST_CASE(
