@@ -622,6 +622,106 @@ TEST_CASE("Johnson-Cook damage: uniaxial tension fails at eps_f(1/3), then carri
   CHECK(h.back().damage == 1.0);
 }
 
+namespace {
+// OFHC copper, written out here rather than taken from the model under test. Forms: the flow
+// stress sigma_y = (A + B eps_p^n)(1 + C ln eps_dot*)(1 - T*^m), T* = (T - T_room) / (T_melt -
+// T_room) (Johnson & Cook 1983, Proc. 7th Int. Symp. on Ballistics, The Hague, 541-547), and the
+// failure strain eps_f = [D1 + D2 exp(D3 sigma*)][1 + D4 ln eps_dot*][1 + D5 T*], sigma* = -P /
+// sigma_eq (Johnson & Cook 1985, Eng. Fract. Mech. 21, 31-48), eps_dot* = eps_dot / (1 /s).
+// Values as the preset cites them (presets::cu_ofhc_jc, from physics-notes §3): A 90 MPa,
+// B 292 MPa, n 0.31, C 0.025, m 1.09, T_melt 1356 K (JC 1983); D1..D5 0.54, 4.89, -3.03, 0.014,
+// 1.12 (JC 1985); T_room 293 K.
+double cu_flow_stress(double ep, double rate, double T) {
+  const double Ts = (T - 293.0) / (1356.0 - 293.0);
+  return (90 + 292 * std::pow(ep, 0.31)) * MPa * (1 + 0.025 * std::log(rate)) *
+         (1 - std::pow(Ts, 1.09));
+}
+double cu_failure_strain(double triaxiality, double rate, double T) {
+  const double Ts = (T - 293.0) / (1356.0 - 293.0);
+  return (0.54 + 4.89 * std::exp(-3.03 * triaxiality)) * (1 + 0.014 * std::log(rate)) *
+         (1 + 1.12 * Ts);
+}
+// The copper preset held at its start temperature (no adiabatic heating: chi = 0), so that the
+// closed forms apply at that temperature all along a path.
+JohnsonCook<MieGruneisen<double>> isothermal_cu(bool failure) {
+  auto q = presets::cu_ofhc_jc().params();
+  q.chi = 0;
+  q.failure = failure;
+  return {presets::cu_ofhc_jc().eos(), q};
+}
+}  // namespace
+
+TEST_CASE(
+    "Johnson-Cook copper at a material point: flow stress of JC 1983 at 300, 600, 900 K "
+    "and two rates",
+    "[material][jc]") {
+  // The Taylor bar heats to 700-900 K (issue 33): the rate and temperature terms must act with
+  // their signs. Simple shear at gamma_dot = sqrt(3) eps_dot (so the equivalent rate is eps_dot)
+  // from a point at T; every yielded step must sit on the closed form at its plastic strain.
+  // A sign error in the rate term turns its factor 1.23 into 0.77 at 1e4 /s, one in the thermal
+  // term 0.46 into 1.54 at 900 K, one in the temperature a point carries (T_room - dT) 0.46 into
+  // 1; the radial return is exact to its Newton tolerance (1e-12), so 1e-9 leaves only
+  // round-off.
+  const auto m = isothermal_cu(false);
+  std::vector<double> at_yield;  // first yield stress of each (T, rate)
+  for (double T : {300.0, 600.0, 900.0})
+    for (double rate : {1e2, 1e4}) {
+      PathOptions<double> o;
+      o.path = StrainPath::shear, o.strain_max = 1.0, o.steps = 4000;
+      o.strain_rate = std::sqrt(3.0) * rate;
+      const auto h = drive(m, o, {0.0, T - 293.0, 0.0});
+      INFO("T " << T << " K, eps_dot " << rate << " /s");
+      int yielded = 0;
+      for (std::size_t i = 1; i < h.size(); ++i) {
+        if (h[i].plastic_strain <= 0) continue;
+        REQUIRE(rel(h[i].von_mises, cu_flow_stress(h[i].plastic_strain, rate, T)) < 1e-9);
+        if (yielded++ == 0) at_yield.push_back(h[i].von_mises);
+      }
+      CHECK(yielded > 3000);
+      CHECK(rel(h.back().plastic_strain, 1.0 / std::sqrt(3.0)) < 0.01);  // gamma / sqrt(3)
+    }
+  // The terms act in their directions: faster is stronger, hotter is weaker.
+  REQUIRE(at_yield.size() == 6);
+  for (int k = 0; k < 3; ++k) CHECK(at_yield[2 * k + 1] > at_yield[2 * k]);
+  for (int k = 0; k < 2; ++k) CHECK(at_yield[2 * k + 2] < at_yield[2 * k]);
+  // The model's own closed form at the same points, exactly.
+  for (double T : {300.0, 600.0, 900.0})
+    for (double rate : {1e2, 1e4})
+      for (double ep : {0.0, 0.2, 1.5})
+        CHECK(rel(m.flow_stress(ep, rate, T), cu_flow_stress(ep, rate, T)) < 1e-12);
+}
+
+TEST_CASE(
+    "Johnson-Cook copper damage: failure strain of JC 1985 at 300, 600, 900 K and two "
+    "rates, at a material point",
+    "[material][jc]") {
+  const auto m = isothermal_cu(true);
+  // The closed form itself over triaxialities of compression, shear and tension.
+  for (double T : {300.0, 600.0, 900.0})
+    for (double rate : {1e1, 1e3})
+      for (double triax : {-0.5, 0.0, 1.0 / 3, 1.0})
+        CHECK(rel(m.fracture_strain(triax, rate, T), cu_failure_strain(triax, rate, T)) < 1e-12);
+  // Uniaxial tension (triaxiality 1/3) at an axial rate eps_dot from a point at T, damaged to
+  // D0 = 1 - 1.2 / eps_f(1/3, eps_dot, T) (eps_f is 2.37 to 4.22 here, beyond the driver's
+  // strain range): damage sum d eps_p / eps_f then reaches 1 after 1.2 of plastic strain. A sign
+  // error in the rate term moves that by 6% at 10 /s and 18% at 1e3 /s, in the temperature term
+  // by 1.5% at 300 K, 49% at 600 K and 78% at 900 K. Tolerance 1%: the elastic start, one
+  // strain step (1e-3) and the equivalent rate of the elastic-plastic steps.
+  for (double T : {300.0, 600.0, 900.0})
+    for (double rate : {1e1, 1e3}) {
+      const double ef = cu_failure_strain(1.0 / 3, rate, T), left = 1.2;
+      PathOptions<double> o;
+      o.path = StrainPath::uniaxial_stress, o.tension = true, o.strain_rate = rate;
+      o.strain_max = 1.4, o.steps = 1400;
+      const auto h = drive(m, o, {0.0, T - 293.0, 1.0 - left / ef});
+      const std::size_t idf = first_index(h, [](const auto& r) { return r.damage >= 1; });
+      INFO("T " << T << " K, eps_dot " << rate << " /s, eps_f " << ef);
+      REQUIRE(idf < h.size());
+      CHECK(std::abs(h[idf].plastic_strain - left) < 0.01 * left);
+      CHECK(std::abs(-h[idf / 2].pressure / h[idf / 2].von_mises - 1.0 / 3) < 1e-6);
+    }
+}
+
 // --------------------------------------------------------------------------- shared behaviour
 
 TEST_CASE("A rigid rotation leaves the Jaumann-updated stress invariants unchanged",

@@ -101,15 +101,17 @@ typename M::Real phase_of(const M& m, const typename M::State& s) {
 /// \brief Drives `model` along `opt`; returns 1 + legs * steps samples. Kinematics per step of
 /// length dt: `step_point` (update_range.hpp), the same per-particle step the SPH solver runs,
 /// with the path's velocity gradient L. Uniaxial stress
-/// iterates the lateral rate L_yy = L_zz each step until |sigma_yy| <= 1e-9 G.
+/// iterates the lateral rate L_yy = L_zz each step until |sigma_yy| <= 1e-9 G. The point starts
+/// from `state` (the model's State: e.g. a Johnson-Cook temperature above room; default: the
+/// virgin state).
 template <StrengthModel M>
 std::vector<Sample<typename M::Real>> drive(const M& model,
-                                            const PathOptions<typename M::Real>& opt) {
+                                            const PathOptions<typename M::Real>& opt,
+                                            typename M::State state = {}) {
   using Real = typename M::Real;
   validate(opt);
   const Real G = model.shear_modulus();
   const Real dt = opt.strain_max / (opt.steps * opt.strain_rate);
-  typename M::State state{};
   Point<Real> pt;
   pt.rho = model.reference_density();
   pt.e = opt.e0;
