@@ -1176,6 +1176,31 @@ TEST_CASE(
   CHECK(T[0] + T[3] == Approx(view.bodies[0]).epsilon(1e-12));  // the trace is the length
 }
 
+TEST_CASE("Cracks: a cut at 45 deg to the lattice reads 4 / (3 sqrt 2) of its length",
+          "[observe][cracks]") {
+  // Cut along x - y = c, c = s / 2 (no particle on it: they lie at x - y = k s). Per unit length
+  // it cuts sum |n . e| / s springs of the offsets n = (1, 0), (0, 1), (1, 1), (1, -1), e the
+  // cut's normal (1, -1) / sqrt 2: (1 + 1 + 0 + 2) / sqrt 2 = 2 sqrt 2 per spacing, each facet
+  // s / 3 long: 2 sqrt 2 / 3 = 4 / (3 sqrt 2) = 0.943 of the length. The chord through the
+  // n s square is sqrt 2 (n s - c); near each end at most the 2 sqrt 2 springs of one spacing
+  // of cut are missing (< s of facets), hence the tolerance of 2 s.
+  const int n = 40;
+  const double c = 0.5 * dp;
+  Simulation<Springs2> sim;
+  sim.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(n * dp, n * dp), dp), sic);
+  sim.initialise();
+  sim.break_springs(
+      [&](const Vec<2>& a, const Vec<2>& b) { return (a[0] - a[1] - c) * (b[0] - b[1] - c) < 0; });
+  const auto view = observe::cracks_of(sim);
+  const double chord = std::sqrt(2.0) * (n * dp - c);
+  CHECK(std::abs(view.bodies[0] - 4 / (3 * std::sqrt(2.0)) * chord) < 2 * dp);
+  CHECK(std::abs(view.bodies[0] - chord) > 2 * dp);  // the anisotropy is real, not round-off
+  // Side springs cross at their midpoints; a (1, -1) spring spans x - y from k s to (k + 2) s,
+  // so its midpoint lies half a spacing off the cut.
+  for (const auto& f : view.facets)
+    CHECK(std::abs(f.centre[0] - f.centre[1] - c) < 0.5 * dp * (1 + 1e-9));
+}
+
 TEST_CASE(
     "Cracks: a half model's springs to its mirror ghosts are the facets on the symmetry "
     "plane, as the full plate cut at its middle gives",
