@@ -492,10 +492,13 @@ struct PerBody2 : SchemeDefaults<2> {
 struct Ordinary2 : SchemeDefaults<2> {
   using Interaction = sph::AllNeighbours;
 };
-/// A flyer closing on a plate at 300 m/s, each body with the list `kind`.
+/// A flyer closing on a plate at 300 m/s, each body with the list `kind`; ordinary SPH's
+/// Verlet skin `skin` (sph::AllNeighbours).
 template <class S>
-Simulation<S> flyer_on_plate(sph::ListKind flyer_kind, sph::ListKind plate_kind, int steps) {
+Simulation<S> flyer_on_plate(sph::ListKind flyer_kind, sph::ListKind plate_kind, int steps,
+                             double skin = 0.15) {
   Simulation<S> sim;
+  if constexpr (requires { sim.interaction.skin; }) sim.interaction.skin = skin;
   const double s = 1e-4;
   auto plate = scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(1e-3, 2e-3), s);
   auto flyer =
@@ -529,6 +532,23 @@ TEST_CASE(
   CHECK(per_all.layout_version() == ordinary.layout_version());
   CHECK(per_all.particles().x == ordinary.particles().x);
   CHECK(per_all.particles().v == ordinary.particles().v);
+}
+
+TEST_CASE("Ordinary SPH's Verlet skin: the list a search every step gives, bit for bit",
+          "[solver]") {
+  // The list is filtered from candidates within (1 + skin) times the search radius, searched
+  // when a particle may have travelled skin/2 of it (solver/neighbours.hpp): the same pairs as
+  // a search every step (skin 0), so the same run, through contact and two re-sorts (60 steps;
+  // every 25 steps), with far fewer searches. The skin-0 run searches at every step.
+  using K = sph::ListKind;
+  const auto every = flyer_on_plate<Ordinary2>(K::scheme, K::scheme, 60, 0.0);
+  const auto skin = flyer_on_plate<Ordinary2>(K::scheme, K::scheme, 60, 0.15);
+  CHECK(skin.particles().x == every.particles().x);
+  CHECK(skin.particles().v == every.particles().v);
+  CHECK(skin.particles().e == every.particles().e);
+  CHECK(skin.state().pairs.index == every.state().pairs.index);
+  CHECK(every.state().list_candidates.searches() >= 60);
+  CHECK(skin.state().list_candidates.searches() < 15);
 }
 
 TEST_CASE("Per-body lists: a rebuilt flyer on a fixed plate conserves momentum", "[solver]") {

@@ -49,8 +49,10 @@ class Candidates {
   /// neighbour search (built over x with a radius of at least `built_radius` when
   /// `search_built`, else built here); `spacing` the largest body spacing [m]; `skin` in
   /// spacings; `accept(i, j)` says whether a pair closer than the search radius may touch.
+  /// Returns true when it searched (`search` is then built over x with a radius of at least
+  /// spacing (1 + skin)).
   template <class Search, int Dim, class Accept>
-  void update(Search& search, bool search_built, Real built_radius, const Particles<Dim, Real>& ps,
+  bool update(Search& search, bool search_built, Real built_radius, const Particles<Dim, Real>& ps,
               Real spacing, Real skin, Real dt, Accept&& accept) {
     const Real s = skin * spacing, rc = spacing + s;
     bool need = stale_;
@@ -60,7 +62,10 @@ class Candidates {
       travel_ += dt * std::sqrt(-v2);
       need = Real(2) * travel_ >= s;
     }
-    if (!need) return merge_pending();
+    if (!need) {
+      merge_pending();
+      return false;
+    }
     pending_i_.clear();
     pending_j_.clear();
     const std::span<const Vec<Dim, Real>> x(ps.x);
@@ -69,6 +74,7 @@ class Candidates {
     travel_ = 0;
     stale_ = false;
     ++searches_;
+    return true;
   }
 
   /// \brief No candidates at all (one body whose pairs all interact): an empty row per particle.

@@ -224,6 +224,7 @@ void keep_particles(State<S>& st, std::span<const std::uint32_t> keep, std::size
   st.rebuilt_pairs = {};
   st.contact.pairs = {};
   st.contact.invalidate();
+  st.list_candidates.invalidate();
 }
 
 }  // namespace shatter::solver

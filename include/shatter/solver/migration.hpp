@@ -383,6 +383,7 @@ KeyedRows unpack_records(State<S>& st, std::span<const unsigned char> in, std::s
   st.rebuilt_pairs = {};
   st.contact.pairs = {};
   st.contact.invalidate();
+  st.list_candidates.invalidate();
   if constexpr (S::Bonds::enabled) st.entry_row.clear();
   return rows;
 }

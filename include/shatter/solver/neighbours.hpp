@@ -12,6 +12,7 @@
 
 #include "shatter/bond/connectivity.hpp"
 #include "shatter/core/error.hpp"
+#include "shatter/core/parallel.hpp"
 #include "shatter/neighbour/pair_list.hpp"
 #include "shatter/solver/state.hpp"
 
@@ -123,6 +124,26 @@ bool connected(const State<S>& st, std::uint32_t i, std::uint32_t j) {
     return true;
 }
 
+/// \brief The rows of `in` that `keep(i, j)` keeps, into `out` (same particles, same order).
+template <class Keep>
+void filter_pairs(const neighbour::PairList& in, neighbour::PairList& out, Keep&& keep) {
+  const std::size_t n = in.particles();
+  out.offset.assign(n + 1, 0);
+  parallel_for(0, n, [&](std::size_t i) {
+    std::uint32_t count = 0;
+    for (std::uint32_t k = in.begin(i); k < in.end(i); ++k)
+      count += keep(std::uint32_t(i), in.index[k]) ? 1 : 0;
+    out.offset[i + 1] = count;
+  });
+  std::partial_sum(out.offset.begin(), out.offset.end(), out.offset.begin());
+  out.index.resize(out.offset[n]);
+  parallel_for(0, n, [&](std::size_t i) {
+    std::uint32_t q = out.offset[i];
+    for (std::uint32_t k = in.begin(i); k < in.end(i); ++k)
+      if (keep(std::uint32_t(i), in.index[k])) out.index[q++] = in.index[k];
+  });
+}
+
 /// \brief The neighbour phase after the drift: ordinary SPH rebuilds its list (within the
 /// kernel support, same body) in `search`; fixed connectivity keeps the list of t = 0; with
 /// sph::PerBody the bodies that rebuild get their rows in st.rebuilt_pairs. Then the contact
@@ -137,22 +158,26 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
   const std::span<const Vec<S::dim, Real>> x(ps.x);
   const Real r = search_radius(st, inter);
   bool built = false;
+  Real r_built = r;  // the radius `search` was built with, when built
   const Real sup = Real(S::Kernel::support);
   const std::size_t owned = st.owned();
   if constexpr (!S::Interaction::fixed) {
-    search.build(x, r);
-    built = true;
-    auto within = [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    // Candidates within r (1 + skin) (Verlet 1967), searched when a particle may have travelled
+    // skin/2 since the last search; the list is the candidates within the kernel support, which
+    // is what a search every step finds (each candidate row is sorted, so is the list's). Ghosts
+    // have no rows.
+    const Real skin = Real(inter.skin);
+    if (st.list_candidates.update(search, false, r, ps, r, skin, dt,
+                                  [&](std::uint32_t i, std::uint32_t j) {
+                                    return i < owned && ps.body[i] == ps.body[j];
+                                  })) {
+      built = true;
+      r_built = r * (Real(1) + skin);
+    }
+    filter_pairs(st.list_candidates.pairs, st.pairs, [&](std::uint32_t i, std::uint32_t j) {
       const Real rr = sup * Real(0.5) * (ps.h[i] + ps.h[j]);
-      return ps.body[i] == ps.body[j] && d2 < rr * rr;
-    };
-    // Ghosts have no rows; the test costs ~4% of the search, so it is made only when there are.
-    if (st.ghosts == 0)
-      search.find(x, r, st.pairs, within);
-    else
-      search.find(x, r, st.pairs, [&](std::uint32_t i, std::uint32_t j, Real d2) {
-        return i < owned && within(i, j, d2);
-      });
+      return (ps.x[i] - ps.x[j]).squaredNorm() < rr * rr;
+    });
   } else if constexpr (S::Interaction::per_body) {
     if (any_rebuilt(st)) {
       // Searched over the rebuilt bodies' particles only (owned and ghosts), in their own cell
@@ -196,7 +221,7 @@ void update_neighbours(State<S>& st, const typename S::Interaction& inter,
     }
     Real smax = 0;
     for (const auto& b : st.bodies) smax = std::max(smax, b.spacing);
-    st.contact.update(search, built, r, ps, smax, Real(contact.skin), dt,
+    st.contact.update(search, built, r_built, ps, smax, Real(contact.skin), dt,
                       [&](std::uint32_t i, std::uint32_t j) {
                         // Ghosts have no rows (their accelerations are their sources' mirrored),
                         // so each real-ghost pair is seen once, from the real particle.

@@ -62,9 +62,12 @@ struct State {
 
   ParticleSet particles;
   field::Store<dim, Real, Fields> fields;
-  neighbour::PairList pairs;              ///< interaction list (fixed or rebuilt)
-  neighbour::PairList rebuilt_pairs;      ///< sph::PerBody: rows of the bodies that rebuild
-  contact::Candidates<Real> contact;      ///< contact candidates (empty without contact)
+  neighbour::PairList pairs;          ///< interaction list (fixed or rebuilt)
+  neighbour::PairList rebuilt_pairs;  ///< sph::PerBody: rows of the bodies that rebuild
+  contact::Candidates<Real> contact;  ///< contact candidates (empty without contact)
+  /// Ordinary SPH's Verlet candidates (sph::AllNeighbours::skin), from which each step's list
+  /// is filtered: a cache, searched again whenever the contact candidates are invalidated.
+  contact::Candidates<Real> list_candidates;
   [[no_unique_address]] Springs springs;  ///< spring factors per entry (bonds only)
   std::vector<std::uint32_t> entry_row;   ///< row of each entry (bonded interfaces only)
   Groups groups;                          ///< material groups with their model state
@@ -222,6 +225,7 @@ void permute(State<S>& st, std::span<const std::uint32_t> order) {
     g.state.permute(local);
   });
   st.contact.invalidate();
+  st.list_candidates.invalidate();
   if constexpr (S::Interaction::fixed) {
     if (st.pairs.particles() != n || st.pairs.entries() == 0) return;
     std::vector<std::uint32_t> where(n);  // old index -> new index

@@ -33,6 +33,11 @@ struct AllNeighbours {
   static constexpr bool per_body = false;
   static constexpr const char* name = "all";
   int resort_interval = 25;
+  /// Verlet skin of the list, as a fraction of the search radius: candidates within the radius
+  /// times (1 + skin) are searched once a particle has travelled skin/2 of it, and each step's
+  /// list is filtered from them (the same list as a search every step, entry for entry, at a
+  /// fifth of its cost in 3D; solver/neighbours.hpp). 0: a search every step.
+  double skin = 0.15;
 };
 
 /// \brief The list chosen per body: fixed connectivity (the default; pseudo-springs attach to
