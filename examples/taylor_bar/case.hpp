@@ -71,7 +71,17 @@ struct TaylorConfig {
   double spacing = 0.2e-3;                   ///< lattice spacing [m] (R0 / 16)
   double h_ratio = 1.3;                      ///< smoothing length / spacing
   double friction = 0.0;                     ///< Coulomb coefficient on the wall [-]
-  double end_time = 80e-6;                   ///< [s]
+  /// How the rigid wall z = 0 is modelled. "mirror": a plane of symmetry (mirror ghosts, as the
+  /// axis), exact for a frictionless wall while the face stays on it: the wall row then has the
+  /// full kernel support of an interior row; the penalty wall at the same place only stops
+  /// particles from coming closer than s/2 to it (boundary/symmetry_and_walls.hpp). "penalty":
+  /// the penalty springs alone, which leave the wall row a one-sided support (and allow
+  /// friction and lift-off). In r-z the odd continuation of the axis needs that full support:
+  /// on a one-sided support the third moment of the weight r makes the correction of the
+  /// particles next to the axis nearly singular (formulation/axisymmetric.hpp), and the copper
+  /// bar ran away there at every spacing (issue 33).
+  std::string wall = "mirror";
+  double end_time = 80e-6;  ///< [s]
   double cfl = 0.3;
   /// Monaghan viscosity. The Taylor impact has no shock to capture: the plastic front is slow
   /// and the elastic precursor weak. alpha = 0.1, beta = 1 match the linear and quadratic bulk
@@ -105,6 +115,10 @@ struct TaylorConfig {
     require(n <= 5e7, w, "particle count (spacing too small)", n, "[1, 5e7]");
     require(h_ratio > 0.5 && h_ratio <= 4.0, w, "h-ratio (h / spacing)", h_ratio, "(0.5, 4]");
     require(friction >= 0, w, "friction", friction, "[0, inf)");
+    require(wall == "mirror" || wall == "penalty", w, "wall (" + wall + ")", 0,
+            "mirror or penalty");
+    require(friction == 0 || wall == "penalty", w, "friction with the mirror wall", friction,
+            "0 (a plane of symmetry has no friction: --wall penalty for friction)");
     require_positive(w, "end time", end_time, "s");
     require(end_time <= 1e-2, w, "end time", end_time, "(0, 0.01] s");
     require(cfl > 0 && cfl <= 1, w, "cfl", cfl, "(0, 1]");
@@ -238,6 +252,7 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
   up[dim - 1] = 1.0;
   sim.boundaries.add({o, V::Unit(0)});  // the axis (r-z) or the plane x = 0 (3D)
   if constexpr (!axi) sim.boundaries.add({o, V::Unit(1)});
+  if (cfg.wall == "mirror") sim.boundaries.add({o, up});  // the wall z = 0 as a plane of symmetry
   sim.boundaries.walls.add({o, up, cfg.friction});
   scene::Body<dim> bar;
   bar.name = "bar";

@@ -83,6 +83,7 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
       .set("spacing_m", cfg.spacing)
       .set("h_ratio", cfg.h_ratio)
       .set("friction", cfg.friction)
+      .set("wall", cfg.wall)
       .set("end_time_s", cfg.end_time)
       .set("alpha", cfg.alpha)
       .set("beta", cfg.beta)
@@ -157,6 +158,10 @@ int main(int argc, char** argv) {
       ->check(cases::in_range(1e-6, 1.0, "m"));
   sc::option(app, "--friction", cfg.friction, "Coulomb coefficient on the wall (0: frictionless)")
       ->check(cases::in_range(0.0, 10.0));
+  sc::option(app, "--wall", cfg.wall,
+             "The rigid wall: mirror (a plane of symmetry: frictionless, the face held on it) or "
+             "penalty (penalty springs: friction, lift-off)")
+      ->check(CLI::IsMember({"mirror", "penalty"}));
   sc::option(app, "--end-time", cfg.end_time, "End time [s]")
       ->check(cases::in_range(1e-9, 1e-2, "s"));
   sc::option(app, "--h-ratio", cfg.h_ratio, "Smoothing length / spacing")

@@ -30,10 +30,11 @@ TEST_CASE("Taylor bar, axisymmetric, default spacing: final length and face diam
             << r.max_plastic_strain << ", T " << r.max_temperature_k << " K, closure "
             << r.energy_closure << ", particles " << r.particles << ", steps " << r.steps);
   REQUIRE(r.health_failure.empty());
-  // Measured 26.535 mm (-0.02%) and 10.912 mm (-2.2%).
+  // Measured on the mirror wall (the default) 26.567 mm (+0.10%) and 11.049 mm (-0.95%); on
+  // the penalty wall 26.535 mm (-0.02%) and 10.912 mm (-2.2%).
   CHECK(std::abs(r.final_length_m / L_ref - 1) < 0.02);
   CHECK(std::abs(r.face_diameter_m / D_ref - 1) < 0.04);
-  // The impact energy (336 J) is accounted for: kinetic + internal + wall springs, 5e-4 measured.
+  // The impact energy (336 J) is accounted for: kinetic + internal + wall springs, 9e-4 measured.
   CHECK(r.energy_closure < 0.01);
   REQUIRE(!r.energies.empty());
   CHECK(r.energies.front().kinetic ==
@@ -42,7 +43,8 @@ TEST_CASE("Taylor bar, axisymmetric, default spacing: final length and face diam
   CHECK(r.energies.back().plastic_work > 0.85 * r.energies.front().kinetic);
   CHECK(r.energies.back().kinetic < 0.02 * r.energies.front().kinetic);
   // Refinement 0.4 -> 0.2 mm moves both figures towards the reference (measured: length
-  // +0.26% -> -0.02%, face diameter -7.3% -> -2.2%).
+  // +0.65% -> +0.10%, face diameter -4.6% -> -0.95%; penalty wall +0.26% -> -0.02% and
+  // -7.3% -> -2.2%).
   const auto coarse = coarse_axisymmetric();
   INFO("0.4 mm: L " << coarse.final_length_m << " m, D " << coarse.face_diameter_m << " m");
   REQUIRE(coarse.health_failure.empty());
@@ -67,7 +69,8 @@ TEST_CASE("Taylor bar: axisymmetric and 3D agree on the length at one spacing", 
   CHECK(d3.energy_closure < 0.01);
   // Mass of the quarter lattice times 4 against the cylinder (the lattice's staircase edge).
   CHECK(d3.energies.front().kinetic == Approx(axi.energies.front().kinetic).epsilon(0.05));
-  // Measured: 3D at 0.4 mm 26.585 mm, 0.09% from r-z. The 3D run's own convergence (26.59 ->
+  // Measured on the mirror wall: 3D at 0.4 mm 26.546 mm, 0.63% below r-z (26.713 mm); on the
+  // penalty wall 26.585 mm, 0.09% from r-z. The 3D run's own convergence (penalty wall: 26.59 ->
   // 26.20 mm at 0.2 mm, 2,000 s) is the example README's table, too long for the suite.
 }
 
@@ -77,6 +80,7 @@ TEST_CASE("Taylor bar: friction on the wall holds the face back", "[taylor]") {
   // length, T5's mushroom 1 mm smaller welded than frictionless).
   cases::TaylorConfig cfg;
   cfg.spacing = 0.4e-3;
+  cfg.wall = "penalty";  // friction needs the penalty wall; both runs on it
   const auto free = cases::run_taylor_axisymmetric(cfg);
   cfg.friction = 0.3;
   const auto rough = cases::run_taylor_axisymmetric(cfg);
@@ -85,6 +89,37 @@ TEST_CASE("Taylor bar: friction on the wall holds the face back", "[taylor]") {
   CHECK(rough.face_diameter_m < free.face_diameter_m - 0.25e-3);
   CHECK(std::abs(rough.final_length_m / free.final_length_m - 1) < 0.02);
   CHECK(rough.energies.back().boundary_work < 0);  // friction dissipates
+}
+
+TEST_CASE("Taylor bar, copper in r-z: the Wilkins & Guinan test to 120 us", "[taylor]") {
+  // impact-cases.md §4 T2: OFHC copper, 23.47 x 7.62 mm at 210 m/s on a rigid wall; measured
+  // Lf/L0 = 0.630, Rf/R0 = 2.204 (Wilkins & Guinan 1973), with the library's cu-ofhc-jc preset
+  // (Johnson & Cook 1983 strength, 1985 damage). On the penalty wall the bar ran away at the
+  // axis-wall corner at every spacing (0.133 mm at 0.77 us, 0.2 mm at 7.9 us, 0.3 mm at 64 us,
+  // 0.4 mm at 92 us) from the one-sided support of the wall row (formulation/axisymmetric.hpp);
+  // with the wall as a plane of symmetry it completes. Measured Lf/L0 on the mirror wall: 0.6486
+  // (+2.95%) at 0.3 mm, 0.6468 (+2.67%) at 0.2 mm, 0.6462 (+2.57%) at 0.133 mm: the steps shrink
+  // (0.28%, 0.10%), towards about +2.5% (Richardson), the model's own error against the
+  // experiment, inside the 3-5% of impact-cases.md §4. Tolerance 3.5%: that limit, this
+  // spacing's 0.45% above it and 0.5% for round-off. Rf/R0 is 2.03, 2.00 and 2.06 (-8%, -9%,
+  // -7%): not converged, not checked. 0.3 mm (R0 / 12.7): 1,014 particles, about 30 s.
+  cases::TaylorConfig cfg;
+  cfg.material = "cu-ofhc-jc";
+  cfg.length = 23.47e-3;
+  cfg.diameter = 7.62e-3;
+  cfg.velocity = 210;
+  cfg.end_time = 120e-6;
+  cfg.spacing = 0.3e-3;
+  const auto r = cases::run_taylor_axisymmetric(cfg);
+  const double Lf = r.final_length_m / cfg.length, Rf = r.face_diameter_m / cfg.diameter;
+  INFO("Lf/L0 " << Lf << " (0.630), Rf/R0 " << Rf << " (2.204), closure " << r.energy_closure
+                << ", steps " << r.steps << ", " << r.health_failure);
+  REQUIRE(r.health_failure.empty());
+  CHECK(std::abs(Lf / 0.630 - 1) < 0.035);
+  CHECK(r.energy_closure < 0.01);
+  // The bar has stopped: nearly all of the impact energy is plastic work and heat.
+  REQUIRE(!r.energies.empty());
+  CHECK(r.energies.back().kinetic < 0.02 * r.energies.front().kinetic);
 }
 
 TEST_CASE("Taylor bar: bad input is refused by name", "[taylor]") {
@@ -97,6 +132,12 @@ TEST_CASE("Taylor bar: bad input is refused by name", "[taylor]") {
   cfg = {};
   cfg.spacing = 1e-300;
   CHECK_THROWS_WITH(cfg.validate(), Catch::Contains("particle count"));
+  cfg = {};
+  cfg.wall = "glue";
+  CHECK_THROWS_WITH(cfg.validate(), Catch::Contains("mirror or penalty"));
+  cfg = {};
+  cfg.friction = 0.3;  // a plane of symmetry has no friction
+  CHECK_THROWS_WITH(cfg.validate(), Catch::Contains("--wall penalty"));
   cfg = {};
   cfg.spacing = std::nan("");
   CHECK_THROWS_WITH(cfg.validate(), Catch::Contains("spacing"));

@@ -16,6 +16,14 @@ namespace shatter::boundary {
 /// included, so a wall normal to a symmetry plane acts on both halves alike. The walls' energy
 /// and friction work are those of the owned particles. Add planes with `add` and walls with
 /// `walls.add`.
+///
+/// A wall and a plane at the same place make a frictionless rigid wall whose row of particles
+/// keeps a full kernel support: the plane's ghosts carry the wall's reaction (an interior row's
+/// stress balance), and the wall's penalty springs, at rest while a particle keeps s/2 from the
+/// plane, only stop it from coming closer (failed material, which carries no tension, otherwise
+/// packed onto the plane: a copper Taylor bar's face particles came within 0.05 s of it and ran
+/// away). In r-z that is how a wall normal to the axis must be modelled
+/// (formulation/axisymmetric.hpp). The plane holds the face on the wall: no lift-off.
 template <int Dim, class Real = double, class Formulation = formulation::Cartesian>
 class SymmetryAndWalls : public SymmetryPlanes<Dim, Real, Formulation> {
   using Base = SymmetryPlanes<Dim, Real, Formulation>;

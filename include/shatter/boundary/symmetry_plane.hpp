@@ -70,6 +70,19 @@ class SymmetryPlanes {
     planes_.push_back(u);
   }
   const std::vector<Plane<Dim, Real>>& planes() const { return planes_; }
+  /// r-z: whether a plane z = z0 is among the planes (a frictionless wall as a plane of
+  /// symmetry): its ghosts' forces are then the wall's reaction, which the axial momentum of
+  /// the particles takes, so there is no residual of the axis to take back
+  /// (solver::balance_axial_momentum). False in Cartesian coordinates.
+  bool axial_plane() const {
+    if constexpr (std::is_same_v<Formulation, formulation::Cartesian>) {
+      return false;
+    } else {
+      constexpr int r = Formulation::radial;
+      return std::any_of(planes_.begin(), planes_.end(),
+                         [](const auto& p) { return std::abs(p.normal[r]) < Real(1e-12); });
+    }
+  }
   /// Ghosts now: particle owned + k is the mirror of source(k).
   std::size_t ghosts() const { return source_.size(); }
   /// The particles this process owns, [0, own()): those the forces of a boundary act on and

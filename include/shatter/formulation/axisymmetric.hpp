@@ -54,6 +54,18 @@ namespace shatter::formulation {
 /// axial forces, a truncation error, is taken back from the particles near the axis
 /// (solver::balance_axial_momentum), so axial momentum is exact; energy near the axis closes
 /// to the truncation error instead of to round-off (tests/formulation measures both).
+/// The odd weight needs the full support along z too. On a support cut off along z (a free
+/// end, or the face of a bar on a penalty wall: no particles beyond it), the weight's third
+/// moment K = sum_j V_j (r_j - r_i) (x_j - x_i) (x) grad W_ij no longer vanishes: it is the
+/// same for every particle of that row (0.215 s on the off-diagonal at h = 1.3 s), and M_i ~
+/// r_i M_cart + K, so within a kernel of the axis K / r_i dominates. The particle at r = s/2
+/// then has condition 6.4 (a Cartesian lattice particle at most 2.1) and, under an isotropic
+/// stress p, a force +1.9 p / (rho s) into the body instead of -1.4 p / (rho s) out of it as
+/// the rest of its row, with a pull towards the axis that grows as it moves in (+15 and -6.5
+/// p / (rho s) at r = s/2.5): a copper Taylor bar on a penalty wall ran away there (issue 33).
+/// So a wall normal to the axis is modelled as a plane of symmetry (boundary::SymmetryPlanes
+/// with a plane z = z0: the wall row keeps its full support), with the penalty wall at the same
+/// place only as a guard against penetration (examples/taylor_bar, --wall mirror).
 /// Pair terms that must not change sign with the weight (artificial viscosity, hourglass
 /// control, contact) use |m|. Lattice particles sit at r >= s/2, so 1/r stays bounded. Needs
 /// the gradient correction (solver::check_scheme refuses a scheme without it).
