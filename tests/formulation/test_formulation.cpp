@@ -271,6 +271,40 @@ TEST_CASE("Axisymmetric: the forces do exactly the work of the stress power, hoo
   CHECK(solid_fine < 0.25 * solid);
 }
 
+TEST_CASE(
+    "Axisymmetric: the axis meets a wall as a plane of symmetry in equilibrium, not on a "
+    "one-sided support",
+    "[formulation]") {
+  // An isotropic stress -p in a solid cylinder is in equilibrium: its cylindrical divergence is
+  // zero and the traction on z = 0 is the wall's. With the wall z = 0 as a plane of symmetry the
+  // wall row has an interior row's support, and every particle off the free surfaces r = R and
+  // z = H (more than 2h away) must have a = 0, the corner at the axis and the wall included.
+  // On a one-sided support instead (the penalty wall's row, a free end), the weight's third
+  // moment makes the corner particle's correction nearly singular (formulation/axisymmetric.hpp):
+  // measured a_z = +1.9 p / (rho s) into the body and a_r = -0.69 p / (rho s) at r = s/2 (-1.4
+  // p / (rho s) out of the body and |a_r| <= 0.15 p / (rho s) from r = 2.5 s), which drove the
+  // copper Taylor bar's runaway (issue 33). Measured here: 3e-15 of p / (rho s).
+  const double R = 1e-3, H = 1e-3, s = 0.1e-3, p = 1e9;
+  Simulation<AxiBare> sim;
+  cylinder(sim, 0.0, R, H, s);
+  sim.boundaries.add({Vec<2>(0, 0), Vec<2>(0, 1)});  // the wall z = 0
+  sim.initialise();
+  auto& ps = sim.particles();
+  for (std::size_t i = 0; i < sim.owned(); ++i) set_stress(ps, i, -p, -p, -p, 0.0);
+  forces_of_set_stress(sim);
+  const double scale = p / (rho_sic * s), margin = 2 * 1.2 * s;
+  double worst = 0, corner = -1;
+  for (std::size_t i = 0; i < sim.owned(); ++i) {
+    const double r = ps.x[i][0], z = ps.x[i][1];
+    if (r > R - margin || z > H - margin) continue;
+    worst = std::max(worst, ps.a[i].norm() / scale);
+    if (r < s && z < s) corner = ps.a[i].norm() / scale;
+  }
+  INFO("worst |a| " << worst << " p/(rho s), the corner particle's " << corner);
+  REQUIRE(corner >= 0);
+  CHECK(worst < 1e-9);
+}
+
 namespace {
 /// Mean axial velocity of a body's rear face (largest z) within one spacing of the axis; the
 /// particles are chosen at the first call by creation id.
