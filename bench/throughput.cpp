@@ -87,6 +87,7 @@ struct Options {
   int repeats = 3;
   int threads = 1;
   int resort_interval = 0;  ///< ordinary SPH: steps between re-sorts by cell (0: the default)
+  bool profile = false;     ///< the step's wall time per phase (solver/profile.hpp)
 };
 
 /// Persistent heap bytes of a simulation, from capacity x element size of its arrays.
@@ -244,14 +245,18 @@ struct Result {
   std::size_t particles = 0, entries = 0;
   double best_s = 0;
   Memory mem;
+  shatter::solver::PhaseProfile phases;  ///< over every timed chunk (--profile); else empty
 };
 
 template <class S>
 Result run_block(const Options& o) {
   Block<S> b(o.particles, o.resort_interval);
+  if (o.profile) b.sim.enable_profile();
   double best = 1e300;
   for (int r = 0; r < o.repeats; ++r) best = std::min(best, b.time(o.steps));
-  return {b.sim.particles().size(), b.sim.pairs().entries(), best, memory_use(b.sim)};
+  Result res{b.sim.particles().size(), b.sim.pairs().entries(), best, memory_use(b.sim), {}};
+  if (o.profile) res.phases = *b.sim.profile();
+  return res;
 }
 
 using RunFn = Result (*)(const Options&);
@@ -289,6 +294,16 @@ void print_result(const Options& o, const std::string& scheme, const Result& r) 
       "{:.1f}, model {:.1f}); driver cell list ~{:.1f} more; {:.1f} pair entries/particle\n",
       r.mem.counted() / n, r.mem.particles / n, r.mem.pairs / n, r.mem.contact / n,
       r.mem.correction / n, r.mem.model / n, r.mem.search / n, double(r.entries) / n);
+  if (r.phases.steps > 0) {
+    // Wall time per phase over every timed step (not only the best chunk), in step order.
+    const auto& ph = r.phases;
+    fmt::print("   phases (wall, {} steps, {:.3g} ms/step):", ph.steps,
+               ph.total() * 1e3 / ph.steps);
+    for (int k = 0; k < ph.count; ++k)
+      if (ph.seconds[k] > 0.005 * ph.total())
+        fmt::print(" {} {:.1f}%", ph.names[k], 100 * ph.seconds[k] / ph.total());
+    fmt::print("\n");
+  }
 }
 
 shatter::io::JsonObject to_json(const Options& o, const std::string& scheme, const Result& r) {
@@ -313,6 +328,12 @@ shatter::io::JsonObject to_json(const Options& o, const std::string& scheme, con
       .set("seconds_per_step", r.best_s / o.steps)
       .set("pair_entries_per_particle", double(r.entries) / n)
       .set("bytes_per_particle_breakdown", bytes);
+  if (r.phases.steps > 0) {
+    shatter::io::JsonObject ph;
+    for (int k = 0; k < r.phases.count; ++k)
+      ph.set(r.phases.names[k], r.phases.seconds[k] / double(r.phases.steps));
+    j.set("phase_seconds_per_step", ph);
+  }
   return j;
 }
 
@@ -388,6 +409,7 @@ int run_smoke() {
   o.particles = 600;
   o.steps = 2;
   o.repeats = 1;
+  o.profile = true;
   for (const auto& s : schemes) {
     if (s.missing) continue;
     for (const int d : {2, 3}) {
@@ -425,6 +447,8 @@ int main(int argc, char** argv) {
                "time elastic-fixed against itself with every optional policy off");
   app.add_flag("--compare-materials", materials,
                "time a two-material block (elastic | JH-1) against its one-material versions");
+  app.add_flag("--profile", o.profile,
+               "the step's wall time per phase over the timed steps (solver/profile.hpp)");
   app.add_flag("--smoke", smoke, "tiny run for CI (no timing meaning)");
   CLI11_PARSE(app, argc, argv);
   shatter::set_thread_count(o.threads);

@@ -3,6 +3,7 @@
 // communication points of the step, the domain decomposition's parts (bisection, halo, the cut
 // state), rigid walls, the scheme's policy names.
 #include <catch2/catch.hpp>
+#include <chrono>
 
 #include <algorithm>
 #include <csignal>
@@ -549,6 +550,31 @@ TEST_CASE("Ordinary SPH's Verlet skin: the list a search every step gives, bit f
   CHECK(skin.state().pairs.index == every.state().pairs.index);
   CHECK(every.state().list_candidates.searches() >= 60);
   CHECK(skin.state().list_candidates.searches() < 15);
+}
+
+TEST_CASE("The step's phase profile: off by default, on it times every phase of each step",
+          "[solver]") {
+  using K = sph::ListKind;
+  auto sim = flyer_on_plate<PerBody2>(K::all, K::fixed, 0);
+  CHECK(sim.profile() == nullptr);
+  sim.enable_profile();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 20; ++k) sim.step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto* p = sim.profile();
+  REQUIRE(p != nullptr);
+  CHECK(p->steps == 20);
+  // The phases are disjoint parts of step(): their sum is at most the loop's wall time, and the
+  // pair passes, which do the work, are timed.
+  CHECK(p->total() <= wall);
+  CHECK(p->total() > 0.5 * wall);
+  for (const double s : p->seconds) CHECK(s >= 0);
+  CHECK(p->seconds[solver::PhaseProfile::material] > 0);
+  CHECK(p->seconds[solver::PhaseProfile::forces] > 0);
+  CHECK(p->seconds[solver::PhaseProfile::neighbours] > 0);
+  sim.enable_profile();  // starts afresh
+  CHECK(sim.profile()->steps == 0);
+  CHECK(sim.profile()->total() == 0);
 }
 
 TEST_CASE("Per-body lists: a rebuilt flyer on a fixed plate conserves momentum", "[solver]") {

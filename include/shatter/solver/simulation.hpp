@@ -7,6 +7,7 @@
 #include <concepts>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -108,8 +109,14 @@ class Simulation : public Policies<S> {
   /// \brief Advances one step of at most max_dt [s] (solver/step.hpp).
   void step(Real max_dt = std::numeric_limits<Real>::infinity()) {
     if (!initialised_) initialise();
-    solver::step(st_, clock_, *this, search_, max_dt);
+    solver::step(st_, clock_, *this, search_, max_dt, profile_ ? &*profile_ : nullptr);
   }
+
+  /// \brief From the next step on, the wall time of each phase of the step is summed (profile());
+  /// off by default. Calling it again starts the sums afresh.
+  void enable_profile() { profile_.emplace(); }
+  /// The phases' wall times since enable_profile() (nullptr when off): solver/profile.hpp.
+  const PhaseProfile* profile() const { return profile_ ? &*profile_ : nullptr; }
 
   /// \brief Runs to t_end [s], calling observers after every step. If the health check stops
   /// the run, observers' on_end still runs (the failing state is written), then it rethrows.
@@ -369,6 +376,7 @@ class Simulation : public Policies<S> {
   Clock<Real> clock_;
   inline static const std::vector<Real> no_field_{};
   typename S::NeighbourSearch search_;
+  std::optional<PhaseProfile> profile_;  // not part of the run's state: never checkpointed
   bool initialised_ = false;
 };
 

@@ -42,6 +42,7 @@
 #include "shatter/material/update_range.hpp"
 #include "shatter/solver/health.hpp"
 #include "shatter/solver/neighbours.hpp"
+#include "shatter/solver/profile.hpp"
 #include "shatter/solver/state.hpp"
 #include "shatter/sph/hourglass.hpp"
 #include "shatter/sph/pair_rates.hpp"
@@ -770,34 +771,46 @@ void exchange_kinematics(State<S>& st, Clock<typename S::Real>& clock, Policies<
   }
 }
 
-/// \brief One step of at most max_dt [s]: the whole sequence of phases.
+/// \brief One step of at most max_dt [s]: the whole sequence of phases; with `profile`, the
+/// wall time of each is added to it (solver/profile.hpp).
 template <Scheme S>
 void step(State<S>& st, Clock<typename S::Real>& clock, Policies<S>& pol,
-          typename S::NeighbourSearch& search, typename S::Real max_dt) {
+          typename S::NeighbourSearch& search, typename S::Real max_dt,
+          PhaseProfile* profile = nullptr) {
   using Real = typename S::Real;
+  using P = PhaseProfile;
   const Real dt = std::min(clock.dt, max_dt);
-  pol.integrator.kick(st.particles, Real(0.5) * dt);
+  auto phase = [&](P::Phase p, auto&& f) { detail::timed(profile, p, f); };
+  phase(P::kick, [&] { pol.integrator.kick(st.particles, Real(0.5) * dt); });
   // Before the stress power, which reads the neighbours' velocities after the kick; ghosts then
   // drift with their owners' velocities, which gives their owners' positions bit for bit.
-  exchange_kinematics(st, clock, pol);
-  old_stress_power(st, dt);
-  pol.integrator.drift(st.particles, dt);
-  boundary_exchange_kinematics(st, pol);
-  neighbours(st, clock, pol, search, dt);
-  update_bonds(st, pol);
-  clock.correction_fallbacks = velocity_gradient_and_material(st, pol, dt);
-  pol.communication.refresh(st);
-  boundary_refresh(st, pol);
-  forces(st, pol, dt);
-  dissipation_spectrum(st, clock, pol, true);
-  clock.contact_time = contact_forces(st, pol, dt);
-  clock.boundary_time = boundary_forces(st, pol, dt);
-  pol.integrator.kick(st.particles, Real(0.5) * dt);
+  phase(P::exchange, [&] { exchange_kinematics(st, clock, pol); });
+  phase(P::old_stress_power, [&] { old_stress_power(st, dt); });
+  phase(P::drift, [&] {
+    pol.integrator.drift(st.particles, dt);
+    boundary_exchange_kinematics(st, pol);
+  });
+  phase(P::neighbours, [&] { neighbours(st, clock, pol, search, dt); });
+  phase(P::bonds, [&] { update_bonds(st, pol); });
+  phase(P::material,
+        [&] { clock.correction_fallbacks = velocity_gradient_and_material(st, pol, dt); });
+  phase(P::refresh, [&] {
+    pol.communication.refresh(st);
+    boundary_refresh(st, pol);
+  });
+  phase(P::forces, [&] { forces(st, pol, dt); });
+  phase(P::spectrum, [&] { dissipation_spectrum(st, clock, pol, true); });
+  phase(P::contact, [&] { clock.contact_time = contact_forces(st, pol, dt); });
+  phase(P::boundaries, [&] { clock.boundary_time = boundary_forces(st, pol, dt); });
+  phase(P::kick, [&] { pol.integrator.kick(st.particles, Real(0.5) * dt); });
   clock.t += dt;
   ++clock.steps;
-  clock.dt = time_step(st, clock, pol);
-  health_check(st.particles, st.owned(), st.bodies, pol.health, clock.steps, clock.t, clock.dt,
-               clock.dt_initial, pol.communication);
+  phase(P::time_step, [&] { clock.dt = time_step(st, clock, pol); });
+  phase(P::health, [&] {
+    health_check(st.particles, st.owned(), st.bodies, pol.health, clock.steps, clock.t, clock.dt,
+                 clock.dt_initial, pol.communication);
+  });
+  if (profile) ++profile->steps;
 }
 
 }  // namespace shatter::solver
