@@ -9,6 +9,8 @@
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/bond/rules.hpp"
 #include "shatter/kernel/wendland_c2.hpp"
+#include "shatter/material/presets.hpp"
+#include "shatter/material/strength/jh1.hpp"
 #include "shatter/neighbour/brute_force.hpp"
 #include "shatter/neighbour/concepts.hpp"
 #include "shatter/observe/energies.hpp"
@@ -170,6 +172,45 @@ TEST_CASE("Fragments whose springs broke meet through contact and do not pass th
   // stress rho c v = 0.78 GPa against M = 478 GPa is 0.2%; allow 5%.
   CHECK(min_gap > 0.95 * dp);
   CHECK(min_gap < 0.999 * dp);  // ... and they did touch
+}
+
+namespace {
+struct Jh1Springs2 : SchemeDefaults<2> {
+  using Bonds = bond::PseudoSpring<bond::MeanDamage>;
+  using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
+};
+}  // namespace
+
+TEST_CASE("Springs that end mid-run become contact pairs at once: the run of a search every step",
+          "[bond]") {
+  // A SiC flyer at 600 m/s on a SiC block (JH-1, table 7.1), springs broken outright when
+  // the rule gives 0 (no failed pairs): broken pairs under compression are in contact at once.
+  // They join the candidates without a search (contact::Candidates::add); with skin 0 every step
+  // searches. The penalty acts below one spacing and the rows stay sorted, so both runs agree
+  // bit for bit, and the first does far fewer searches.
+  auto run = [](double skin) {
+    Simulation<Jh1Springs2> sim;
+    sim.contact.skin = skin;
+    sim.bonds.failed_pairs = false;
+    const double dp = 2e-4;
+    const auto jh1 = material::presets::sic_jh1();
+    sim.add_body(scene::box_body<2>("block", Vec<2>(0, 0), Vec<2>(4e-3, 3e-3), dp), jh1);
+    sim.add_body(scene::box_body<2>("flyer", Vec<2>(1e-3, 3e-3), Vec<2>(3e-3, 4e-3), dp,
+                                    Vec<2>(0.0, -600.0)),
+                 jh1);
+    sim.initialise();
+    for (int k = 0; k < 150; ++k) sim.step();
+    return sim;
+  };
+  const auto skin = run(0.5);
+  const auto every = run(0.0);
+  INFO("broken springs " << skin.broken_springs() << ", searches " << skin.contact_searches()
+                         << " against " << every.contact_searches());
+  CHECK(skin.broken_springs() > 100);
+  CHECK(skin.contact_searches() * 4 < every.contact_searches());
+  CHECK(skin.particles().x == every.particles().x);
+  CHECK(skin.particles().v == every.particles().v);
+  CHECK(skin.contact_energy() == every.contact_energy());
 }
 
 TEST_CASE(
