@@ -62,10 +62,14 @@ namespace shatter::formulation {
 /// then has condition 6.4 (a Cartesian lattice particle at most 2.1) and, under an isotropic
 /// stress p, a force +1.9 p / (rho s) into the body instead of -1.4 p / (rho s) out of it as
 /// the rest of its row, with a pull towards the axis that grows as it moves in (+15 and -6.5
-/// p / (rho s) at r = s/2.5): a copper Taylor bar on a penalty wall ran away there (issue 33).
+/// p / (rho s) at r = s/5): a copper Taylor bar on a penalty wall ran away there (issue 33).
 /// So a wall normal to the axis is modelled as a plane of symmetry (boundary::SymmetryPlanes
 /// with a plane z = z0: the wall row keeps its full support), with the penalty wall at the same
-/// place only as a guard against penetration (examples/taylor_bar, --wall mirror).
+/// place only as a guard against penetration (examples/taylor_bar, --wall mirror). Any support
+/// that is not symmetric has such a K, a disordered one too: a particle that comes much closer
+/// to the axis than s/2 is at risk (open: the copper bar at 0.4 mm, whose failed particles at
+/// the axis carry no shear, drift there to r = 0.3 s and run away at 42 us, three corrections
+/// falling back in that step).
 /// Pair terms that must not change sign with the weight (artificial viscosity, hourglass
 /// control, contact) use |m|. Lattice particles sit at r >= s/2, so 1/r stays bounded. Needs
 /// the gradient correction (solver::check_scheme refuses a scheme without it).
