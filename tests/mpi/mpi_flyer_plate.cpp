@@ -691,3 +691,4 @@ int main(int argc, char* argv[]) {
   return any;
 }
 #include "fragments_cases.hpp"
+#include "cracks_cases.hpp"

@@ -1148,7 +1148,7 @@ TEST_CASE(
   CHECK(view.bodies[0] == Approx((3 * ny - 2) * dp / 3).epsilon(1e-14));
   CHECK(std::abs(view.bodies[0] - ny * dp) == Approx(2 * dp / 3).epsilon(1e-12));
   CHECK(view.debonded == 0);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::set<std::pair<std::uint64_t, std::uint64_t>> pairs;
   for (const auto& f : view.facets) {
     CHECK(f.centre[0] == Approx(x0).margin(1e-12 * dp));  // on the cut
     CHECK(f.status == observe::CrackStatus::broken);

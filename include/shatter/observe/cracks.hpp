@@ -36,13 +36,16 @@ inline constexpr std::uint8_t debonded = 4;
 template <int Dim>
 struct CrackFacet {
   std::array<double, Dim> centre{};  ///< midpoint (x_i + x_j) / 2 [m]
-  std::array<double, Dim> normal{};  ///< unit (x_j - x_i) / |x_j - x_i|, i the lower id [-]
+  std::array<double, Dim> normal{};  ///< unit (x_j - x_i) / |x_j - x_i|, i the lower key [-]
   /// The facet's share of the crack (crack_facet_measure): 2D length [m], 3D area [m^2], 1D
   /// cracks per unit cross-section [-].
   double measure = 0;
-  double opening = 0;      ///< r - r0, the pair's stretch since t = 0 [m]
-  std::uint32_t id_i = 0;  ///< creation ids of the pair, id_i <= id_j
-  std::uint32_t id_j = 0;
+  double opening = 0;  ///< r - r0, the pair's stretch since t = 0 [m]
+  /// Keys of the pair, id_i < id_j: a particle's creation id; a mirror ghost's the creation id
+  /// of the particle it images with the planes it is mirrored across above bit 32
+  /// (boundary::SymmetryPlanes::key_of), the same on any rank count.
+  std::uint64_t id_i = 0;
+  std::uint64_t id_j = 0;
   std::uint16_t body = 0;   ///< the pair's body (debonded: the lower index of the two)
   std::uint8_t status = 0;  ///< CrackStatus
 };
@@ -114,12 +117,13 @@ bool facet_before(const CrackFacet<Dim>& a, const CrackFacet<Dim>& b) {
 /// to a halo ghost, index in [owned, reach), is another rank's particle whose row there holds the
 /// same pair, so it is taken where i has the lower creation id; an entry to a mirror ghost (index
 /// >= reach: the image of a particle across a symmetry plane, which has no row) is taken always,
-/// once. `measure[b]` is body b's facet measure (crack_facet_measure). Facets are not sorted.
-template <int Dim, class Real>
+/// once. `measure[b]` is body b's facet measure (crack_facet_measure); key(j) particle j's key
+/// (CrackFacet::id_i; the creation id when there are no mirror ghosts). Facets are not sorted.
+template <int Dim, class Real, class Key>
 std::vector<CrackFacet<Dim>> crack_facets(const Particles<Dim, Real>& ps, std::size_t owned,
                                           std::size_t reach, const neighbour::PairList& pairs,
                                           const bond::SpringState<Real>& sp,
-                                          const std::vector<double>& measure) {
+                                          const std::vector<double>& measure, Key&& key) {
   std::vector<CrackFacet<Dim>> out;
   const std::size_t rows = std::min(owned, pairs.particles());
   for (std::size_t i = 0; i < rows; ++i)
@@ -129,8 +133,9 @@ std::vector<CrackFacet<Dim>> crack_facets(const Particles<Dim, Real>& ps, std::s
       const bool same = ps.body[i] == ps.body[j];
       const std::uint8_t status = detail::crack_status(sp, k, same);
       if (status == 0) continue;
-      // From the lower creation id to the other, so a pair's facet reads alike on every rank.
-      const bool flip = ps.id[j] < ps.id[i];
+      // From the lower key to the other, so a pair's facet reads alike on every rank.
+      const std::uint64_t ki = key(i), kj = key(j);
+      const bool flip = kj < ki;
       const std::size_t a = flip ? j : i, b = flip ? i : j;
       const Vec<Dim, double> xa = ps.x[a].template cast<double>();
       const Vec<Dim, double> d = ps.x[b].template cast<double>() - xa;
@@ -143,16 +148,27 @@ std::vector<CrackFacet<Dim>> crack_facets(const Particles<Dim, Real>& ps, std::s
       f.body = same ? ps.body[i] : std::min(ps.body[i], ps.body[j]);
       f.measure = measure[ps.body[i]];
       f.opening = r - double(sp.r0[k]);
-      f.id_i = ps.id[a];
-      f.id_j = ps.id[b];
+      f.id_i = flip ? kj : ki;
+      f.id_j = flip ? ki : kj;
       f.status = status;
       out.push_back(f);
     }
   return out;
 }
 
+/// \brief crack_facets keyed by the particles' creation ids (no mirror ghosts).
+template <int Dim, class Real>
+std::vector<CrackFacet<Dim>> crack_facets(const Particles<Dim, Real>& ps, std::size_t owned,
+                                          std::size_t reach, const neighbour::PairList& pairs,
+                                          const bond::SpringState<Real>& sp,
+                                          const std::vector<double>& measure) {
+  return crack_facets(ps, owned, reach, pairs, sp, measure,
+                      [&](std::size_t j) { return std::uint64_t(ps.id[j]); });
+}
+
 /// \brief The crack view of a simulation: every broken or open spring of the whole scene as a
-/// facet (crack_facets), sorted by the pair's creation ids, with each body's crack measure. On
+/// facet (crack_facets), sorted by the pair's keys (creation ids; a mirror ghost's keyed by the
+/// particle it images, boundary::SymmetryPlanes::key_of), with each body's crack measure. On
 /// one process the rows of the owned particles are read and the springs to symmetry-plane mirror
 /// ghosts counted once (a facet on a symmetry plane is counted once, in full). Under solver::Mpi
 /// (collective: every rank calls it) each rank reads its owned rows, a spring across two ranks is
@@ -182,8 +198,15 @@ CrackView<Sim::dim> cracks_of(const Sim& sim) {
       measure.push_back(b.rebuilt ? 0.0
                                   : crack_facet_measure(dim, double(b.spacing),
                                                         sim.interaction.radius(dim, b.spacing)));
+    const auto& ps = sim.particles();
+    auto key = [&](std::size_t j) -> std::uint64_t {
+      if constexpr (requires { sim.boundaries.key_of(ps, j); })
+        return sim.boundaries.key_of(ps, j);
+      else
+        return ps.id[j];
+    };
     std::vector<CrackFacet<dim>> mine =
-        crack_facets(sim.particles(), owned, reach, sim.pairs(), sim.springs(), measure);
+        crack_facets(ps, owned, reach, sim.pairs(), sim.springs(), measure, key);
     if constexpr (requires { comm.scene_ranges(); })
       if (comm.scene_ranges().empty() && rank_of(sim) != 0) mine.clear();
     view.facets = global_gather(sim, mine);
