@@ -748,6 +748,42 @@ TEST_CASE("Half model with hourglass control equals the full model (ghosts carry
   compare_half_with_full<FullHourglass2, HalfHourglass2>();
 }
 
+TEST_CASE("The step's hourglass control (fused into pass 2) damps a checkerboard mode",
+          "[solver]") {
+  // On the fixed stencil a checkerboard velocity has no velocity gradient inside, so only the
+  // hourglass term acts on it (sph/hourglass.hpp; the pass alone: tests/sph). Through the step,
+  // where it rides in pass 2, its kinetic energy must fall as it does there (~17x per h/c
+  // inside, x 9e-3 overall in 4 h/c), and not without it (alpha = 0). No artificial
+  // viscosity, which damps the mode too.
+  struct Inviscid : FullHourglass2 {
+    using Viscosity = sph::NoViscosity;
+  };
+  auto decay = [](double alpha) {
+    Simulation<Inviscid> sim;
+    sim.hourglass.alpha = alpha;
+    const double dp = 1e-4;
+    sim.add_body(scene::box_body<2>("plate", Vec<2>(0, 0), Vec<2>(2e-3, 2e-3), dp), sic);
+    sim.initialise();
+    auto& ps = sim.particles();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const long a = std::lround(ps.x[i][0] / dp - 0.5), b = std::lround(ps.x[i][1] / dp - 0.5);
+      ps.v[i] = Vec<2>(((a + b) % 2 == 0) ? 1.0 : -1.0, 0.0);
+    }
+    auto ke = [&] {
+      double k = 0;
+      for (std::size_t i = 0; i < ps.size(); ++i) k += ps.m[i] * ps.v[i].squaredNorm();
+      return k;
+    };
+    const double k0 = ke();
+    sim.run(4 * 1.2 * dp / material::longitudinal_speed(sic));
+    return ke() / k0;
+  };
+  const double on = decay(1.0), off = decay(0.0);
+  INFO("kinetic energy ratio with hourglass control " << on << ", without " << off);
+  CHECK(on < 0.05);
+  CHECK(off > 0.3);
+}
+
 TEST_CASE("Correction floors: no particle's gain grows beyond 2 times its intact value",
           "[solver]") {
   // sph::RandlesLibersky with the floors the driver sets at t = 0: weaken every spring of one
