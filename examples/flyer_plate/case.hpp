@@ -34,49 +34,10 @@ using namespace shatter;
 using analysis::ElasticPlateImpact;
 using material::longitudinal_speed;
 
-/// \brief The spall signal of a free-surface history: plateau, first minimum after it, pullback.
-struct Pullback {
-  double plateau = 0;          ///< mean velocity over the middle half of the first pulse [m/s]
-  double minimum = 0;          ///< first minimum after the plateau [m/s]
-  double time_of_minimum = 0;  ///< [s]
-  bool recovered = false;      ///< the velocity rose again after the minimum (a spall signal)
-  double pullback() const { return plateau - minimum; }  ///< Delta v_sp [m/s]
-};
-
-/// \brief Finds the pullback of a free-surface history (t, v) whose first pulse arrives at t1
-/// and lasts tau [s] (from the exact elastic solution of the same geometry).
-///
-/// Plateau: the mean over [t1 + tau/4, t1 + 3 tau/4], away from the rounded fronts. Minimum:
-/// in [t1 + 3 tau/4, t1 + 3 tau/2], the lowest velocity before the history rises again by more
-/// than `recovery` [m/s] above it (the spall signal, Dandekar & Bartkowski 2001). Without such a
-/// rise in the window (no spall: the free surface comes to rest until the pulse, ringing in the
-/// target, returns after 2 wt/C_l >= 2 tau) the lowest velocity in the window.
-inline Pullback find_pullback(const std::vector<double>& t, const std::vector<double>& v, double t1,
-                              double tau, double recovery) {
-  Pullback p;
-  double sum = 0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < t.size(); ++k)
-    if (t[k] >= t1 + 0.25 * tau && t[k] <= t1 + 0.75 * tau) {
-      sum += v[k];
-      ++n;
-    }
-  p.plateau = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
-  p.minimum = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < t1 + 0.75 * tau) continue;
-    if (t[k] > t1 + 1.5 * tau) break;
-    if (v[k] < p.minimum) {
-      p.minimum = v[k];
-      p.time_of_minimum = t[k];
-    } else if (v[k] > p.minimum + recovery) {
-      p.recovered = true;
-      break;
-    }
-  }
-  if (!std::isfinite(p.minimum)) p.minimum = std::numeric_limits<double>::quiet_NaN();
-  return p;
-}
+// The spall signal of a free-surface history (plateau, first minimum, pullback) is read with
+// the library's definition, which the 1D reference (analysis/lagrangian_1d.hpp) shares.
+using analysis::find_pullback;
+using analysis::Pullback;
 
 /// \brief Flyer-plate geometry and numerics, SI units. Defaults: the chapter's SiC shot at
 /// 148 m/s with 16 particles through the flyer (spacing 0.1955 mm, chapter section 7.4).

@@ -80,8 +80,9 @@ struct Pullback {
 /// Plateau: the mean over [t1 + tau/4, t1 + 3 tau/4], away from the rounded fronts. Minimum:
 /// in [t1 + 3 tau/4, t1 + 3 tau/2], the lowest velocity before the history rises again by more
 /// than `recovery` [m/s] above it (the spall signal, Dandekar & Bartkowski 2001); without such a
-/// rise, the lowest velocity in the window. The same definition as the flyer-plate case's
-/// (examples/flyer_plate/case.hpp), so the SPH and the 1D reference are read alike.
+/// rise, the lowest velocity in the window (no spall: the free surface comes to rest until the
+/// pulse, ringing in the target, returns after 2 wt/C_l >= 2 tau). The flyer-plate case
+/// (examples/flyer_plate/case.hpp) and the 1D reference read their histories with it alike.
 inline Pullback find_pullback(const std::vector<double>& t, const std::vector<double>& v, double t1,
                               double tau, double recovery) {
   Pullback p;
