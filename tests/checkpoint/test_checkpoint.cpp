@@ -207,6 +207,42 @@ TEST_CASE("A checkpoint read into a simulation that was never initialised steps 
   fs::remove_all(dir);
 }
 
+TEST_CASE("Ordinary SPH read from a checkpoint into an initialised run steps on bit for bit",
+          "[checkpoint]") {
+  // All neighbours (a Verlet list: candidates searched every few steps, sph::AllNeighbours::skin)
+  // and the reading simulation initialised first, as a restart does: its candidates are those of
+  // t = 0, which the read must drop, or its list would be filtered from stale candidates. A
+  // block sheared at 3e5 /s moves its neighbours past one another by more than the skin before
+  // the checkpoint.
+  struct Ordinary : SchemeDefaults<2> {
+    using Interaction = sph::AllNeighbours;
+  };
+  const fs::path dir = fresh_dir("ordinary");
+  const fs::path file = dir / "state.bin";
+  const auto sic = material::make_elastic(3215.0, 449e9, 0.16);
+  const double dp = 2e-4, L = 3e-3, rate = 3e5;  // [m], [m], [1/s]
+  auto make = [&](Simulation<Ordinary>& sim) {
+    sim.add_body(scene::box_body<2>("block", Vec<2>(0, 0), Vec<2>(L, L), dp), sic);
+    sim.initialise();
+    auto& ps = sim.particles();
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.v[i] = Vec<2>(rate * (ps.x[i][1] - 0.5 * L), 0);
+  };
+  Simulation<Ordinary> a, b;
+  make(a);
+  make(b);
+  for (int k = 0; k < 60; ++k) a.step();
+  io::write_checkpoint(file.string(), a, "ordinary");
+  io::read_checkpoint(file.string(), b);
+  for (int k = 0; k < 40; ++k) {
+    a.step();
+    b.step();
+  }
+  REQUIRE(a.state().list_candidates.searches() < 50);  // the list is filtered between searches
+  CHECK(a.state().pairs.index == b.state().pairs.index);
+  require_same_state(a, b);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("Archives: every kind of value reads back as written, lengths are checked",
           "[checkpoint]") {
   std::vector<unsigned char> bytes;

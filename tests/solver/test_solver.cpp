@@ -541,15 +541,34 @@ TEST_CASE("Ordinary SPH's Verlet skin: the list a search every step gives, bit f
   // when a particle may have travelled skin/2 of it (solver/neighbours.hpp): the same pairs as
   // a search every step (skin 0), so the same run, through contact and two re-sorts (60 steps;
   // every 25 steps), with far fewer searches. The skin-0 run searches at every step.
+  // A skin of 0.3 (h = 1.2 spacings: candidates to 3.1 spacings) holds the lattice's pairs at
+  // sqrt(8) spacings, beyond the support 2.4, which the filter must drop.
   using K = sph::ListKind;
   const auto every = flyer_on_plate<Ordinary2>(K::scheme, K::scheme, 60, 0.0);
-  const auto skin = flyer_on_plate<Ordinary2>(K::scheme, K::scheme, 60, 0.15);
+  const auto skin = flyer_on_plate<Ordinary2>(K::scheme, K::scheme, 60, 0.3);
   CHECK(skin.particles().x == every.particles().x);
   CHECK(skin.particles().v == every.particles().v);
   CHECK(skin.particles().e == every.particles().e);
   CHECK(skin.state().pairs.index == every.state().pairs.index);
   CHECK(every.state().list_candidates.searches() >= 60);
   CHECK(skin.state().list_candidates.searches() < 15);
+  CHECK(skin.state().list_candidates.pairs.entries() > skin.state().pairs.entries());
+  // Every row is what brute force finds within the kernel support.
+  const auto& st = skin.state();
+  const auto& ps = st.particles;
+  const double sup = Ordinary2::Kernel::support;
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    std::vector<std::uint32_t> expect;
+    for (std::uint32_t j = 0; j < ps.size(); ++j) {
+      const double rr = sup * 0.5 * (ps.h[i] + ps.h[j]);
+      if (j != i && ps.body[j] == ps.body[i] && (ps.x[i] - ps.x[j]).squaredNorm() < rr * rr)
+        expect.push_back(j);
+    }
+    differ += std::vector<std::uint32_t>(st.pairs.index.begin() + st.pairs.begin(i),
+                                         st.pairs.index.begin() + st.pairs.end(i)) != expect;
+  }
+  CHECK(differ == 0);
 }
 
 TEST_CASE("The step's phase profile: off by default, on it times every phase of each step",

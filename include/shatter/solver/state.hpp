@@ -132,6 +132,10 @@ void serialize_state(Ar& ar, State<S>& st) {
   ar.label("contact candidates");
   ar(st.contact);
   if constexpr (Ar::loading) {
+    // Ordinary SPH's Verlet candidates are a cache of the positions they were searched at, not
+    // part of the state: searched again at the next step (the list filtered from them is the
+    // same either way, so a restarted run stays bit for bit the uninterrupted one).
+    st.list_candidates.invalidate();  // on reading only
     ar.label("the restored state's consistency");
     const std::size_t n = st.particles.size();
     if (st.ghosts > n) ar.fail("more ghosts than particles");
