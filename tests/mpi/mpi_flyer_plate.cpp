@@ -690,5 +690,5 @@ int main(int argc, char* argv[]) {
   MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return any;
 }
-#include "fragments_cases.hpp"
 #include "cracks_cases.hpp"
+#include "fragments_cases.hpp"
