@@ -8,6 +8,7 @@
 #include "shatter/analysis/signal.hpp"
 #include "shatter/bond/pseudo_spring.hpp"
 #include "shatter/bond/rules.hpp"
+#include "shatter/contact/candidates.hpp"
 #include "shatter/kernel/wendland_c2.hpp"
 #include "shatter/material/presets.hpp"
 #include "shatter/material/strength/jh1.hpp"
@@ -180,6 +181,35 @@ struct Jh1Springs2 : SchemeDefaults<2> {
   using Materials = material::Set<material::JH1<material::Polynomial<double>>>;
 };
 }  // namespace
+
+TEST_CASE("Contact pairs added after broken springs: merged once into sorted rows, checked on read",
+          "[bond]") {
+  contact::Candidates<double> c;
+  Particles<2, double> ps;
+  ps.resize(4);
+  for (std::size_t i = 0; i < 4; ++i) ps.x[i] = Vec<2>(double(i), 0.0);
+  neighbour::BruteForce<2, double> search;
+  // A first search (stale at the start) within 1.5 of 1: pairs of neighbours only.
+  c.update(search, false, 0.0, ps, 1.0, 0.5, 0.0,
+           [](std::uint32_t, std::uint32_t) { return true; });
+  REQUIRE(c.pairs.index == std::vector<std::uint32_t>{1, 0, 2, 1, 3, 2});
+  c.add(0, 3);
+  c.add(0, 3);  // twice: one entry
+  c.add(1, 2);  // a candidate already
+  c.add(3, 0);
+  CHECK(c.added_fit(4, 4));
+  CHECK_FALSE(c.added_fit(3, 4));  // row 3 beyond the rows
+  CHECK_FALSE(c.added_fit(4, 3));  // particle 3 beyond the particles
+  // No displacement: no search, the added pairs are merged into their rows, ascending.
+  CHECK_FALSE(c.update(search, false, 0.0, ps, 1.0, 0.5, 0.0,
+                       [](std::uint32_t, std::uint32_t) { return true; }));
+  CHECK(c.pairs.index == std::vector<std::uint32_t>{1, 3, 0, 2, 1, 3, 0, 2});
+  CHECK(c.pairs.offset == std::vector<std::uint32_t>{0, 2, 4, 6, 8});
+  CHECK(c.added_fit(0, 0));  // nothing pending
+  c.add(2, 0);
+  c.invalidate();  // a search will find them: dropped
+  CHECK(c.added_fit(0, 0));
+}
 
 TEST_CASE("Springs that end mid-run become contact pairs at once: the run of a search every step",
           "[bond]") {

@@ -83,6 +83,15 @@ class Candidates {
     pairs.index.clear();
   }
 
+  /// \brief Whether the pairs added since the last update name rows [0, rows) and particles
+  /// [0, n) (a read checkpoint is checked with it before a step merges them).
+  bool added_fit(std::size_t rows, std::size_t n) const {
+    if (pending_i_.size() != pending_j_.size()) return false;
+    for (std::size_t q = 0; q < pending_i_.size(); ++q)
+      if (pending_i_[q] >= rows || pending_j_[q] >= n) return false;
+    return true;
+  }
+
   /// The search bookkeeping (checkpoints; the pairs are in the state registry).
   template <class Ar>
   void serialize(Ar& ar) {

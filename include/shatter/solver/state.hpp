@@ -189,6 +189,8 @@ void serialize_state(Ar& ar, State<S>& st) {
       for (std::uint32_t j : pl->index)
         if (j >= n) ar.fail("a pair list naming a particle that does not exist");
     }
+    if (!st.contact.added_fit(st.contact.pairs.particles(), n))
+      ar.fail("a contact pair added after a broken spring naming a particle that does not exist");
   }
 }
 
