@@ -10,8 +10,20 @@
 
 /// Inlines every call inside a function (or lambda: after its parameter list), recursively,
 /// where a profile shows that the compiler's heuristics outline a hot callee: pass 2's pair
-/// visitor (sph/pair_rates.hpp, bench/README.md).
-#if defined(__GNUC__) || defined(__clang__)
+/// visitor (sph/pair_rates.hpp, bench/README.md). Not under AddressSanitizer: there each
+/// flattened row is one function holding every inlined call's instrumented locals, and the
+/// compiler's expansion of them dominates the build (tests/sph at -Og with ASan and UBSan,
+/// scripts/sanitize.sh: 399 s of CPU with flattening, 130 s without, 2026-12-25), while a
+/// sanitizer build measures no speed. What is computed does not depend on it (the lane passes'
+/// bit-for-bit tests against the scalar pass run, and pass, in both builds).
+#if defined(__SANITIZE_ADDRESS__)
+#define SHATTER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SHATTER_ASAN 1
+#endif
+#endif
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(SHATTER_ASAN)
 #define SHATTER_FLATTEN __attribute__((flatten))
 #else
 #define SHATTER_FLATTEN
