@@ -9,6 +9,24 @@ target_link_libraries(shatter_test_main PUBLIC Catch2::Catch2 shatter::cases)
 target_include_directories(shatter_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 file(GLOB shatter_module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+# The slowest modules to compile first (the Makefile generator starts targets in the order they
+# are added): in alphabetical order test_solver, test_sph and test_verification, three of the
+# four slowest, came last and were compiled on one core while the other waited. Measured at
+# -Og with the sanitizers (scripts/sanitize.sh, CPU seconds, 2026-12-25): solver 96, sph 90,
+# verification 75, impact 74, observe 62, checkpoint 60, scene 52; Release in the same order
+# within a few places (bench/README.md, "Compile time per translation unit"). The rest follow
+# alphabetically; a module missing from this list is simply compiled later.
+set(shatter_slow_modules solver sph verification impact observe checkpoint scene taylor stress
+                         bond)
+set(first "")
+foreach(m IN LISTS shatter_slow_modules)
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/${m}/test_${m}.cpp)
+  if(src IN_LIST shatter_module_tests)
+    list(APPEND first ${src})
+    list(REMOVE_ITEM shatter_module_tests ${src})
+  endif()
+endforeach()
+list(PREPEND shatter_module_tests ${first})
 # A ';' in a test name is a list separator to CMake: catch_discover_tests splits the name into
 # two CTest tests whose filters match nothing, and they "pass" without running a check.
 foreach(src IN LISTS shatter_module_tests)
