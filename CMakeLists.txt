@@ -95,4 +95,11 @@ if(PROJECT_IS_TOP_LEVEL)
   if(SHATTER_BUILD_TESTS)
     add_subdirectory(tests)
   endif()
+  # What scripts/mpi-test.sh runs, as one target: `cmake --build --target a b c` builds its
+  # targets one after the other (the Makefile generator's top level is not parallel), so five
+  # one-file programs built on one core of two; one target builds them side by side.
+  if(SHATTER_MPI AND SHATTER_BUILD_TESTS AND SHATTER_BUILD_EXAMPLES)
+    add_custom_target(shatter_mpi_checks)
+    add_dependencies(shatter_mpi_checks mpi_flyer_plate flyer_plate deep_target taylor_bar conoid)
+  endif()
 endif()

@@ -11,6 +11,7 @@ bash scripts/setup-debian.sh
 cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DSHATTER_MPI=ON -DSHATTER_BUILD_BENCH=OFF \
   -DSHATTER_FLYER_ALL_KERNELS=OFF \
   -DSHATTER_FLYER_ALL_DIMS=OFF
-cmake --build build-mpi -j"$(nproc)" --target mpi_flyer_plate flyer_plate deep_target taylor_bar conoid
+# shatter_mpi_checks: mpi_flyer_plate and the four examples, built side by side.
+cmake --build build-mpi -j"$(nproc)" --target shatter_mpi_checks
 # Label exactly "mpi" (a bare regex would match compile_only too). One OpenMP thread a rank.
 OMP_NUM_THREADS=1 ctest --test-dir build-mpi -L '^mpi$' --output-on-failure
