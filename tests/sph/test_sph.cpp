@@ -22,6 +22,7 @@
 #include "shatter/neighbour/brute_force.hpp"
 #include "shatter/neighbour/concepts.hpp"
 #include "shatter/scene/body.hpp"
+#include "shatter/sph/artificial_stress.hpp"
 #include "shatter/sph/correction.hpp"
 #include "shatter/sph/hourglass.hpp"
 #include "shatter/sph/pair_rates.hpp"
@@ -1733,4 +1734,263 @@ TEST_CASE(
     CHECK(rq <= lambda * (1 + 1e-12));
     CHECK(rq > 0.97 * lambda);
   }
+}
+
+namespace {
+// The 2D Wendland C2 kernel's value, written out (Wendland 1995): s = r/(2h),
+// W = 7/(4 pi h^2) (1-s)^4 (4s+1).
+double w_wendland_c2_2d(double r, double h) {
+  const double s = r / (2 * h);
+  if (s >= 1) return 0;
+  return 7 / (4 * std::numbers::pi * h * h) * std::pow(1 - s, 4) * (4 * s + 1);
+}
+
+/// A periodic 2D lattice of n x n particles (spacing dp, h = 1.3 dp, rho 1000 kg/m^3) and its
+/// images within 3 spacings of the cell (the kernel's support 2h = 2.6 dp), all at one frozen
+/// isotropic stress sigma0 (tension positive) [Pa]; the images follow their sources.
+struct PeriodicTension {
+  static constexpr double dp = 1e-3, rho = 1000;
+  int n;
+  std::size_t owned;
+  Particles<2> ps;
+  std::vector<std::uint32_t> source;
+  std::vector<Vec<2>> shift;
+  PeriodicTension(int n_, double sigma0, double jitter, unsigned seed) : n(n_) {
+    const double L = n * dp;
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<Vec<2>> x;
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        x.push_back(Vec<2>((a + 0.5) * dp, (b + 0.5) * dp) + jitter * dp * Vec<2>(u(rng), u(rng)));
+    owned = x.size();
+    for (int sx = -1; sx <= 1; ++sx)
+      for (int sy = -1; sy <= 1; ++sy) {
+        if (sx == 0 && sy == 0) continue;
+        for (std::size_t i = 0; i < owned; ++i) {
+          const Vec<2> y = x[i] + L * Vec<2>(sx, sy);
+          if (y[0] > -3 * dp && y[0] < L + 3 * dp && y[1] > -3 * dp && y[1] < L + 3 * dp) {
+            source.push_back(std::uint32_t(i));
+            shift.push_back(L * Vec<2>(sx, sy));
+          }
+        }
+      }
+    ps.resize(owned + source.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ps.x[i] = i < owned ? x[i] : x[source[i - owned]] + shift[i - owned];
+      ps.rho[i] = rho;
+      ps.m[i] = rho * dp * dp;
+      ps.h[i] = 1.3 * dp;
+      ps.c[i] = 100;
+      ps.p[i] = -sigma0;
+      ps.id[i] = std::uint32_t(i);
+    }
+  }
+  void follow() {
+    for (std::size_t k = 0; k < source.size(); ++k) {
+      ps.x[owned + k] = ps.x[source[k]] + shift[k];
+      ps.v[owned + k] = ps.v[source[k]];
+    }
+  }
+  /// The closest pair of an owned particle and any other [m].
+  double closest(const neighbour::PairList& pl) const {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < owned; ++i)
+      for (std::uint32_t k = pl.begin(i); k < pl.end(i); ++k)
+        d = std::min(d, (ps.x[i] - ps.x[pl.neighbour(i, k)]).norm());
+    return d;
+  }
+};
+
+/// Integrates PeriodicTension as a linear elastic solid prestressed to its isotropic tension
+/// (plane strain, rho c^2 = lambda + 2 G = 1e9 Pa, lambda = G; stress rate lambda tr D I + 2 G D
+/// from the uncorrected velocity gradient, no viscosity) for `steps` steps of dt (symplectic
+/// Euler), with or without the artificial stress; returns the closest pair over the run
+/// [spacings]. Its elasticity holds the long waves; the shortest (2 dp) has no velocity gradient
+/// to resist it (Swegle et al. 1995) and is what tension drives.
+double closest_under_tension(bool artificial, double sigma0, double dt, int steps) {
+  PeriodicTension lat(12, sigma0, 1e-3, 5);
+  auto& ps = lat.ps;
+  const double G = 1e9 / 3, lambda = 1e9 / 3;
+  std::vector<Mat3<double>> sigma(ps.size(), sigma0 * Mat3<double>::Identity());
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> A(ps.size()), R(ps.size()), L;
+  const double dp = PeriodicTension::dp;
+  std::vector<double> de(ps.size());
+  double closest = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < steps; ++step) {
+    const auto pl = pairs_within(ps, 2.6 * dp);
+    closest = std::min(closest, lat.closest(pl));
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Mat3<double>& s = sigma[i < lat.owned ? i : lat.source[i - lat.owned]];
+      ps.p[i] = -s.trace() / 3;
+      ps.S[i] = Particles<2>::Stress::from(s + ps.p[i] * Mat3<double>::Identity());
+      A[i] = sph::stress_factor<sph::NoCorrection>(ps, i, SymMat<2>::identity());
+      R[i] = sph::artificial_stress<2>(ps.stress(i), ps.rho[i], 0.3);
+    }
+    const sph::StoreHeating<double> heat{de.data()};
+    if (artificial)
+      sph::force_pair_pass<kernel::WendlandC2, sph::NoCorrection>(
+          0, lat.owned, ps, pl, C, sph::NoViscosity{}, A, heat, sph::UnitWeights{}, {},
+          sph::ArtificialStressTerm<kernel::WendlandC2, formulation::Cartesian, 2, double>{R.data(),
+                                                                                           &dp, 4});
+    else
+      sph::force_pair_pass<kernel::WendlandC2, sph::NoCorrection>(0, lat.owned, ps, pl, C,
+                                                                  sph::NoViscosity{}, A, heat);
+    for (std::size_t i = 0; i < lat.owned; ++i) {
+      ps.v[i] += dt * ps.a[i];
+      ps.x[i] += dt * ps.v[i];
+    }
+    lat.follow();
+    sph::velocity_gradient_pass<kernel::WendlandC2>(ps, pl, sph::NoCorrection{}, C, L);
+    for (std::size_t i = 0; i < lat.owned; ++i) {
+      Mat3<double> D = Mat3<double>::Zero();
+      D.topLeftCorner<2, 2>() = 0.5 * (L[i] + L[i].transpose());
+      sigma[i] += dt * (lambda * D.trace() * Mat3<double>::Identity() + 2 * G * D);
+    }
+  }
+  return closest / dp;
+}
+}  // namespace
+
+TEST_CASE("Artificial stress: R from the tensile principal stresses, in closed form",
+          "[sph][artificial-stress]") {
+  // Gray, Monaghan & Swift (2001), eqs. 4.7-4.10: R'_k = -eps sigma'_k / rho^2 for a tensile
+  // principal stress sigma'_k, 0 for a compressive one, R = sum_k R'_k e_k e_k^T. The stresses
+  // are built from their principal frames here, so the expected R is written in that frame.
+  const double rho = 7850, eps = 0.3, k = -eps / (rho * rho);
+  const auto n_at = [](double phi) { return Vec<2>(std::cos(phi), std::sin(phi)); };
+  for (double phi : {0.0, 0.3, 0.5235987755982988, 1.2, 2.0, -0.7}) {
+    const Vec<2> e1 = n_at(phi), e2 = n_at(phi + std::numbers::pi / 2);
+    INFO("principal direction at " << phi << " rad");
+    // One tensile, one compressive principal stress: R along the tensile one only.
+    const Mat<2> sigma = 2e9 * e1 * e1.transpose() - 1e9 * e2 * e2.transpose();
+    const Mat<2> R = sph::artificial_stress<2>(sigma, rho, eps);
+    const Mat<2> expected = k * 2e9 * e1 * e1.transpose();
+    CHECK((R - expected).cwiseAbs().maxCoeff() < 1e-12 * std::abs(k * 2e9));
+    // Both tensile (unequal): R = k sigma.
+    const Mat<2> both = 2e9 * e1 * e1.transpose() + 0.5e9 * e2 * e2.transpose();
+    CHECK((sph::artificial_stress<2>(both, rho, eps) - k * both).cwiseAbs().maxCoeff() <
+          1e-12 * std::abs(k * 2e9));
+    // Both compressive: R = 0 exactly.
+    const Mat<2> comp = -2e9 * e1 * e1.transpose() - 0.5e9 * e2 * e2.transpose();
+    CHECK(sph::artificial_stress<2>(comp, rho, eps) == Mat<2>::Zero());
+  }
+  // Pure shear tau: principal stresses +-tau at 45 degrees, R = k tau (1, 1)(1, 1)^T / 2.
+  Mat<2> shear;
+  shear << 0, 1e9, 1e9, 0;
+  Mat<2> half;
+  half << 0.5, 0.5, 0.5, 0.5;
+  CHECK((sph::artificial_stress<2>(shear, rho, eps) - k * 1e9 * half).cwiseAbs().maxCoeff() <
+        1e-12 * std::abs(k * 1e9));
+  // 1D: k sigma in tension, 0 in compression.
+  CHECK(sph::artificial_stress<1>(Mat<1>(Mat<1>::Constant(3e8)), rho, eps)(0, 0) ==
+        Approx(k * 3e8).epsilon(1e-15));
+  CHECK(sph::artificial_stress<1>(Mat<1>(Mat<1>::Constant(-3e8)), rho, eps)(0, 0) == 0.0);
+  // 3D: a rotated diag(2, -1, 0.5) GPa keeps its two tensile directions.
+  const Mat<3> Q = (Eigen::AngleAxisd(0.4, Vec<3>(1, 2, 3).normalized()) *
+                    Eigen::AngleAxisd(1.1, Vec<3>::UnitX()))
+                       .toRotationMatrix();
+  const Mat<3> s3 = Q * Vec<3>(2e9, -1e9, 0.5e9).asDiagonal() * Q.transpose();
+  const Mat<3> e3 = k * Q * Vec<3>(2e9, 0, 0.5e9).asDiagonal() * Q.transpose();
+  CHECK((sph::artificial_stress<3>(s3, rho, eps) - e3).cwiseAbs().maxCoeff() <
+        1e-11 * std::abs(k * 2e9));
+}
+
+TEST_CASE("Artificial stress pair term: f^n R_ij grad W by hand, momentum and energy kept",
+          "[sph][artificial-stress]") {
+  // Two particles 0.8 dp apart along x, unequal masses and stresses, no stress factor (A = 0),
+  // no viscosity: a_0 = m_1 f^4 (R_0 + R_1) grad_0 W_01 with f = W(0.8 dp) / W(dp), and
+  // de_0 = -1/2 m_1 f^4 v_01 . (R_0 + R_1) grad_0 W_01 (all written out here from Gray et al.'s
+  // eqs. 4.11-4.14 and the 2D Wendland C2 profile).
+  const double dp = 1e-3, h = 1.3 * dp, r = 0.8 * dp;
+  Particles<2> ps;
+  ps.resize(2);
+  ps.x[0] = Vec<2>(0, 0), ps.x[1] = Vec<2>(r, 0);
+  ps.v[0] = Vec<2>(3, 1), ps.v[1] = Vec<2>(-2, 4);
+  ps.m[0] = 1.0e-3, ps.m[1] = 1.5e-3;
+  ps.rho[0] = 7800, ps.rho[1] = 7900;
+  ps.h[0] = ps.h[1] = h;
+  ps.c[0] = ps.c[1] = 5000;
+  ps.p[0] = -1e9, ps.p[1] = -0.4e9;
+  ps.S[0] = Particles<2>::Stress::from(Mat3<double>::Zero());
+  Mat3<double> s1 = Mat3<double>::Zero();
+  s1(0, 1) = s1(1, 0) = 0.3e9;
+  ps.S[1] = Particles<2>::Stress::from(s1);
+  neighbour::PairList pl = pairs_within(ps, 2.6 * dp);
+  std::vector<SymMat<2>> C;
+  std::vector<Mat<2>> A(2, Mat<2>::Zero()), R(2);
+  for (std::size_t i = 0; i < 2; ++i)
+    R[i] = sph::artificial_stress<2>(ps.stress(i), ps.rho[i], 0.3);
+  std::vector<double> de(2);
+  sph::force_pair_pass<kernel::WendlandC2, sph::NoCorrection>(
+      0, 2, ps, pl, C, sph::NoViscosity{}, A, sph::StoreHeating<double>{de.data()},
+      sph::UnitWeights{}, {},
+      sph::ArtificialStressTerm<kernel::WendlandC2, formulation::Cartesian, 2, double>{R.data(),
+                                                                                       &dp, 4});
+  const double f = w_wendland_c2_2d(r, h) / w_wendland_c2_2d(dp, h);
+  const Vec<2> g0 = dw_wendland_c2<2>(r, h) / r * (ps.x[0] - ps.x[1]);
+  const Vec<2> a0 = ps.m[1] * std::pow(f, 4) * (R[0] + R[1]) * g0;
+  const Vec<2> a1 = ps.m[0] * std::pow(f, 4) * (R[0] + R[1]) * (-g0);
+  CHECK(f > 1);
+  CHECK(a0[0] < 0);  // pushed apart: particle 0 to -x
+  CHECK((ps.a[0] - a0).norm() < 1e-12 * a0.norm());
+  CHECK((ps.a[1] - a1).norm() < 1e-12 * a1.norm());
+  CHECK(de[0] == Approx(-0.5 * (ps.v[0] - ps.v[1]).dot(a0)).epsilon(1e-12));
+  CHECK(de[1] == Approx(-0.5 * (ps.v[1] - ps.v[0]).dot(a1)).epsilon(1e-12));
+  // A random field (jittered lattice, random stresses of either sign, unequal masses and
+  // densities): sum_i m_i a_i = 0 and sum_i m_i (v_i . a_i + de_i) = 0 to round-off.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto blk = block<2>(8, dp, 1.3, 0.2, 11);
+  for (std::size_t i = 0; i < blk.size(); ++i) {
+    blk.v[i] = 20.0 * Vec<2>(u(rng), u(rng));
+    blk.m[i] *= 1 + 0.1 * u(rng);
+    blk.p[i] = 1e9 * u(rng);
+    Mat3<double> s = Mat3<double>::Zero();
+    s(0, 0) = 0.5e9 * u(rng), s(1, 1) = 0.5e9 * u(rng), s(0, 1) = s(1, 0) = 0.5e9 * u(rng);
+    s(2, 2) = -s(0, 0) - s(1, 1);
+    blk.S[i] = Particles<2>::Stress::from(s);
+  }
+  const auto bl = pairs_within(blk, 2.6 * dp);
+  std::vector<Mat<2>> Ab(blk.size(), Mat<2>::Zero()), Rb(blk.size());
+  int tensile = 0;
+  for (std::size_t i = 0; i < blk.size(); ++i) {
+    Rb[i] = sph::artificial_stress<2>(blk.stress(i), blk.rho[i], 0.3);
+    tensile += Rb[i] != Mat<2>::Zero();
+  }
+  std::vector<double> deb(blk.size());
+  sph::force_pair_pass<kernel::WendlandC2, sph::NoCorrection>(
+      0, blk.size(), blk, bl, C, sph::NoViscosity{}, Ab, sph::StoreHeating<double>{deb.data()},
+      sph::UnitWeights{}, {},
+      sph::ArtificialStressTerm<kernel::WendlandC2, formulation::Cartesian, 2, double>{Rb.data(),
+                                                                                       &dp, 4});
+  Vec<2> mom = Vec<2>::Zero(), mom_scale = Vec<2>::Zero();
+  double power = 0, power_scale = 0;
+  for (std::size_t i = 0; i < blk.size(); ++i) {
+    mom += blk.m[i] * blk.a[i];
+    mom_scale += (blk.m[i] * blk.a[i]).cwiseAbs();
+    power += blk.m[i] * (blk.v[i].dot(blk.a[i]) + deb[i]);
+    power_scale += blk.m[i] * (std::abs(blk.v[i].dot(blk.a[i])) + std::abs(deb[i]));
+  }
+  CHECK(tensile > 20);
+  CHECK(mom_scale.maxCoeff() > 0);
+  CHECK(mom.cwiseAbs().maxCoeff() / mom_scale.maxCoeff() < 1e-13);
+  CHECK(std::abs(power) / power_scale < 1e-13);
+}
+
+TEST_CASE("Artificial stress keeps a lattice in tension from clumping (tensile instability)",
+          "[sph][artificial-stress]") {
+  // A periodic 12 x 12 lattice (Wendland C2, h = 1.3 dp) of a linear elastic solid (rho c^2 =
+  // 1e9 Pa, c = 1000 m/s) prestressed to an isotropic tension of 30 MPa (sqrt(sigma / rho) =
+  // 173 m/s), jittered by 1e-3 dp, 1000 steps of 0.1 dp / c (20 dp / sqrt(sigma / rho)): Swegle
+  // et al.'s (1995) tensile instability (W'' sigma > 0 at the lattice spacing; W'' = 0 at
+  // 0.65 dp for this kernel) grows the jitter until particles pair up, the closest pair at
+  // 0.038 dp; with Gray et al.'s artificial stress (eps 0.3, n 4) the closest is 0.94 dp. (At
+  // 10 MPa 0.44 / 1.00 dp, at 100 MPa 0.003 / 0.88 dp; over 3000 steps 0.003 / 0.85 dp.)
+  const double without = closest_under_tension(false, 3e7, 1e-7, 1000);
+  const double with = closest_under_tension(true, 3e7, 1e-7, 1000);
+  INFO("closest pair without " << without << " dp, with " << with << " dp");
+  CHECK(without < 0.1);
+  CHECK(with > 0.8);
 }

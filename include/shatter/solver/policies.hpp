@@ -18,6 +18,7 @@ struct Policies {
   [[no_unique_address]] typename S::Correction correction{};
   [[no_unique_address]] typename S::Viscosity viscosity{};
   [[no_unique_address]] typename S::Hourglass hourglass{};
+  [[no_unique_address]] typename S::ArtificialStress artificial_stress{};
   [[no_unique_address]] typename S::Contact contact{};
   [[no_unique_address]] typename S::Bonds bonds{};
   [[no_unique_address]] typename S::Boundaries boundaries{};

@@ -30,6 +30,7 @@
 #include "shatter/neighbour/cell_list.hpp"
 #include "shatter/neighbour/concepts.hpp"
 #include "shatter/solver/communication.hpp"
+#include "shatter/sph/artificial_stress.hpp"
 #include "shatter/sph/concepts.hpp"
 #include "shatter/sph/correction.hpp"
 #include "shatter/sph/hourglass.hpp"
@@ -42,10 +43,9 @@
 namespace shatter {
 
 /// \brief Defaults for every scheme policy: elastic material, Wendland C2, cell list, fixed
-/// connectivity, Randles-Libersky correction, Monaghan viscosity, no hourglass control, penalty
-/// contact, no bonds, no boundaries, leapfrog, Cartesian particles (uniaxial / plane strain /
-/// 3D), one process.
-/// Dimension and precision are template parameters.
+/// connectivity, Randles-Libersky correction, Monaghan viscosity, no hourglass control, no
+/// artificial stress, penalty contact, no bonds, no boundaries, leapfrog, Cartesian particles
+/// (uniaxial / plane strain / 3D), one process. Dimension and precision are template parameters.
 template <int Dim, class Real_ = double>
 struct SchemeDefaults {
   static constexpr int dim = Dim;
@@ -56,6 +56,7 @@ struct SchemeDefaults {
   using Correction = sph::RandlesLibersky;
   using Viscosity = sph::MonaghanViscosity;
   using Hourglass = sph::NoHourglass;
+  using ArtificialStress = sph::NoArtificialStress;
   using Contact = contact::PenaltyContact;
   using Bonds = bond::NoBonds;
   using Boundaries = boundary::None;
@@ -76,6 +77,7 @@ concept Scheme = requires {
   typename S::Correction;
   typename S::Viscosity;
   typename S::Hourglass;
+  typename S::ArtificialStress;
   typename S::Contact;
   typename S::Bonds;
   typename S::Boundaries;
@@ -90,6 +92,7 @@ concept Scheme = requires {
   requires sph::Correction<typename S::Correction>;
   requires sph::Viscosity<typename S::Viscosity>;
   requires sph::Hourglass<typename S::Hourglass>;
+  requires sph::ArtificialStressPolicy<typename S::ArtificialStress>;
   requires contact::Contact<typename S::Contact, S::dim, typename S::Real>;
   requires bond::Bonds<typename S::Bonds>;
   requires boundary::Boundary<typename S::Boundaries, S::dim, typename S::Real>;
@@ -116,6 +119,9 @@ constexpr bool check_scheme() {
   static_assert(!S::Hourglass::enabled || S::Interaction::fixed,
                 "scheme: hourglass control acts on the fixed stencil (Interaction = "
                 "sph::FixedConnectivity or sph::PerBody)");
+  static_assert(!S::ArtificialStress::enabled || !S::Interaction::fixed || S::Interaction::per_body,
+                "scheme: the artificial stress acts on all-neighbour bodies (Interaction = "
+                "sph::AllNeighbours or sph::PerBody)");
   static_assert(!S::Formulation::needs_correction || S::Correction::enabled,
                 "scheme: this formulation (e.g. formulation::Axisymmetric) is consistent only with "
                 "the gradient correction (Correction = sph::RandlesLibersky)");
@@ -141,8 +147,10 @@ constexpr bool check_scheme() {
   static_assert(
       archive::RoundTrips<typename S::Interaction> && archive::RoundTrips<typename S::Correction> &&
           archive::RoundTrips<typename S::Viscosity> &&
-          archive::RoundTrips<typename S::Hourglass> && archive::RoundTrips<typename S::Contact> &&
-          archive::RoundTrips<typename S::Bonds> && archive::RoundTrips<typename S::Boundaries> &&
+          archive::RoundTrips<typename S::Hourglass> &&
+          archive::RoundTrips<typename S::ArtificialStress> &&
+          archive::RoundTrips<typename S::Contact> && archive::RoundTrips<typename S::Bonds> &&
+          archive::RoundTrips<typename S::Boundaries> &&
           archive::RoundTrips<typename S::Integrator> &&
           archive::RoundTrips<typename S::Communication>,
       "scheme: a policy's serialize writes a checkpoint it cannot read back, or reads one "
@@ -158,7 +166,7 @@ constexpr bool check_scheme() {
 /// \brief The resolved policy names of a scheme, {slot, name} (for summaries: a mistyped
 /// override shows there).
 template <Scheme S>
-std::array<std::pair<std::string_view, std::string_view>, 13> policy_names() {
+std::array<std::pair<std::string_view, std::string_view>, 14> policy_names() {
   return {{{"dimension", S::dim == 1   ? "1"
                          : S::dim == 2 ? "2"
                                        : "3"},
@@ -168,6 +176,7 @@ std::array<std::pair<std::string_view, std::string_view>, 13> policy_names() {
            {"correction", S::Correction::name},
            {"viscosity", S::Viscosity::name},
            {"hourglass", S::Hourglass::name},
+           {"artificial_stress", S::ArtificialStress::name},
            {"contact", S::Contact::name},
            {"bonds", S::Bonds::name},
            {"boundaries", S::Boundaries::name},

@@ -53,10 +53,10 @@ struct State {
   static constexpr int dim = S::dim;
   using Real = typename S::Real;
   using ParticleSet = Particles<dim, Real>;
-  using Fields =
-      field::Join<field::List<field::StressFactor, field::PlasticWork>,
-                  field::FieldsOf<typename S::Correction>, field::FieldsOf<typename S::Viscosity>,
-                  field::FieldsOf<typename S::Hourglass>, field::FieldsOf<typename S::Bonds>>;
+  using Fields = field::Join<
+      field::List<field::StressFactor, field::PlasticWork>, field::FieldsOf<typename S::Correction>,
+      field::FieldsOf<typename S::Viscosity>, field::FieldsOf<typename S::Hourglass>,
+      field::FieldsOf<typename S::ArtificialStress>, field::FieldsOf<typename S::Bonds>>;
   using Springs = std::conditional_t<S::Bonds::enabled, bond::SpringState<Real>, detail::NoSprings>;
   using Groups = typename GroupTuple<typename S::Materials>::type;
 

@@ -380,6 +380,19 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
       Dd.clear();
     }
   }
+  // The artificial stress acts on the all-neighbour bodies (st.pairs with sph::AllNeighbours,
+  // st.rebuilt_pairs with sph::PerBody), fused into their pass 2 (sph::ArtificialStressTerm),
+  // from each particle's R_i (ghosts included: their stress is their source's image).
+  [[maybe_unused]] const neighbour::PairList* all_neighbours = nullptr;
+  if constexpr (S::ArtificialStress::enabled) {
+    auto& R = st.template get<field::ArtificialStress>();
+    R.resize(ps.size());
+    const auto eps = Real(pol.artificial_stress.epsilon);
+    parallel_for(0, ps.size(), [&](std::size_t i) {
+      R[i] = sph::artificial_stress<S::dim>(ps.stress(i), ps.rho[i], eps);
+    });
+    all_neighbours = S::Interaction::per_body ? &st.rebuilt_pairs : &st.pairs;
+  }
   // Hourglass control acts on the fixed stencil only (bodies on st.pairs), fused into their
   // pass 2 (sph::HourglassTerm); its heating goes into e with the viscosity's, and is tallied
   // on its own: the hourglass heat (>= 0 pair by pair) and the strain work (sph/hourglass.hpp).
@@ -408,6 +421,13 @@ void forces(State<S>& st, const Policies<S>& pol, typename S::Real dt_heat) {
             L.data(), Real(pol.hourglass.alpha),
             sph::HourglassTally<Real>{hg_heat.data(), hg_work.data(), dt_heat}});
       }
+    }
+    if constexpr (S::ArtificialStress::enabled) {
+      if (&pairs == all_neighbours)
+        return run(
+            sph::ArtificialStressTerm<typename S::Kernel, typename S::Formulation, S::dim, Real>{
+                st.template get<field::ArtificialStress>().data(), st.spacing.data(),
+                pol.artificial_stress.n});
     }
     run(sph::NoPairTerm{});
   };

@@ -47,6 +47,15 @@ concept Hourglass = requires {
   { H::name } -> std::convertible_to<const char*>;
 };
 
+/// \brief Artificial stress against the tensile instability for all-neighbour bodies (see
+/// sph/artificial_stress.hpp). `enabled` = false for NoArtificialStress, which the driver skips at
+/// compile time; `name` labels it.
+template <class A>
+concept ArtificialStressPolicy = requires {
+  { A::enabled } -> std::convertible_to<bool>;
+  { A::name } -> std::convertible_to<const char*>;
+};
+
 /// \brief Interaction list: which pairs enter the SPH sums. `fixed` = true means built once at
 /// t = 0 from initial immediate neighbours and kept (pseudo-springs attach to it); false means
 /// all neighbours within the kernel support, rebuilt every step. `per_body` = true means each
