@@ -43,11 +43,13 @@ using namespace shatter;
 using TaylorMaterials = JohnsonCookModels::as<material::Set>;
 
 /// r-z: the axis r = 0 a symmetry plane, the wall z = 0 rigid (its stiffness per radian).
-/// C = solver::Mpi: the same case over the ranks of mpirun.
-template <class C = solver::Serial>
+/// C = solver::Mpi: the same case over the ranks of mpirun; AS sph::ArtificialStress with
+/// --artificial-stress on (TaylorConfig::artificial_stress).
+template <class C = solver::Serial, class AS = sph::NoArtificialStress>
 struct BasicTaylorAxiScheme : SchemeDefaults<2> {
   using Formulation = formulation::Axisymmetric;
   using Interaction = sph::AllNeighbours;
+  using ArtificialStress = AS;
   using Contact = contact::NoContact;
   using Boundaries = boundary::List<boundary::SymmetryPlanes<2, double, formulation::Axisymmetric>,
                                     boundary::RigidWalls<2, double, formulation::Axisymmetric>>;
@@ -119,6 +121,20 @@ struct TaylorConfig {
   /// section). 42CrMo4 T1 at 0.4 mm with it on: 26.62 mm, 11.07 mm, peak plastic strain 1.98
   /// (1.77 off): not the default there.
   std::string lift_off = "auto";
+  /// Gray, Monaghan & Swift's (2001) artificial stress (sph/artificial_stress.hpp, n = 4), r-z
+  /// only. At 0.2 mm without it two particles of the rim (ids 2 and 50, rows 0 and 3) close from
+  /// 0.33 to 0.047 s between 20 and 24 us, both in tension in every principal direction
+  /// (in-plane 0.5-2.1 GPa, hoop 1.6-2.4 GPa): the tensile instability (bench/README.md, the
+  /// stress table's Taylor paragraph). With it the closest pair at 0.2 mm is 0.126 s, rows of the
+  /// axis column at 0.86 s exp(-eps_p); length and face within 0.1% of the runs without.
+  bool artificial_stress = false;
+  /// Its epsilon. Gray et al.'s 0.3 is for a lattice near its initial spacing dp, where f_ij =
+  /// W(r) / W(dp) is about 1. The face's rows, compressed by plastic strains of 0.5-1.9, have
+  /// their nearest neighbour at 0.35-0.56 dp, where f^4 is 14-32 (up to 49): 0.3 then pushes
+  /// the compressed rows apart with 4-10 times the tension, and the bar runs away at the axis
+  /// (0.4 mm at 39 us, 0.2 mm at 11 us); 0.1 completes with a peak plastic strain of 6.8-6.9 at
+  /// the axis (1.8-2.0 without). 0.03 gives epsilon f^4 = 0.4-1 on those rows.
+  double artificial_stress_epsilon = 0.03;
   /// The lift-off in use (lift_off, or its default for the material).
   bool lets_go() const {
     if (lift_off != "auto") return lift_off == "on";
@@ -229,6 +245,17 @@ inline const ConfigTable<TaylorConfig>& TaylorConfig::table() {
         .help = "The mirror wall lets go where the face is in tension (a rigid wall cannot pull): "
                 "on, off, or auto (on for a material that can fail)",
         .choices = {"auto", "on", "off"}},
+      F{.name = "artificial-stress",
+        .member = &TaylorConfig::artificial_stress,
+        .help = "Gray, Monaghan & Swift's (2001) artificial stress against the tensile "
+                "instability (n 4; axisymmetric only): on or off",
+        .choices = {"off", "on"}},
+      F{.name = "artificial-stress-epsilon",
+        .member = &TaylorConfig::artificial_stress_epsilon,
+        .help = "The artificial stress's epsilon (Gray et al.'s 0.3 runs away on the face's "
+                "compressed rows; README, the Taylor impact)",
+        .lo = 0,
+        .hi = 1},
       F{.name = "end-time",
         .member = &TaylorConfig::end_time,
         .unit = "s",
@@ -267,6 +294,8 @@ inline void TaylorConfig::validate() const {
   require(n <= 5e7, w, "particle count (spacing too small)", n, "[1, 5e7]");
   require(friction == 0 || wall == "penalty", w, "--friction with the mirror wall", friction,
           "0 (a plane of symmetry has no friction: --wall penalty for friction)");
+  require(!artificial_stress || axisymmetric(), w, "--artificial-stress on with --formulation", 0,
+          "off in 3D (the artificial stress is offered in r-z: --formulation axisymmetric)");
   require(lift_off != "on" || wall == "mirror", w, "--wall-lift-off on with the penalty wall", 1,
           "auto or off (the penalty wall lets go by itself: --wall mirror for lift-off)");
   require_positive(w, "wall kappa", wall_kappa);
@@ -472,6 +501,8 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
   sim.integrator = time::Leapfrog(cfg.cfl);
   auto& walls = boundary::part<boundary::RigidWalls>(sim.boundaries);
   walls.kappa = cfg.wall_kappa;
+  if constexpr (S::ArtificialStress::enabled)
+    sim.artificial_stress = sph::ArtificialStress(cfg.artificial_stress_epsilon, 4);
   const double s = cfg.lattice_spacing();
   if constexpr (requires { sim.communication.halo_margin; })
     sim.communication.halo_margin = cfg.halo_margin > 0 ? cfg.halo_margin : 4 * s;
@@ -591,6 +622,8 @@ TaylorResult run(const TaylorConfig& cfg, Obs&... extra) {
 template <class C = solver::Serial, class... Obs>
 TaylorResult run_taylor_axisymmetric(const TaylorConfig& cfg, Obs&... extra) {
   cfg.validate();
+  if (cfg.artificial_stress)
+    return detail::run<BasicTaylorAxiScheme<C, sph::ArtificialStress>>(cfg, extra...);
   return detail::run<BasicTaylorAxiScheme<C>>(cfg, extra...);
 }
 template <class C = solver::Serial, class... Obs>

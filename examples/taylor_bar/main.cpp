@@ -86,9 +86,12 @@ void write_outputs(const sc::TaylorConfig& cfg, const sc::TaylorResult& r, const
       .set("wall_guard_in_use", cfg.wall == "mirror" ? cfg.guard() : 0.5)
       .set("wall_lift_off_in_use", cfg.wall == "mirror" && cfg.lets_go())
       .set("threads", threads);
-  io::JsonObject s = sc::run_summary(axi ? sc::scheme_json<sc::BasicTaylorAxiScheme<Comm>>()
-                                         : sc::scheme_json<sc::BasicTaylor3DScheme<Comm>>(),
-                                     r);
+  io::JsonObject s = sc::run_summary(
+      !axi ? sc::scheme_json<sc::BasicTaylor3DScheme<Comm>>()
+      : cfg.artificial_stress
+          ? sc::scheme_json<sc::BasicTaylorAxiScheme<Comm, shatter::sph::ArtificialStress>>()
+          : sc::scheme_json<sc::BasicTaylorAxiScheme<Comm>>(),
+      r);
   s.set("final_length_m", r.final_length_m)
       .set("face_diameter_m", r.face_diameter_m)
       .set("max_diameter_m", 2 * r.max_radius_m)
