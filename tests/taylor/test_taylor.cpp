@@ -192,6 +192,41 @@ TEST_CASE("Taylor bar, mirror wall: the wall layer keeps its rows apart", "[tayl
   CHECK(ratio >= 0.8);
 }
 
+TEST_CASE("Taylor bar, r-z at 0.2 mm: the artificial stress keeps the rim's rows apart",
+          "[taylor]") {
+  // Issue 33 item 3 (bench/README.md, the Taylor bar's rim pair). At 0.2 mm the rows of the
+  // rim cross as it folds, and two of them (ids 2 and 50) close from 0.33 to 0.047 s between
+  // 20 and 24 us in tension in every principal direction: the tensile instability, 0.051 s at
+  // 26 us, 0.33 s exp(-eps_p). With --artificial-stress on (epsilon 0.03) the closest pair at
+  // 26 us is two rows of the axis column, 0.149 s, 0.93 s exp(-eps_p): the strain's
+  // compression. Bounds: below 0.1 s and 0.5 s exp(-eps_p) without, at least 0.12 s and 0.75 s
+  // exp(-eps_p) with (the larger plastic strain of the two, as the test above).
+  const auto closest = [](bool artificial) {
+    cases::TaylorConfig cfg;
+    cfg.end_time = 26e-6;
+    cfg.artificial_stress = artificial;
+    const auto r = cases::run_taylor_axisymmetric(cfg);
+    REQUIRE(r.health_failure.empty());
+    const double s = cfg.spacing;
+    std::pair<double, double> out{std::numeric_limits<double>::infinity(), 0};
+    const std::size_t n = r.final_r.size();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double d = std::hypot(r.final_r[i] - r.final_r[j], r.final_z[i] - r.final_z[j]) / s;
+        if (d < out.first) out = {d, d / std::exp(-std::max(r.final_eps_p[i], r.final_eps_p[j]))};
+      }
+    return out;
+  };
+  const auto [off, off_ratio] = closest(false);
+  const auto [on, on_ratio] = closest(true);
+  INFO("closest pair without " << off << " s (" << off_ratio << " s exp(-eps_p)), with " << on
+                               << " s (" << on_ratio << ")");
+  CHECK(off < 0.1);
+  CHECK(off_ratio < 0.5);
+  CHECK(on >= 0.12);
+  CHECK(on_ratio >= 0.75);
+}
+
 TEST_CASE("Taylor bar, copper in r-z: the Wilkins & Guinan test to 120 us", "[taylor]") {
   // impact-cases.md §4 T2: OFHC copper, 23.47 x 7.62 mm at 210 m/s on a rigid wall; measured
   // Lf/L0 = 0.630, Rf/R0 = 2.204 (Wilkins & Guinan 1973), with the library's cu-ofhc-jc preset
