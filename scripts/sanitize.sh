@@ -31,10 +31,15 @@ all=0
 [ "${1:-}" = "--all" ] && all=1
 jobs=${JOBS:-$(nproc)}
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-dir=build-asan-all kernels=ON
+dir=build-asan-all kernels=ON skip_modules=""
 if [ $all = 0 ]; then
   san+=" -fno-sanitize=alignment,null,vptr"
   dir=build-asan kernels=OFF
+  # Two test modules not built (84 s of CPU at -Og, 2026-12-25): every test of tests/stress is
+  # a long run below, and of tests/taylor all but four checks of the lattice's geometry and of
+  # bad input (0.3 s in all; the taylor_bar program's refusals of bad input run here, in
+  # example_hostile_input).
+  skip_modules="stress;taylor"
 fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 
@@ -61,6 +66,7 @@ long=(
   "Taylor bar, 3D: the quarter model"
   "example_taylor_4340_house"
   "Taylor bar, mirror wall: the wall layer"
+  "Taylor bar, r-z at 0.2 mm: the artificial stress"
   # The 1D reference at 10-100x the SPH's resolution (34-49 s each under the sanitizers); its
   # Johnson-Cook run and the flyer-plate spall against it still run here.
   "1D reference converges to the exact elastic pulse"
@@ -79,6 +85,17 @@ long=(
   "example_body_scene_deep_target"
   "example_body_scene_flyer_plate"
   "example_body_scene_taylor_bar"
+  # The four longest of the rest under the sanitizers (2026-12-25, CI's log: 55, 26, 25 and 16 s
+  # of the 392 s its tests took), each beside shorter cases of the same code: the template's
+  # body-list twin (the template's own runs stay, and shatter_run's other scenes); the interface
+  # sliding in shear (the cohesive law, the work of separation and the rigid rotation of bonded
+  # blocks stay); the 2D flyer plate's convergence over spacings (its other 2D runs stay); the
+  # deep target's momentum across contact (the conoid's across its interface and test_impact's
+  # other contact cases stay).
+  "example_body_scene_template"
+  "A bonded interface transmits shear up to its shear strength"
+  "2D plane-strain flyer plate converges on the centre line"
+  "Deep target, full model: momentum across contact"
 )
 skip="valgrind|_NOT_BUILT"
 if [ $all = 0 ]; then
@@ -87,7 +104,7 @@ fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" -DCMAKE_CXX_FLAGS="$san" \
   -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=ON -DSHATTER_BUILD_BENCH=OFF \
-  -DSHATTER_FLYER_ALL_KERNELS=$kernels
+  -DSHATTER_FLYER_ALL_KERNELS=$kernels -DSHATTER_SKIP_TEST_MODULES="$skip_modules"
 cmake --build "$dir" -j"$jobs"
 # One OpenMP thread a test, as in scripts/test.sh (ctest runs $jobs at once).
 OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} ctest --test-dir "$dir" --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \

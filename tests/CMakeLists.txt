@@ -9,15 +9,27 @@ target_link_libraries(shatter_test_main PUBLIC Catch2::Catch2 shatter::cases)
 target_include_directories(shatter_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 file(GLOB shatter_module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+# Modules left out of this build (-DSHATTER_SKIP_TEST_MODULES="stress;taylor"): CI's sanitizer
+# build (scripts/sanitize.sh) leaves out the modules whose every test, or all but a few checks
+# whose code runs elsewhere there, is a long physics run it does not run.
+set(SHATTER_SKIP_TEST_MODULES "" CACHE STRING "Test modules (folder names under tests/) not built")
+foreach(m IN LISTS SHATTER_SKIP_TEST_MODULES)
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/${m}/test_${m}.cpp)
+  if(NOT src IN_LIST shatter_module_tests)
+    message(FATAL_ERROR "SHATTER_SKIP_TEST_MODULES: no test module '${m}' (tests/${m}/test_${m}.cpp)")
+  endif()
+  list(REMOVE_ITEM shatter_module_tests ${src})
+endforeach()
 # The slowest modules to compile first (the Makefile generator starts targets in the order they
 # are added): in alphabetical order test_solver, test_sph and test_verification, three of the
-# four slowest, came last and were compiled on one core while the other waited. Measured at
-# -Og with the sanitizers (scripts/sanitize.sh, CPU seconds, 2026-12-25): solver 96, sph 90,
-# verification 75, impact 74, observe 62, checkpoint 60, scene 52; Release in the same order
-# within a few places (bench/README.md, "Compile time per translation unit"). The rest follow
-# alphabetically; a module missing from this list is simply compiled later.
-set(shatter_slow_modules solver sph verification impact observe checkpoint scene taylor stress
-                         bond)
+# four slowest, came last and were compiled on one core while the other waited. Measured in the
+# sanitizer build (scripts/sanitize.sh, -Og, CPU seconds, 2026-12-25, beside another build): sph
+# 142, verification 91, solver 89, impact 79, observe 65, checkpoint 64, scene 55, bond 45,
+# taylor 42, stress 42; Release in nearly the same order (bench/README.md, "Compile time per
+# translation unit"). The rest follow alphabetically; a module missing from this list is simply
+# compiled later.
+set(shatter_slow_modules sph verification solver impact observe checkpoint scene bond taylor
+                         stress)
 set(first "")
 foreach(m IN LISTS shatter_slow_modules)
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/${m}/test_${m}.cpp)
