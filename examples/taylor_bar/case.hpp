@@ -126,7 +126,8 @@ struct TaylorConfig {
   /// 0.33 to 0.047 s between 20 and 24 us, both in tension in every principal direction
   /// (in-plane 0.5-2.1 GPa, hoop 1.6-2.4 GPa): the tensile instability (bench/README.md, the
   /// stress table's Taylor paragraph). With it the closest pair at 0.2 mm is 0.126 s, rows of the
-  /// axis column at 0.86 s exp(-eps_p); length and face within 0.1% of the runs without.
+  /// axis column at 0.78 s exp(-eps_p) or more; length and face within 0.1% of the runs
+  /// without. Not at 0.133 mm: a crossed rim pair closes to 0.015 s with it (0.050 s without).
   bool artificial_stress = false;
   /// Its epsilon. Gray et al.'s 0.3 is for a lattice near its initial spacing dp, where f_ij =
   /// W(r) / W(dp) is about 1. The face's rows, compressed by plastic strains of 0.5-1.9, have
