@@ -85,14 +85,13 @@ long=(
   "example_body_scene_deep_target"
   "example_body_scene_flyer_plate"
   "example_body_scene_taylor_bar"
-  # The four longest of the rest under the sanitizers (2026-12-25, CI's log: 55, 26, 25 and 16 s
-  # of the 392 s its tests took), each beside shorter cases of the same code: the template's
-  # body-list twin (the template's own runs stay, and shatter_run's other scenes); the interface
+  # Three of the four longest of the rest under the sanitizers (2026-12-25, CI's log: 26, 25 and
+  # 16 s of the 392 s its tests took), each beside shorter cases of the same code: the interface
   # sliding in shear (the cohesive law, the work of separation and the rigid rotation of bonded
   # blocks stay); the 2D flyer plate's convergence over spacings (its other 2D runs stay); the
   # deep target's momentum across contact (the conoid's across its interface and test_impact's
-  # other contact cases stay).
-  "example_body_scene_template"
+  # other contact cases stay). The longest, example_body_scene_template (55 s), stays: its outputs
+  # are read back by example_body_scene_outputs.
   "A bonded interface transmits shear up to its shear strength"
   "2D plane-strain flyer plate converges on the centre line"
   "Deep target, full model: momentum across contact"
