@@ -13,6 +13,7 @@ struct NoMaterials {
   using Correction = Base::Correction;
   using Viscosity = Base::Viscosity;
   using Hourglass = Base::Hourglass;
+  using ArtificialStress = Base::ArtificialStress;
   using Contact = Base::Contact;
   using Bonds = Base::Bonds;
   using Boundaries = Base::Boundaries;
