@@ -9,17 +9,19 @@
 #                              their code paths are run by the shorter cases of the same scenes),
 #                              the benchmarks, the compile-only and packaging checks and
 #                              valgrind's (valgrind cannot run an ASan binary: its tests run in
-#                              the Release build). Two cuts keep it inside CI's time budget:
+#                              the Release build). Cuts that keep it inside CI's time budget:
 #                              UBSan without its alignment, null and vptr checks (a null or
 #                              misaligned access still faults, and ASan reports the fault with
 #                              its stack; shatter has no virtual dispatch outside its exception
-#                              types), and flyer_plate with the default kernel only
-#                              (-DSHATTER_FLYER_ALL_KERNELS=OFF). Measured on examples/deep_target:
-#                              ASan + all of UBSan compiles in 76 s, with the three checks off in
-#                              58 s (ASan alone 50 s, -Og alone 33 s); flyer_plate's build halves.
-#   scripts/sanitize.sh --all  every test, long runs too, in build-asan-all/: all of UBSan and
-#                              every kernel (about 2 h on 2 cores, most of it the two Taylor-bar
-#                              runs and the 35 us conoid)
+#                              types); flyer_plate with the default kernel only
+#                              (-DSHATTER_FLYER_ALL_KERNELS=OFF) and --dim 1 and 2 only
+#                              (-DSHATTER_FLYER_3D=OFF); tests/stress and tests/taylor not built
+#                              (below). Measured on examples/deep_target: ASan + all of UBSan
+#                              compiles in 76 s, with the three checks off in 58 s (ASan alone
+#                              50 s, -Og alone 33 s); flyer_plate's build halves.
+#   scripts/sanitize.sh --all  every test, long runs too, in build-asan-all/: all of UBSan, every
+#                              kernel, dimension and test module (about 2 h on 2 cores, most of it
+#                              the two Taylor-bar runs and the 35 us conoid)
 #
 # -Og -g1, not -O1 -g: measured on tests/bond, it compiles 2.6x faster (37 against 96 s) and runs
 # 1.26x slower (49 against 39 s); -O0 compiles no faster than -Og and runs over 10x slower (Eigen
@@ -31,10 +33,10 @@ all=0
 [ "${1:-}" = "--all" ] && all=1
 jobs=${JOBS:-$(nproc)}
 san="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-dir=build-asan-all kernels=ON skip_modules=""
+dir=build-asan-all kernels=ON flyer3d=ON skip_modules=""
 if [ $all = 0 ]; then
   san+=" -fno-sanitize=alignment,null,vptr"
-  dir=build-asan kernels=OFF
+  dir=build-asan kernels=OFF flyer3d=OFF
   # Two test modules not built (84 s of CPU at -Og, 2026-12-25): every test of tests/stress is
   # a long run below, and of tests/taylor all but four checks of the lattice's geometry and of
   # bad input (0.3 s in all; the taylor_bar program's refusals of bad input run here, in
@@ -103,7 +105,8 @@ fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" -DCMAKE_CXX_FLAGS="$san" \
   -DCMAKE_EXE_LINKER_FLAGS="$san" -DSHATTER_BUILD_EXAMPLES=ON -DSHATTER_BUILD_BENCH=OFF \
-  -DSHATTER_FLYER_ALL_KERNELS=$kernels -DSHATTER_SKIP_TEST_MODULES="$skip_modules"
+  -DSHATTER_FLYER_ALL_KERNELS=$kernels -DSHATTER_FLYER_3D=$flyer3d \
+  -DSHATTER_SKIP_TEST_MODULES="$skip_modules"
 cmake --build "$dir" -j"$jobs"
 # One OpenMP thread a test, as in scripts/test.sh (ctest runs $jobs at once).
 OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} ctest --test-dir "$dir" --output-on-failure -j"$jobs" -LE "bench|compile_only|package|mutants" \

@@ -3,8 +3,18 @@
 # compiles --dim 2 only and refuses the others by name. The MPI stage of CI uses it
 # (scripts/mpi-test.sh): its flyer-plate runs are all plane strain.
 option(SHATTER_FLYER_ALL_DIMS "flyer_plate: compile --dim 1, axisymmetric and 3 besides 2" ON)
-if(SHATTER_FLYER_ALL_DIMS)
+# OFF: --dim 1 and 2 only (with SHATTER_FLYER_ALL_DIMS), the others refused by name. CI's
+# sanitizer build (scripts/sanitize.sh) uses it: of its example tests only one short 3D run
+# reached run_3d.cpp and none run_axisymmetric.cpp (115 s of CPU there, 2026-12-25), whose
+# library paths run sanitized in the Taylor bar's 3D and r-z runs and in tests/verification.
+option(SHATTER_FLYER_3D "flyer_plate: compile --dim 3 and axisymmetric" ON)
+set(flyer_3d OFF)
+if(SHATTER_FLYER_ALL_DIMS AND SHATTER_FLYER_3D)
+  set(flyer_3d ON)
   add_executable(flyer_plate main.cpp run_1d.cpp run_axisymmetric.cpp run_3d.cpp)
+elseif(SHATTER_FLYER_ALL_DIMS)
+  add_executable(flyer_plate main.cpp run_1d.cpp)
+  target_compile_definitions(flyer_plate PRIVATE SHATTER_FLYER_NO_3D)
 else()
   add_executable(flyer_plate main.cpp)
   target_compile_definitions(flyer_plate PRIVATE SHATTER_FLYER_2D_ONLY)
@@ -49,13 +59,25 @@ flyer_test(2d_off flyer_plate ${coarse2d} --damage off --out ${out}/2d_off)
 flyer_test(no_arrival flyer_plate --dim 1 --end-time 2e-7 --out ${out}/early)
 flyer_test(two_materials flyer_plate --dim 1 --end-time 1.5e-6 --flyer-material steel4340-jc
            --target-material sic-jh1 --out ${out}/two)
-flyer_test(3d flyer_plate --dim 3 --spacing 0.5e-3 --width 4e-3 --flyer-thickness 1e-3
-           --target-thickness 2e-3 --end-time 0.1e-6 --out ${out}/3d)
+set(runs_3d "")
+set(out_3d "")
+if(flyer_3d)
+  flyer_test(3d flyer_plate --dim 3 --spacing 0.5e-3 --width 4e-3 --flyer-thickness 1e-3
+             --target-thickness 2e-3 --end-time 0.1e-6 --out ${out}/3d)
+  set(runs_3d example_flyer_plate_3d)
+  set(out_3d ${out}/3d)
+elseif(SHATTER_FLYER_ALL_DIMS)
+  flyer_test(3d_not_built flyer_plate --dim axisymmetric --out ${out}/3d_not_built)
+endif()
 # The setup line (particles, bytes, dt, steps) before the run, and the first progress line at
 # the start of stepping.
 expect(2d_on "2D: 744 particles, [0-9.e+]+ springs, about [0-9.]+ [kMG]B of .* available, dt ~[0-9.e-]+ s, ~[0-9]+ steps.*\\[  0.0%\\] set up 744 particles")
 expect(no_arrival "no arrival before the end \\(exact 5.1304e-07 s\\)")
-expect(3d "3D: 384 particles.*wrote")
+if(flyer_3d)
+  expect(3d "3D: 384 particles.*wrote")
+elseif(SHATTER_FLYER_ALL_DIMS)
+  expect(3d_not_built "this build has --dim 1 and 2 only .*, not --dim axisymmetric")
+endif()
 # summary.json: the spall figures only with a spall signal, the L1 difference under its name,
 # both materials recorded, the first-pulse exact solution for two materials.
 flyer_test(summary ${py} -c "import json, sys
@@ -79,14 +101,14 @@ flyer_test(plot_2d ${py} ${CMAKE_CURRENT_SOURCE_DIR}/plot.py ${out}/2d_on ${out}
 # frame equals final_state.csv.
 flyer_test(1d_ascii flyer_plate --dim 1 --end-time 2e-6 --vtk-format ascii --out ${out}/1d_ascii)
 flyer_test(outputs ${py} ${PROJECT_SOURCE_DIR}/tests/observe/check_outputs.py ${out}/1d_on
-           ${out}/1d_off ${out}/2d_on ${out}/early ${out}/two ${out}/3d ${out}/1d_ascii
+           ${out}/1d_off ${out}/2d_on ${out}/early ${out}/two ${out_3d} ${out}/1d_ascii
            --commit ${SHATTER_GIT_COMMIT} --ascii-twin ${out}/1d_on ${out}/1d_ascii
            --final-state ${out}/2d_on --profile ${out}/1d_on)
 expect(outputs "the last frame matches final_state.csv")
 set_tests_properties(example_flyer_plate_1d_on example_flyer_plate_1d_off
                      example_flyer_plate_2d_on example_flyer_plate_2d_off
                      example_flyer_plate_no_arrival example_flyer_plate_two_materials
-                     example_flyer_plate_3d example_flyer_plate_1d_ascii
+                     ${runs_3d} example_flyer_plate_1d_ascii
                      PROPERTIES FIXTURES_SETUP flyer_runs)
 set_tests_properties(example_flyer_plate_summary example_flyer_plate_plot_1d
                      example_flyer_plate_plot_2d example_flyer_plate_outputs
@@ -123,8 +145,10 @@ flyer_test(threads_warning flyer_plate --dim 1 --end-time 1e-8 --threads ${too_m
            --out ${out}/threads)
 expect(threads_warning "warning: --threads ${too_many} is more than the ${cores} cores")
 # A scene beyond the machine is refused before anything is allocated (2.3e10 particles).
-flyer_test(refused flyer_plate --dim 3 --spacing 1e-5 --out ${out}/refused)
-expect(refused "the scene needs 2.3[0-9]*e\\+10 particles.*not started")
+if(flyer_3d)
+  flyer_test(refused flyer_plate --dim 3 --spacing 1e-5 --out ${out}/refused)
+  expect(refused "the scene needs 2.3[0-9]*e\\+10 particles.*not started")
+endif()
 # scripts/flyer-plate.sh --help describes the script and builds nothing: with cmake and apt
 # shadowed by stand-ins that fail, and no setup line.
 set(shims ${CMAKE_CURRENT_BINARY_DIR}/no_build_shims)

@@ -64,6 +64,15 @@ int main(int argc, char** argv) {
     return 2;
   }
 #endif
+#ifdef SHATTER_FLYER_NO_3D
+  if (o.dim == "3" || o.dim == "axisymmetric") {
+    fmt::print(stderr,
+               "flyer_plate: this build has --dim 1 and 2 only (-DSHATTER_FLYER_3D=OFF, the "
+               "sanitizer build of scripts/sanitize.sh), not --dim {}\n",
+               o.dim);
+    return 2;
+  }
+#endif
 #ifdef SHATTER_FLYER_2D_ONLY
   if (o.dim != "2") {
     fmt::print(stderr,

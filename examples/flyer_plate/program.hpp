@@ -476,8 +476,10 @@ int run_3d(const Options& o);
 inline int by_dim(const Options& o) {
 #ifndef SHATTER_FLYER_2D_ONLY
   if (o.dim == "1") return run_1d(o);
+#ifndef SHATTER_FLYER_NO_3D
   if (o.dim == "3") return run_3d(o);
   if (o.dim == "axisymmetric") return run_axisymmetric(o);
+#endif
 #endif
   return run_2d(o);
 }
