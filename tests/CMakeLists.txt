@@ -89,7 +89,10 @@ endif()
 target_compile_options(shatter_header_check PRIVATE -Werror -O0)
 add_test(NAME headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target shatter_header_check)
-set_tests_properties(headers_self_contained PROPERTIES LABELS compile_only)
+# COST: started first. Built cold it compiles its units on one core for minutes (201 s of a
+# 324 s ctest in a clean clone, 2026-12-25), and started late, as its number puts it, the suite
+# ended on it alone.
+set_tests_properties(headers_self_contained PROPERTIES LABELS compile_only COST 200)
 
 # The mutation harness's CI subset (tests/mutants/run.py --subset ci: four mutants, each must be
 # caught). It builds its own scratch copy of the repository (a few minutes on 2 cores), so it is
