@@ -10,8 +10,8 @@ test cases caught it. Exits 1 if any mutant survives, 2 if the harness itself co
   /usr/bin/python3 tests/mutants/run.py --only spin-sign --only elastic-G
 
 Standard library only. The scratch copy (git-tracked and untracked-but-not-ignored files) and
-one scratch build directory are kept between runs under --scratch (default: a folder in the
-system temporary directory named after the repository path), so ccache and make keep
+one scratch build directory inside it are kept between runs under --scratch (default: a folder
+in the system temporary directory named after the repository path), so ccache and make keep
 unaffected objects cheap. The working tree is never modified.
 """
 import argparse
@@ -136,7 +136,13 @@ def main():
     scratch = args.scratch or os.path.join(
         tempfile.gettempdir(),
         "shatter-mutants-" + hashlib.sha1(ROOT.encode()).hexdigest()[:10])
-    src, build = os.path.join(scratch, "src"), os.path.join(scratch, "build")
+    # The build folder inside the copy, as a clone's build/ is inside the clone: ccache hashes
+    # paths relative to the compiler's working folder (CCACHE_BASEDIR, CMakeLists.txt), so the
+    # baseline then takes the Release build's objects. Beside the copy (scratch/build), every
+    # path was ../../src/..., no object matched, and CI's baseline compiled test_sph and
+    # test_material again: 119 s of the stage's 356 s (2026-12-25).
+    src = os.path.join(scratch, "src")
+    build = os.path.join(src, "build")
     log = os.path.join(scratch, "log.txt")
     os.makedirs(src, exist_ok=True)
     open(log, "w").close()
