@@ -44,9 +44,14 @@ if(PROJECT_IS_TOP_LEVEL)
   find_program(SHATTER_CCACHE ccache)
   if(SHATTER_CCACHE)
     # Paths under the source tree are hashed relative to it, so a clone in another folder (CI)
-    # reuses the objects of this one.
+    # reuses the objects of this one. CCACHE_NOHASHDIR: ccache otherwise hashes the working
+    # folder into every unit built with -g (the sanitizer build's -g1), so no clone reused
+    # another's objects there (the clean-clone CI compiled that whole build anew each time,
+    # 2026-12-25). The cost: such an object's debug information names the folder it was first
+    # compiled in (its DW_AT_comp_dir); a sanitizer report still gives each frame's function and
+    # its file and line relative to the build folder.
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
-                                    ${SHATTER_CCACHE})
+                                    CCACHE_NOHASHDIR=1 ${SHATTER_CCACHE})
   endif()
   find_package(OpenMP)
   # The MPI communication policy (include/shatter/solver/mpi.hpp): off by default, so the default
